@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(riembez VERSION 0.1.0 LANGUAGES CXX)
+
+# riembez: smooth interpolation on Riemannian symmetric spaces (SO(n) first).
+# Every dependency comes from find_package; nothing is downloaded at build time.
+
+option(RIEMBEZ_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RIEMBEZ_BUILD_BENCHMARKS "Build Google Benchmark binaries" OFF)
+option(RIEMBEZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Release by default: Ceres autodiff in Debug is ~60x slower to run.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(RIEMBEZ_WARNINGS -Wall -Wextra -Wpedantic)
+if(RIEMBEZ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The library: every .cpp under lib/src is part of it (one file per method or
+# manifold, so adding one needs no CMake edit).
+file(GLOB_RECURSE RIEMBEZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/src/*.cpp)
+add_library(riembez ${RIEMBEZ_SOURCES})
+add_library(riembez::riembez ALIAS riembez)
+target_include_directories(riembez PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib/include>)
+target_link_libraries(riembez PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
+target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
+
+# The command-line program, at build/bin/riembez. CLI11 is only included in
+# experiments/main.cpp (its headers are slow to compile).
+file(GLOB RIEMBEZ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/*.cpp)
+add_executable(riembez_cli ${RIEMBEZ_CLI_SOURCES})
+set_target_properties(riembez_cli PROPERTIES OUTPUT_NAME riembez)
+target_link_libraries(riembez_cli PRIVATE riembez::riembez CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_options(riembez_cli PRIVATE ${RIEMBEZ_WARNINGS})
+target_compile_definitions(riembez_cli PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
+
+if(RIEMBEZ_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

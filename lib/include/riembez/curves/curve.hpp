@@ -1,0 +1,38 @@
+#pragma once
+// The Curve interface: anything that can be evaluated at t. Metrics take any
+// Curve, so every method is measured the same way.
+#include <vector>
+
+#include "riembez/geometry/manifold.hpp"
+
+namespace riembez {
+
+/// Which one-sided limit to take at a breakpoint.
+enum class Side { Left, Right };
+
+/// Value and exact derivatives of a curve at t, in normal coordinates
+/// centred at c = gamma(t): xi(s) = Log_c(gamma(t + s)) (for SO(n) this is
+/// c log(c^T gamma(t+s)), the ambient form of DESIGN.md's definition; the
+/// norms agree). For a bi-invariant metric xi'(0) is the velocity and
+/// xi''(0) the covariant acceleration, both as ambient vectors at c.
+struct CurveJet {
+  Mat value;
+  Mat velocity;
+  Mat acceleration;
+};
+
+class Curve {
+ public:
+  virtual ~Curve() = default;
+  virtual const Manifold& manifold() const = 0;
+  virtual double t_begin() const = 0;
+  virtual double t_end() const = 0;
+  virtual Mat evaluate(double t) const = 0;
+  /// One-sided exact derivatives; at a point inside a smooth piece both sides
+  /// agree.
+  virtual CurveJet jet(double t, Side side) const = 0;
+  /// Where the curve may be non-smooth (the knots), in increasing order.
+  virtual std::vector<double> breakpoints() const = 0;
+};
+
+}  // namespace riembez

@@ -1,0 +1,321 @@
+#pragma once
+// Matrix exponential and logarithm on SO(n), scalar-generic (double, Taylor2,
+// ceres::Jet). Which algorithm runs where:
+//
+//  exp of a skew matrix W
+//    n = 2      closed form (cos, sin of the angle)
+//    n = 3      Rodrigues, R = I + sinc(t) W + (1-cos t)/t^2 W^2, t = |w|,
+//               with the series branches of numerics.hpp near t = 0
+//    n >= 4     scaling and squaring with the diagonal [8/8] Pade approximant
+//               (exactly orthogonal in exact arithmetic for skew W, because
+//               r(-x) = 1/r(x)), then one Newton-Schulz re-orthogonalisation.
+//               Available for every n as exp_skew_pade, tested against
+//               Rodrigues on SO(3).
+//  log of a rotation R (principal branch, angles in (-pi, pi))
+//    n = 2      atan2
+//    n = 3      closed form: theta/sin(theta) series for theta < pi/2, the
+//               symmetric part (R + R^T)/2 - cos(theta) I = (1-cos) a a^T for
+//               theta >= pi/2, which stays accurate up to the cut locus
+//    n >= 4     near the identity (|R - I|_F < kCayleyDirect): Cayley
+//               transform C = (R - I)(R + I)^{-1} and log R = 2 atanh(C)
+//               (odd series), relatively accurate for tiny rotations;
+//               otherwise, for double, the complex Schur form R = U T U^H
+//               (T diagonal for the normal matrix R) and log = U diag(i theta) U^H;
+//               for other scalar types (Jets, Taylor2), inverse scaling and
+//               squaring: k square roots (each the orthogonal polar factor of
+//               I + R, by Newton's iteration), then the Cayley series.
+//               All three are tested against each other and against the
+//               SO(3) closed form.
+//
+// The cut locus (ERRATA item 14): log is not unique when R has an eigenvalue
+// -1. Every log detects a rotation angle within kCutLocusAngleTol of pi and
+// throws CutLocusError; it never returns a silently wrong tangent vector.
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "riembez/core/error.hpp"
+#include "riembez/core/taylor2.hpp"
+#include "riembez/geometry/numerics.hpp"
+
+namespace riembez {
+
+template <typename S>
+using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+using Mat = MatX<double>;
+using MatT2 = MatX<Taylor2>;
+
+/// Value part of a matrix of any supported scalar.
+template <typename S>
+Mat value_of(const MatX<S>& m) {
+  if constexpr (std::is_same_v<S, double>) {
+    return m;
+  } else {
+    Mat out(m.rows(), m.cols());
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) out(i, j) = value_of(m(i, j));
+    return out;
+  }
+}
+
+namespace so {
+
+/// A rotation whose angle is within this of pi is treated as on the cut
+/// locus. Derivation: the angle is read off eigenvalues or matrix entries with
+/// absolute error ~ n * eps ~ 1e-15, so below ~1e-13 the sign of the rotation
+/// (and with it the log) is undetermined; 1e-10 keeps a margin of 1e3 and
+/// still lets data at pi - 1e-8 round-trip.
+inline constexpr double kCutLocusAngleTol = 1e-10;
+/// Below this |R - I|_F the Cayley series is used directly (theta < pi/8:
+/// |R - I|_2 = 2 sin(theta/2) <= 0.39, and Frobenius >= spectral).
+inline constexpr double kCayleyDirect = 0.39;
+/// Number of odd Cayley-series terms: |tan(theta/2)| <= tan(pi/16) = 0.199,
+/// and 0.199^29 / 29 < 1e-21.
+inline constexpr int kCayleyTerms = 15;
+inline constexpr double kPi = 3.14159265358979323846264338327950288;
+
+template <typename S>
+MatX<S> skew_part(const MatX<S>& X) {
+  return (X - X.transpose()) * S(0.5);
+}
+
+/// so(3) hat and vee. Note the Frobenius norm: |hat(w)|_F^2 = 2 |w|^2 (ERRATA 8).
+template <typename S>
+MatX<S> hat3(const S& x, const S& y, const S& z) {
+  MatX<S> W(3, 3);
+  W << S(0.0), -z, y, z, S(0.0), -x, -y, x, S(0.0);
+  return W;
+}
+template <typename S>
+Eigen::Matrix<S, 3, 1> vee3(const MatX<S>& W) {
+  return Eigen::Matrix<S, 3, 1>((W(2, 1) - W(1, 2)) * S(0.5), (W(0, 2) - W(2, 0)) * S(0.5),
+                                (W(1, 0) - W(0, 1)) * S(0.5));
+}
+
+[[noreturn]] inline void throw_cut_locus(double angle, const Mat& R) {
+  throw CutLocusError("log is not unique: rotation angle " + std::to_string(angle) +
+                          " is within " + std::to_string(kCutLocusAngleTol) +
+                          " of pi (the points are on each other's cut locus)",
+                      R, Mat::Identity(R.rows(), R.cols()));
+}
+
+// ---------------------------------------------------------------- exp -----
+
+template <typename S>
+MatX<S> exp_skew_so2(const MatX<S>& W) {
+  using std::cos;
+  using std::sin;
+  const S t = (W(1, 0) - W(0, 1)) * S(0.5);
+  MatX<S> R(2, 2);
+  const S c = cos(t), s = sin(t);
+  R << c, -s, s, c;
+  return R;
+}
+
+template <typename S>
+MatX<S> exp_skew_rodrigues(const MatX<S>& W) {
+  const Eigen::Matrix<S, 3, 1> w = vee3(W);
+  const S t2 = w.squaredNorm();
+  const MatX<S> Ws = hat3(w(0), w(1), w(2));
+  return MatX<S>::Identity(3, 3) + Ws * numerics::sinc_sq(t2) + (Ws * Ws) * numerics::one_minus_cos_over_sq(t2);
+}
+
+/// One Newton-Schulz step towards the orthogonal polar factor:
+/// X (3I - X^T X)/2; squares the orthogonality defect.
+template <typename S>
+MatX<S> reorthogonalise_step(const MatX<S>& X) {
+  const Eigen::Index n = X.rows();
+  return X * (MatX<S>::Identity(n, n) * S(3.0) - X.transpose() * X) * S(0.5);
+}
+
+template <typename S>
+MatX<S> exp_skew_pade(const MatX<S>& W) {
+  const Eigen::Index n = W.rows();
+  // Scale so that |W / 2^s|_1 <= 1; the [8/8] Pade error there is below
+  // (8!)^2 / (16! 17!) ~ 2e-19 (Higham, Functions of Matrices, eq. 10.25).
+  const double norm1 = value_of(W).cwiseAbs().colwise().sum().maxCoeff();
+  int s = 0;
+  if (norm1 > 1.0) s = static_cast<int>(std::ceil(std::log2(norm1)));
+  const MatX<S> A = W * S(std::ldexp(1.0, -s));
+  // c_j = (2m-j)! m! / ((2m)! j! (m-j)!), m = 8.
+  static const double c[9] = {1.0,
+                              1.0 / 2.0,
+                              7.0 / 60.0,
+                              1.0 / 60.0,
+                              1.0 / 624.0,
+                              1.0 / 9360.0,
+                              1.0 / 205920.0,
+                              1.0 / 7207200.0,
+                              1.0 / 518918400.0};
+  const MatX<S> I = MatX<S>::Identity(n, n);
+  const MatX<S> A2 = A * A, A4 = A2 * A2, A6 = A4 * A2, A8 = A4 * A4;
+  const MatX<S> U = A * (I * S(c[1]) + A2 * S(c[3]) + A4 * S(c[5]) + A6 * S(c[7]));
+  const MatX<S> V = I * S(c[0]) + A2 * S(c[2]) + A4 * S(c[4]) + A6 * S(c[6]) + A8 * S(c[8]);
+  MatX<S> E = (V - U).partialPivLu().solve(V + U);
+  for (int k = 0; k < s; ++k) E = E * E;
+  return reorthogonalise_step(E);
+}
+
+/// exp of a skew-symmetric n x n matrix (the input is skew-symmetrised first).
+template <typename S>
+MatX<S> exp_skew(const MatX<S>& Win) {
+  const MatX<S> W = skew_part(Win);
+  switch (W.rows()) {
+    case 2: return exp_skew_so2(W);
+    case 3: return exp_skew_rodrigues(W);
+    default: return exp_skew_pade(W);
+  }
+}
+
+// ---------------------------------------------------------------- log -----
+
+template <typename S>
+MatX<S> log_so2(const MatX<S>& R) {
+  using std::atan2;
+  const S t = atan2((R(1, 0) - R(0, 1)) * S(0.5), (R(0, 0) + R(1, 1)) * S(0.5));
+  if (kPi - std::abs(value_of(t)) < kCutLocusAngleTol) throw_cut_locus(value_of(t), value_of(R));
+  MatX<S> W(2, 2);
+  W << S(0.0), -t, t, S(0.0);
+  return W;
+}
+
+template <typename S>
+MatX<S> log_so3_closed(const MatX<S>& R) {
+  using std::atan2;
+  using std::sqrt;
+  const Eigen::Matrix<S, 3, 1> v = vee3(R);  // sin(theta) * axis
+  const S s2 = v.squaredNorm();
+  const S c = (R.trace() - S(1.0)) * S(0.5);  // cos(theta)
+  if (value_of(c) > 0.0) {
+    // theta < pi/2: theta = asin(|v|), w = v * theta / sin(theta), a smooth
+    // function of s2 = |v|^2 (no sqrt at the identity).
+    const Eigen::Matrix<S, 3, 1> w = v * numerics::asin_over_arg_sq(s2);
+    return hat3(w(0), w(1), w(2));
+  }
+  const S theta = atan2(sqrt(s2), c);
+  if (kPi - value_of(theta) < kCutLocusAngleTol) throw_cut_locus(value_of(theta), value_of(R));
+  // B = (R + R^T)/2 - cos(theta) I = (1 - cos theta) a a^T: the axis from the
+  // largest column, its sign from v = sin(theta) a (sin(theta) > 0 here).
+  MatX<S> B = (R + R.transpose()) * S(0.5);
+  for (int i = 0; i < 3; ++i) B(i, i) -= c;
+  int j = 0;
+  for (int i = 1; i < 3; ++i)
+    if (value_of(B(i, i)) > value_of(B(j, j))) j = i;
+  Eigen::Matrix<S, 3, 1> a = B.col(j) / sqrt(B(j, j) * (S(1.0) - c));
+  if (value_of(a.dot(v)) < 0.0) a = -a;
+  const Eigen::Matrix<S, 3, 1> w = a * theta;
+  return hat3(w(0), w(1), w(2));
+}
+
+/// 2 atanh(C) = 2 (C + C^3/3 + C^5/5 + ...) for the skew Cayley transform C
+/// of a rotation within pi/8 of the identity.
+template <typename S>
+MatX<S> log_cayley_series(const MatX<S>& R) {
+  const Eigen::Index n = R.rows();
+  const MatX<S> I = MatX<S>::Identity(n, n);
+  const MatX<S> C = skew_part(MatX<S>((R + I).transpose().partialPivLu().solve((R - I).transpose()).transpose()));
+  const MatX<S> C2 = C * C;
+  MatX<S> acc = I * S(1.0 / (2 * kCayleyTerms - 1));
+  for (int k = kCayleyTerms - 2; k >= 0; --k) acc = C2 * acc + I * S(1.0 / (2 * k + 1));
+  return skew_part(MatX<S>(C * acc * S(2.0)));
+}
+
+/// The orthogonal polar factor of I + R, which for a rotation R with all
+/// angles in (-pi, pi) is its principal square root: I + R has eigenvalues
+/// 2 cos(theta/2) e^{i theta/2} with positive moduli. Scaled Newton iteration
+/// X <- (g X + X^{-T}/g)/2 with g from the value part (Higham's 1,inf-norm
+/// scaling); runs two extra steps after the value converges so that
+/// derivative parts (Jets, Taylor2) converge too.
+template <typename S>
+MatX<S> sqrt_rotation(const MatX<S>& R) {
+  const Eigen::Index n = R.rows();
+  const double tol = 1e-14 * std::sqrt(static_cast<double>(n));
+  MatX<S> X = R + MatX<S>::Identity(n, n);
+  double change = 1.0;
+  int extra = 0;
+  for (int it = 0; it < 100 && extra < 2; ++it) {
+    const MatX<S> Xinv = X.partialPivLu().inverse();
+    double g = 1.0;
+    if (change > 1e-2) {  // scale only far from convergence (Higham 2008, sec. 8.6)
+      const Mat xv = value_of(X), xiv = value_of(Xinv);
+      auto n1 = [](const Mat& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+      auto ninf = [](const Mat& m) { return m.cwiseAbs().rowwise().sum().maxCoeff(); };
+      g = std::sqrt(std::sqrt((n1(xiv) * ninf(xiv)) / (n1(xv) * ninf(xv))));
+    }
+    const MatX<S> Xn = (X * S(g) + Xinv.transpose() * S(1.0 / g)) * S(0.5);
+    change = (value_of(Xn) - value_of(X)).norm();
+    X = Xn;
+    if (change < tol) ++extra;
+  }
+  return X;
+}
+
+/// Rotation angles of R in [0, pi] (one per complex-conjugate pair, n/2 of
+/// them), from the complex Schur form; used for the cut-locus check of every
+/// n >= 4 log.
+inline Eigen::VectorXd rotation_angles(const Mat& R) {
+  Eigen::ComplexSchur<Mat> schur(R);
+  const Eigen::Index n = R.rows();
+  Eigen::VectorXd ang(n);
+  for (Eigen::Index k = 0; k < n; ++k) ang(k) = std::abs(std::arg(schur.matrixT()(k, k)));
+  return ang;
+}
+
+/// log by the complex Schur form (double only, any n >= 2).
+inline Mat log_schur(const Mat& R) {
+  const Eigen::Index n = R.rows();
+  Eigen::ComplexSchur<Mat> schur(R);
+  const Eigen::MatrixXcd& U = schur.matrixU();
+  Eigen::VectorXcd d(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double theta = std::arg(schur.matrixT()(k, k));
+    if (kPi - std::abs(theta) < kCutLocusAngleTol) throw_cut_locus(std::abs(theta), R);
+    d(k) = std::complex<double>(0.0, theta);
+  }
+  const Mat L = (U * d.asDiagonal() * U.adjoint()).real();
+  return skew_part(L);
+}
+
+/// log by inverse scaling and squaring (any scalar type, any n >= 2).
+template <typename S>
+MatX<S> log_iss(const MatX<S>& R) {
+  const Eigen::Index n = R.rows();
+  {
+    const Eigen::VectorXd ang = rotation_angles(value_of(R));
+    const double amax = ang.maxCoeff();
+    if (kPi - amax < kCutLocusAngleTol) throw_cut_locus(amax, value_of(R));
+  }
+  MatX<S> X = R;
+  int k = 0;
+  while ((value_of(X) - Mat::Identity(n, n)).norm() >= kCayleyDirect && k < 60) {
+    X = sqrt_rotation(X);
+    ++k;
+  }
+  return log_cayley_series(X) * S(std::ldexp(1.0, k));
+}
+
+/// Principal log of a rotation matrix, as a skew-symmetric matrix.
+template <typename S>
+MatX<S> log_rotation(const MatX<S>& R) {
+  const Eigen::Index n = R.rows();
+  switch (n) {
+    case 2: return log_so2(R);
+    case 3: return log_so3_closed(R);
+    default: break;
+  }
+  if ((value_of(R) - Mat::Identity(n, n)).norm() < kCayleyDirect) return log_cayley_series(R);
+  if constexpr (std::is_same_v<S, double>) {
+    return log_schur(R);
+  } else {
+    return log_iss(R);
+  }
+}
+
+}  // namespace so
+}  // namespace riembez

@@ -1,0 +1,106 @@
+#pragma once
+// The method interface (DESIGN.md "Core abstractions"): a Method takes an
+// InterpolationProblem and returns a Solution. A registry maps the names
+// used in configs and on the command line to methods; a new method is one
+// file plus one line in lib/src/methods/registry.cpp.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "riembez/curves/curve.hpp"
+#include "riembez/geometry/manifold.hpp"
+
+namespace riembez {
+
+/// Per-method options as key -> text; typed getters name the key on error.
+class Options {
+ public:
+  Options() = default;
+  explicit Options(std::map<std::string, std::string> values) : values_(std::move(values)) {}
+  void set(const std::string& key, const std::string& value) { values_[key] = value; }
+  bool has(const std::string& key) const { return values_.count(key) > 0; }
+  double get_double(const std::string& key, double fallback) const;
+  int get_int(const std::string& key, int fallback) const;
+  std::string get_string(const std::string& key, const std::string& fallback) const;
+  const std::map<std::string, std::string>& values() const { return values_; }
+
+ private:
+  std::map<std::string, std::string> values_;
+};
+
+struct InterpolationProblem {
+  ManifoldPtr manifold;
+  std::vector<Mat> points;  ///< R_0 .. R_N
+  double t0 = 0.0;          ///< knots t_i = t0 + i dt (uniform)
+  double dt = 1.0;
+  Options options;
+
+  int N() const { return static_cast<int>(points.size()) - 1; }
+  double time(int i) const { return t0 + dt * i; }
+};
+
+/// A data point the method did not interpolate (the paper's moved end point).
+struct MovedPoint {
+  int index;
+  Mat original;
+  Mat moved;
+};
+
+/// One iteration of an iterative method (goes to convergence.csv).
+struct IterationRecord {
+  int iteration = 0;
+  double cost = 0.0;
+  double gradient_norm = 0.0;
+  double step_norm = 0.0;
+  double elapsed_s = 0.0;
+};
+
+struct Solution {
+  std::shared_ptr<const Curve> curve;
+  /// The method's control points, labelled ("Z1-", "Z1+", ...), in order.
+  std::vector<std::pair<std::string, Mat>> control_points;
+  std::vector<MovedPoint> moved_points;
+  std::string status = "ok";
+  std::vector<std::string> notes;
+  std::vector<IterationRecord> trace;
+  double construct_s = 0.0;
+};
+
+class Method {
+ public:
+  virtual ~Method() = default;
+  virtual std::string name() const = 0;
+  virtual std::string description() const = 0;
+  /// Smallest N (number of points minus one) the method accepts.
+  virtual int min_N() const = 0;
+  /// Throws MethodError if the method cannot run on this manifold.
+  virtual void check_manifold(const Manifold&) const {}
+  /// Validates the problem (sizes, N, manifold), then builds. Implementations
+  /// override build(); solve() adds validation and timing.
+  Solution solve(const InterpolationProblem& problem) const;
+
+ protected:
+  virtual Solution build(const InterpolationProblem& problem) const = 0;
+};
+
+/// Throws MethodError unless the problem is well formed for `method`: a
+/// manifold, at least min_N + 1 points, each a valid point to 1e-9, finite
+/// t0 and dt > 0.
+void validate_problem(const Method& method, const InterpolationProblem& problem);
+
+class MethodRegistry {
+ public:
+  /// The registry with every built-in method.
+  static const MethodRegistry& builtin();
+  void add(std::unique_ptr<Method> method);
+  /// Throws InputError naming the unknown method and listing the known ones.
+  const Method& get(const std::string& name) const;
+  bool contains(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::vector<std::unique_ptr<Method>> methods_;
+};
+
+}  // namespace riembez

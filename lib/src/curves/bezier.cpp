@@ -1,0 +1,107 @@
+#include "riembez/curves/bezier.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "riembez/core/error.hpp"
+
+namespace riembez {
+
+Mat de_casteljau(const Manifold& M, const std::vector<Mat>& control, double u) {
+  if (control.size() < 2) throw MethodError("de Casteljau needs at least 2 control points");
+  std::vector<Mat> level = control;
+  for (std::size_t k = level.size() - 1; k >= 1; --k)
+    for (std::size_t j = 0; j < k; ++j) level[j] = M.geodesic(level[j], level[j + 1], u);
+  return level[0];
+}
+
+MatT2 de_casteljau(const Manifold& M, const std::vector<MatT2>& control, const Taylor2& u) {
+  if (control.size() < 2) throw MethodError("de Casteljau needs at least 2 control points");
+  std::vector<MatT2> level = control;
+  for (std::size_t k = level.size() - 1; k >= 1; --k)
+    for (std::size_t j = 0; j < k; ++j) level[j] = M.geodesic(level[j], level[j + 1], u);
+  return level[0];
+}
+
+BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments)
+    : manifold_(std::move(manifold)), t0_(t0), dt_(dt), segments_(std::move(segments)) {
+  if (!(dt_ > 0.0) || !std::isfinite(dt_) || !std::isfinite(t0_))
+    throw MethodError("BezierSpline: need finite t0 and dt > 0");
+  if (segments_.empty()) throw MethodError("BezierSpline: no segments");
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    if (segments_[i].size() < 2) throw MethodError("BezierSpline: segment with fewer than 2 control points");
+    if (i > 0 && (segments_[i].front() - segments_[i - 1].back()).norm() > 1e-12) {
+      std::ostringstream os;
+      os << "BezierSpline: segment " << i << " does not start where segment " << i - 1 << " ends";
+      throw MethodError(os.str());
+    }
+  }
+}
+
+std::pair<int, double> BezierSpline::locate(double t, Side side) const {
+  const int S = segment_count();
+  if (!(t >= t_begin() - 1e-12 * std::max(1.0, std::abs(t_begin())) &&
+        t <= t_end() + 1e-12 * std::max(1.0, std::abs(t_end())))) {
+    std::ostringstream os;
+    os << "BezierSpline: t = " << t << " is outside [" << t_begin() << ", " << t_end() << "]";
+    throw MethodError(os.str());
+  }
+  const double x = (t - t0_) / dt_;
+  int i = static_cast<int>(std::floor(x));
+  // A knot (x integral up to rounding): choose by side.
+  const double r = std::round(x);
+  if (std::abs(x - r) <= 1e-12 * std::max(1.0, std::abs(x))) {
+    i = static_cast<int>(r) - (side == Side::Left ? 1 : 0);
+    if (i < 0) i = 0;
+    if (i > S - 1) i = S - 1;
+    return {i, static_cast<double>(static_cast<int>(r) - i)};
+  }
+  if (i < 0) i = 0;
+  if (i > S - 1) i = S - 1;
+  return {i, x - i};
+}
+
+Mat BezierSpline::evaluate(double t) const {
+  const auto [i, u] = locate(t, Side::Right);
+  if (u == 0.0) return segments_[i].front();
+  if (u == 1.0) return segments_[i].back();
+  return de_casteljau(*manifold_, segments_[i], u);
+}
+
+namespace {
+MatT2 constant(const Mat& m) {
+  MatT2 out(m.rows(), m.cols());
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i) out(i, j) = Taylor2(m(i, j));
+  return out;
+}
+Mat part(const MatT2& m, int which) {
+  Mat out(m.rows(), m.cols());
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      out(i, j) = which == 0 ? m(i, j).v : which == 1 ? m(i, j).d : m(i, j).dd;
+  return out;
+}
+}  // namespace
+
+CurveJet BezierSpline::jet(double t, Side side) const {
+  const auto [i, u] = locate(t, side);
+  std::vector<MatT2> ctrl;
+  ctrl.reserve(segments_[i].size());
+  for (const Mat& c : segments_[i]) ctrl.push_back(constant(c));
+  // u(s) = u + s / dt: derivatives in t, not in the local parameter.
+  const Taylor2 us(u, 1.0 / dt_, 0.0);
+  const MatT2 g = de_casteljau(*manifold_, ctrl, us);
+  const Mat c = part(g, 0);
+  // Normal coordinates at c: xi(s) = Log_c(gamma(t+s)).
+  const MatT2 xi = manifold_->log(constant(c), g);
+  return {c, part(xi, 1), part(xi, 2)};
+}
+
+std::vector<double> BezierSpline::breakpoints() const {
+  std::vector<double> b;
+  for (int i = 0; i <= segment_count(); ++i) b.push_back(knot(i));
+  return b;
+}
+
+}  // namespace riembez

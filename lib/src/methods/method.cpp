@@ -1,0 +1,100 @@
+#include "riembez/methods/method.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "riembez/core/error.hpp"
+
+namespace riembez {
+
+double Options::get_double(const std::string& key, double fallback) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) return fallback;
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != it->second.size() || !std::isfinite(v))
+    throw InputError("option '" + key + "'", "expected a finite number, got '" + it->second + "'");
+  return v;
+}
+
+int Options::get_int(const std::string& key, int fallback) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) return fallback;
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != it->second.size())
+    throw InputError("option '" + key + "'", "expected an integer, got '" + it->second + "'");
+  return v;
+}
+
+std::string Options::get_string(const std::string& key, const std::string& fallback) const {
+  auto it = values_.find(key);
+  return it == values_.end() ? fallback : it->second;
+}
+
+void validate_problem(const Method& method, const InterpolationProblem& p) {
+  if (!p.manifold) throw MethodError(method.name() + ": no manifold given");
+  method.check_manifold(*p.manifold);
+  if (p.N() < method.min_N()) {
+    std::ostringstream os;
+    os << method.name() << " needs at least " << method.min_N() + 1 << " data points (N >= " << method.min_N()
+       << "), got " << p.points.size();
+    throw MethodError(os.str());
+  }
+  if (!std::isfinite(p.t0) || !std::isfinite(p.dt) || !(p.dt > 0.0))
+    throw MethodError(method.name() + ": need finite t0 and dt > 0");
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
+    const std::string why = p.manifold->check_point(p.points[k], 1e-9);
+    if (!why.empty()) {
+      std::ostringstream os;
+      os << method.name() << ": data point " << k << " is not on " << p.manifold->name() << ": " << why;
+      throw MethodError(os.str());
+    }
+  }
+}
+
+Solution Method::solve(const InterpolationProblem& problem) const {
+  validate_problem(*this, problem);
+  const auto start = std::chrono::steady_clock::now();
+  Solution s = build(problem);
+  s.construct_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+void MethodRegistry::add(std::unique_ptr<Method> method) {
+  if (contains(method->name())) throw Error("method registered twice: " + method->name());
+  methods_.push_back(std::move(method));
+}
+
+bool MethodRegistry::contains(const std::string& name) const {
+  for (const auto& m : methods_)
+    if (m->name() == name) return true;
+  return false;
+}
+
+const Method& MethodRegistry::get(const std::string& name) const {
+  for (const auto& m : methods_)
+    if (m->name() == name) return *m;
+  std::string known;
+  for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m->name();
+  throw InputError("method '" + name + "'", "unknown method (known: " + known + ")");
+}
+
+std::vector<std::string> MethodRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& m : methods_) out.push_back(m->name());
+  return out;
+}
+
+}  // namespace riembez

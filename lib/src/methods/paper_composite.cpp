@@ -1,0 +1,86 @@
+#include "riembez/methods/paper_composite.hpp"
+
+#include <sstream>
+
+#include "riembez/core/error.hpp"
+#include "riembez/methods/flat_paper.hpp"
+
+namespace riembez::paper {
+
+double c1_tie_coefficient(int j, int N) {
+  // Degree 2 against 3 at knot 1: 2 Log(Z1-) = -3 Log(Z1+), so -2/3;
+  // degree 3 against 2 at knot N-1: -3/2; cubic against cubic: -1.
+  // For N = 2 (not used by the paper) both ends are quadratic: -1.
+  if (N == 2) return -1.0;
+  if (j == 1) return -2.0 / 3.0;
+  if (j == N - 1) return -1.5;
+  return -1.0;
+}
+
+Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N) {
+  const double c = c1_tie_coefficient(j, N);
+  if (c == -1.0) return M.symmetry(Rj, Zminus_j);  // exact geodesic symmetry
+  return M.exp(Rj, M.log(Rj, Zminus_j) * c);
+}
+
+std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<Mat> Zplus;
+  Zplus.reserve(Zminus.size());
+  for (int j = 1; j <= N - 1; ++j) Zplus.push_back(c1_plus(M, R[j], Zminus[j - 1], j, N));
+  return Zplus;
+}
+
+std::vector<std::vector<Mat>> composite_segments(const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                                 const std::vector<Mat>& Zplus) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<std::vector<Mat>> seg;
+  seg.push_back({R[0], Zminus[0], R[1]});
+  for (int i = 2; i <= N - 1; ++i) seg.push_back({R[i - 1], Zplus[i - 2], Zminus[i - 1], R[i]});
+  seg.push_back({R[N - 1], Zplus[N - 2], R[N]});
+  return seg;
+}
+
+void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
+                   const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus) {
+  solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.t0, problem.dt,
+                                                  composite_segments(R, Zminus, Zplus));
+  solution.control_points.clear();
+  for (std::size_t j = 0; j < Zminus.size(); ++j) {
+    solution.control_points.emplace_back("Z" + std::to_string(j + 1) + "-", Zminus[j]);
+    solution.control_points.emplace_back("Z" + std::to_string(j + 1) + "+", Zplus[j]);
+  }
+}
+
+Eigen::RowVectorXd flatten(const Mat& m) {
+  return Eigen::Map<const Eigen::RowVectorXd>(m.data(), m.size());
+}
+
+Mat unflatten(const Eigen::RowVectorXd& v, int rows, int cols) {
+  return Eigen::Map<const Mat>(v.data(), rows, cols);
+}
+
+Mat data_log_algebra(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who) {
+  try {
+    return M.to_algebra(R[i], M.log(R[i], R[k]));
+  } catch (const CutLocusError& e) {
+    std::ostringstream os;
+    os << who << ": data points " << i << " and " << k
+       << " are on each other's cut locus, so Log_{R_" << i << "}(R_" << k
+       << ") is not unique (Theorem 1 needs every R_i^T R_k close to I): " << e.what();
+    throw CutLocusError(os.str(), R[i], R[k]);
+  }
+}
+
+Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const Eigen::VectorXd w = flat::msa_weights_row(N, i);
+  Mat y = Mat::Zero(R[i].rows(), R[i].cols());
+  for (int k = 0; k <= N; ++k) {
+    if (k == i || w(k) == 0.0) continue;  // Log_{R_i}(R_i) = 0
+    y += w(k) * data_log_algebra(M, R, i, k, "Algorithm 1");
+  }
+  return M.exp(R[i], M.from_algebra(R[i], y));
+}
+
+}  // namespace riembez::paper

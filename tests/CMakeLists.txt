@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Python3 COMPONENTS Interpreter)
+include(GoogleTest)
+
+# Each tests/test_*.cpp is its own executable, discovered by ctest.
+file(GLOB RIEMBEZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${RIEMBEZ_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE riembez::riembez GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
+  target_compile_options(${name} PRIVATE ${RIEMBEZ_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    RIEMBEZ_CLI="$<TARGET_FILE:riembez_cli>"
+    RIEMBEZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    RIEMBEZ_PYTHON="${Python3_EXECUTABLE}")
+  if(name MATCHES "jet")
+    # Only the Jet instantiation tests need Ceres (header-only use of ceres/jet.h).
+    target_link_libraries(${name} PRIVATE Ceres::ceres)
+  endif()
+  add_dependencies(${name} riembez_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()

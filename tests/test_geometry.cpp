@@ -1,0 +1,302 @@
+// Property tests of the manifolds over SO(2..6) and R^m (STYLE lesson 4):
+// round trips at the identity, at 1e-8 scale, at random points and within
+// 1e-8 of pi; the geodesic symmetry; its differential against finite
+// differences; the cut locus as a typed error; the algorithms of exp and log
+// against each other.
+#include <cmath>
+
+#include "riembez/core/error.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
+#include "test_support.hpp"
+
+namespace riembez {
+namespace {
+
+using testing::random_walk;
+
+struct Case {
+  std::string spec;
+};
+
+class ManifoldProperties : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { M = make_manifold(GetParam()); }
+  ManifoldPtr M;
+  double tol() const { return 1e-12 * std::max(1, M->rows()); }
+};
+
+TEST_P(ManifoldProperties, ExpLogRoundTripAtIdentityAndRandomPoints) {
+  Rng rng(11);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Mat p = trial == 0 ? M->identity() : M->random_point(rng);
+    for (double scale : {1e-8, 1e-3, 0.5, 1.0, 2.0, 3.0}) {
+      const Mat v = M->random_unit_tangent(p, rng) * scale;
+      const Mat q = M->exp(p, v);
+      ASSERT_EQ(M->check_point(q, 1e-12), "") << "exp left the manifold";
+      const Mat back = M->log(p, q);
+      // Relative accuracy: also at 1e-8 scale.
+      EXPECT_LE((back - v).norm(), 1e-13 * scale + 1e-15) << M->name() << " scale " << scale;
+      EXPECT_NEAR(M->distance(p, q), scale, 1e-13 * scale + 1e-15);
+    }
+  }
+}
+
+TEST_P(ManifoldProperties, LogExpRoundTripOnPointPairs) {
+  Rng rng(12);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat q = M->exp(p, M->random_unit_tangent(p, rng) * (3.0 * rng.uniform()));
+    EXPECT_MAT_NEAR(M->exp(p, M->log(p, q)), q, tol());
+    EXPECT_NEAR(M->distance(p, q), M->distance(q, p), 1e-12);
+    EXPECT_NEAR(M->distance(p, q), M->norm(p, M->log(p, q)), 1e-12);
+    const Mat v = M->log(p, q);
+    EXPECT_MAT_NEAR(M->project_tangent(p, v), v, 1e-13);
+  }
+}
+
+TEST_P(ManifoldProperties, GeodesicEndsAndConstantSpeed) {
+  Rng rng(13);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat q = M->exp(p, M->random_unit_tangent(p, rng) * 2.5);
+    EXPECT_MAT_NEAR(M->geodesic(p, q, 0.0), p, 1e-14);
+    EXPECT_MAT_NEAR(M->geodesic(p, q, 1.0), q, tol());
+    const double L = M->distance(p, q);
+    for (double t : {0.1, 0.37, 0.5, 0.9}) {
+      const Mat g = M->geodesic(p, q, t);
+      EXPECT_NEAR(M->distance(p, g), t * L, 1e-12);
+      EXPECT_NEAR(M->distance(g, q), (1 - t) * L, 1e-12);
+    }
+  }
+}
+
+TEST_P(ManifoldProperties, SymmetryIsAnInvolutiveIsometryReversingGeodesics) {
+  Rng rng(14);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat a = M->exp(p, M->random_unit_tangent(p, rng) * 0.9);
+    const Mat b = M->exp(p, M->random_unit_tangent(p, rng) * 1.3);
+    EXPECT_MAT_NEAR(M->symmetry(p, M->symmetry(p, a)), a, tol());
+    EXPECT_MAT_NEAR(M->symmetry(p, p), p, tol());
+    EXPECT_NEAR(M->distance(M->symmetry(p, a), M->symmetry(p, b)), M->distance(a, b), 1e-12);
+    const Mat v = M->random_unit_tangent(p, rng) * 1.1;
+    EXPECT_MAT_NEAR(M->symmetry(p, M->exp(p, v)), M->exp(p, -v), tol());
+  }
+}
+
+TEST_P(ManifoldProperties, SymmetryDifferentialMatchesFiniteDifferences) {
+  Rng rng(15);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat q = M->exp(p, M->random_unit_tangent(p, rng) * 1.2);
+    const Mat v = M->random_unit_tangent(q, rng);
+    const double h = 1e-5;
+    // Central difference of s_p along the geodesic through q with velocity v.
+    const Mat fd = (M->symmetry(p, M->exp(q, v * h)) - M->symmetry(p, M->exp(q, v * -h))) / (2 * h);
+    const Mat ds = M->dsymmetry(p, q, v);
+    EXPECT_MAT_NEAR(ds, fd, 1e-9);
+    // It maps T_q into T_{s_p(q)}, isometrically.
+    const Mat sq = M->symmetry(p, q);
+    EXPECT_MAT_NEAR(M->project_tangent(sq, ds), ds, 1e-13);
+    EXPECT_NEAR(M->norm(sq, ds), M->norm(q, v), 1e-13);
+  }
+}
+
+TEST_P(ManifoldProperties, ExpLogDerivativesViaTaylor2MatchFiniteDifferences) {
+  // Taylor2 carries first and second derivatives of geodesic(p, q, t) in t;
+  // compare with central differences of the double path.
+  Rng rng(16);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat q = M->exp(p, M->random_unit_tangent(p, rng) * 2.0);
+    MatT2 pt(p.rows(), p.cols()), qt(q.rows(), q.cols());
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      pt(i) = Taylor2(p(i));
+      qt(i) = Taylor2(q(i));
+    }
+    const double t = 0.3;
+    const MatT2 g = M->geodesic(pt, qt, Taylor2::variable(t));
+    const double h = 1e-4;
+    const Mat gp = M->geodesic(p, q, t + h), gm = M->geodesic(p, q, t - h), g0 = M->geodesic(p, q, t);
+    const Mat d1 = (gp - gm) / (2 * h), d2 = (gp - 2 * g0 + gm) / (h * h);
+    Mat a1(p.rows(), p.cols()), a2(p.rows(), p.cols()), a0(p.rows(), p.cols());
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      a0(i) = g(i).v;
+      a1(i) = g(i).d;
+      a2(i) = g(i).dd;
+    }
+    EXPECT_MAT_NEAR(a0, g0, 1e-13);
+    EXPECT_MAT_NEAR(a1, d1, 1e-7);
+    EXPECT_MAT_NEAR(a2, d2, 1e-5);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllManifolds, ManifoldProperties,
+                         ::testing::Values("SO(2)", "SO(3)", "SO(4)", "SO(5)", "SO(6)", "R^1", "R^3", "R^7"),
+                         [](const auto& info) {
+                           std::string s;
+                           for (char c : info.param)
+                             if (std::isalnum(static_cast<unsigned char>(c))) s += c;
+                           return s;
+                         });
+
+// ------------------------------------------------------- SO(n) specifics --
+
+class SONumerics : public ::testing::TestWithParam<int> {};
+
+/// A rotation by `angle` in the (0,1) plane conjugated by a random rotation,
+/// plus smaller random angles in the other planes.
+Mat rotation_with_angle(int n, double angle, Rng& rng) {
+  auto M = make_special_orthogonal(n);
+  Mat W = Mat::Zero(n, n);
+  W(1, 0) = angle;
+  W(0, 1) = -angle;
+  for (int k = 1; 2 * k + 1 < n; ++k) {
+    const double a = 0.3 + rng.uniform();
+    W(2 * k + 1, 2 * k) = a;
+    W(2 * k, 2 * k + 1) = -a;
+  }
+  const Mat Q = M->random_point(rng);
+  return Q * so::exp_skew_pade(W) * Q.transpose();
+}
+
+TEST_P(SONumerics, RoundTripWithinOneEMinus8OfPi) {
+  const int n = GetParam();
+  auto M = make_special_orthogonal(n);
+  Rng rng(21);
+  for (double gap : {1e-8, 1e-6, 1e-3}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Mat R = rotation_with_angle(n, so::kPi - gap, rng);
+      const Mat L = so::log_rotation(R);
+      EXPECT_MAT_NEAR(L, so::skew_part(L), 1e-15);
+      EXPECT_MAT_NEAR(so::exp_skew(L), R, 1e-12 * n) << "gap " << gap;
+      // The largest angle is recovered.
+      EXPECT_NEAR(so::rotation_angles(so::exp_skew(L)).maxCoeff(), so::kPi - gap, 1e-9);
+    }
+  }
+}
+
+TEST_P(SONumerics, CutLocusIsATypedErrorNamingBothPoints) {
+  const int n = GetParam();
+  auto M = make_special_orthogonal(n);
+  Rng rng(22);
+  const Mat A = M->random_point(rng);
+  const Mat B = A * rotation_with_angle(n, so::kPi, rng);
+  try {
+    (void)M->log(A, B);
+    FAIL() << "log at the cut locus must throw";
+  } catch (const CutLocusError& e) {
+    EXPECT_MAT_NEAR(e.a(), A, 0.0);
+    EXPECT_MAT_NEAR(e.b(), B, 0.0);
+    EXPECT_NE(std::string(e.what()).find("pi"), std::string::npos);
+  }
+  // Also a hair (1e-12) away from pi: inside the tolerance.
+  EXPECT_THROW((void)M->log(A, A * rotation_with_angle(n, so::kPi - 1e-12, rng)), CutLocusError);
+  EXPECT_THROW((void)M->distance(A, B), CutLocusError);
+}
+
+TEST_P(SONumerics, LogAlgorithmsAgree) {
+  // Closed form (n <= 3) / Cayley / complex Schur / inverse scaling and
+  // squaring, on random rotations of every size of angle.
+  const int n = GetParam();
+  Rng rng(23);
+  auto M = make_special_orthogonal(n);
+  for (int trial = 0; trial < 40; ++trial) {
+    const double scale = trial < 10 ? 1e-6 * (trial + 1) : 0.1 * (trial - 9);
+    Mat W = so::skew_part(Mat(Mat::NullaryExpr(n, n, [&]() { return rng.normal(); })));
+    W *= scale / std::max(1.0, so::rotation_angles(so::exp_skew_pade(W)).maxCoeff());
+    const Mat R = so::exp_skew_pade(W);
+    if (so::kPi - so::rotation_angles(R).maxCoeff() < 1e-6) continue;
+    const Mat Ls = so::log_schur(R);
+    const Mat Li = so::log_iss(R);
+    EXPECT_MAT_NEAR(Li, Ls, 1e-12) << "scale " << scale;
+    EXPECT_MAT_NEAR(so::log_rotation(R), Ls, 1e-12);
+    if ((R - Mat::Identity(n, n)).norm() < so::kCayleyDirect) {
+      EXPECT_MAT_NEAR(so::log_cayley_series(R), Ls, 1e-14);
+    }
+    if (n == 3) {
+      EXPECT_MAT_NEAR(so::log_so3_closed(R), Ls, 1e-12);
+    }
+  }
+}
+
+TEST_P(SONumerics, ExpAlgorithmsAgreeAndStayOrthogonal) {
+  const int n = GetParam();
+  Rng rng(24);
+  for (int trial = 0; trial < 40; ++trial) {
+    Mat W = so::skew_part(Mat(Mat::NullaryExpr(n, n, [&]() { return rng.normal(); })));
+    W *= (trial < 5 ? 1e-9 : 0.2 * trial) / W.norm();
+    const Mat E = so::exp_skew(W);
+    EXPECT_LE((E.transpose() * E - Mat::Identity(n, n)).norm(), 1e-14 * n);
+    EXPECT_NEAR(E.determinant(), 1.0, 1e-13);
+    EXPECT_MAT_NEAR(E, so::exp_skew_pade(W), 2e-14 * n * std::max(1.0, W.norm()));
+    if (n == 3) {
+      EXPECT_MAT_NEAR(so::exp_skew_rodrigues(W), so::exp_skew_pade(W), 1e-14 * std::max(1.0, W.norm()));
+    }
+  }
+}
+
+TEST_P(SONumerics, TinyRotationsAreRelativelyAccurate) {
+  const int n = GetParam();
+  Rng rng(25);
+  for (double scale : {1e-12, 1e-8, 1e-4}) {
+    Mat W = so::skew_part(Mat(Mat::NullaryExpr(n, n, [&]() { return rng.normal(); })));
+    W *= scale / W.norm();
+    const Mat L = so::log_rotation(so::exp_skew(W));
+    EXPECT_LE((L - W).norm(), 1e-14 * scale) << "scale " << scale;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SO2to6, SONumerics, ::testing::Values(2, 3, 4, 5, 6));
+
+TEST(SO3, KnownAnswers) {
+  // Rotation by pi/2 about z.
+  Mat R(3, 3);
+  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Mat L = so::log_rotation(R);
+  Mat expected = Mat::Zero(3, 3);
+  expected(1, 0) = so::kPi / 2;
+  expected(0, 1) = -so::kPi / 2;
+  EXPECT_MAT_NEAR(L, expected, 1e-15);
+  // Frobenius metric: |hat(w)|_F^2 = 2 |w|^2 (ERRATA 8), so the distance of
+  // a rotation by angle a from I is sqrt(2) a.
+  auto M = make_special_orthogonal(3);
+  EXPECT_NEAR(M->distance(Mat::Identity(3, 3), R), std::sqrt(2.0) * so::kPi / 2, 1e-15);
+}
+
+TEST(Manifold, FactoryRejectsBadNames) {
+  EXPECT_THROW(make_manifold("SO(1)"), InputError);
+  EXPECT_THROW(make_manifold("SE(3)"), InputError);
+  EXPECT_THROW(make_manifold("SO(x)"), InputError);
+  EXPECT_EQ(make_manifold("so3")->name(), "SO(3)");
+  EXPECT_EQ(make_manifold("R^4")->name(), "R^4");
+}
+
+TEST(Manifold, CheckPointReportsReasons) {
+  auto M = make_special_orthogonal(3);
+  Mat R = Mat::Identity(3, 3);
+  EXPECT_EQ(M->check_point(R, 1e-9), "");
+  Mat F = R;
+  F(2, 2) = -1;
+  EXPECT_NE(M->check_point(F, 1e-9).find("det"), std::string::npos);
+  Mat P = R;
+  P(0, 1) = 1e-6;
+  EXPECT_NE(M->check_point(P, 1e-9).find("orthogonal"), std::string::npos);
+  Mat Q = R;
+  Q(0, 0) = std::nan("");
+  EXPECT_NE(M->check_point(Q, 1e-9).find("finite"), std::string::npos);
+  EXPECT_NE(M->check_point(Mat::Identity(2, 2), 1e-9).find("3x3"), std::string::npos);
+}
+
+TEST(Random, SeededStreamIsReproducibleAndPortable) {
+  // mt19937_64's 10000th output is fixed by the C++ standard.
+  std::mt19937_64 e;
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ULL);
+  Rng a(5), b(5);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.normal(), b.normal());
+}
+
+}  // namespace
+}  // namespace riembez
