@@ -1,0 +1,191 @@
+#pragma once
+/// @file
+/// The Euclidean (R^m) part of Samir & Adouani, "Bezier curves and C2
+/// interpolation in Riemannian symmetric spaces", GSI 2019, section 2, with
+/// the corrections of /work/shared/paper/ERRATA.md items 1-7.
+///
+/// Why a separate flat module: section 3 (SO(n)) reduces every step to this
+/// Euclidean construction in a tangent space (Algorithm 1 needs one row of
+/// D = A^{-1} C, Algorithm 2 is the flat recursion (15a)-(15c) pushed through
+/// Exp/Log). Having the flat case exact and tested first lets the manifold
+/// code be checked against it on flat SO(2).
+///
+/// Conventions (all functions):
+///  - Data P is (N+1) x m, row k = p_k, k = 0..N, knots t_k = k. A uniform
+///    time scaling t0 + k dt changes neither the Bezier control points nor the
+///    MSA minimiser, so only unit spacing is implemented.
+///  - Segment [0,1] is the quadratic (p_0, b_1^-, p_1); segment [i-1,i],
+///    i = 2..N-1, is the cubic (p_{i-1}, b_{i-1}^+, b_i^-, p_i); segment
+///    [N-1,N] is the quadratic (p_{N-1}, b_{N-1}^+, p_N).
+///  - Bminus, Bplus are (N-1) x m, row j-1 = b_j^-, b_j^+, j = 1..N-1.
+///
+/// Minimum size: N >= 3 (at least 4 points, m >= 1) for EVERY function. The
+/// segment structure needs it: the C1 ties (2) and (4) assume that knot 1 joins
+/// a quadratic to a CUBIC and knot N-1 a cubic to a quadratic. With N = 2 both
+/// segments are quadratics, knot 1 is a quadratic-quadratic junction, and its
+/// C1 tie would be b_1^+ = 2 p_1 - b_1^-, contradicting both (2) and (4); the
+/// paper's construction does not exist there. N = 3 is legal and special: it
+/// has ONE cubic (p_1, b_1^+, b_2^-, p_2), no cubic-cubic knot, tie (3) is
+/// never used, and both interior knots are quadratic-cubic junctions, so the
+/// last row of A, C and of the C2 system combines the "row 2" and "row N-1"
+/// rules (see msa_matrix_C, c2_exact_matrix).
+///
+/// Errors: std::invalid_argument for sizes (N < 3, m = 0, mismatched Bminus /
+/// Bplus, knot or row index out of range, t outside [0,N]) and for any
+/// non-finite input; std::overflow_error when the paper's forward recursion
+/// (ERRATA 6) overflows to inf instead of returning a silently meaningless
+/// curve.
+#include <Eigen/Dense>
+
+namespace riembez::flat {
+
+/// Smallest N (number of segments; N+1 data points) any function accepts.
+inline constexpr int kMinSegments = 3;
+
+// ---------------------------------------------------------------------------
+// C1 structure
+// ---------------------------------------------------------------------------
+
+/// C1 ties, eqs. (2)-(4) (ERRATA 1): equal one-sided velocities at every
+/// interior knot. Velocities: quadratic end 2(b2-b1), start 2(b1-b0); cubic
+/// end 3(b3-b2), start 3(b1-b0). Hence
+///   b_1^+     = 5/3 p_1 - 2/3 b_1^-          (quadratic | cubic, (2))
+///   b_i^+     = 2 p_i - b_i^-, i = 2..N-2    (cubic | cubic, (3))
+///   b_{N-1}^+ = 5/2 p_{N-1} - 3/2 b_{N-1}^-  (cubic | quadratic, (4)).
+/// N >= 3. Returns Bplus, (N-1) x m.
+Eigen::MatrixXd c1_plus_from_minus(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus);
+
+// ---------------------------------------------------------------------------
+// Minimum mean square acceleration (MSA), eqs. (5)-(14)
+// ---------------------------------------------------------------------------
+
+/// The paper's A, eqs. (7)-(10), dense (N-1) x (N-1), N >= 3. Scaling: the
+/// energy (5) with the C1 ties substituted is, per coordinate,
+/// E(y) = 2 y^T A y - 4 y^T C p + const, so the Hessian of E in
+/// y = (b_1^-, ..., b_{N-1}^-) is 4A and grad E = 0 is A Y = C P.
+/// Rows: [16 6], [6 36 9], [9 36 9] ..., [9 36]; A is symmetric and strictly
+/// diagonally dominant (diagonal vs off-diagonal row sums: 16 > 6, 36 > 15,
+/// 36 > 18, 36 > 9), hence SPD and nonsingular.
+/// For N = 3: [[16 6], [6 36]].
+Eigen::MatrixXd msa_matrix_A(int N);
+
+/// The CORRECT C of the normal equations A Y = C P (ERRATA 3; the printed
+/// (11)-(14) repeat A), dense (N-1) x (N+1), columns p_0..p_N, same scaling as
+/// msa_matrix_A. Non-zero entries, row r (1-based):
+///   r = 1: p_0: 4, p_1: 18;   r = 2: p_1: 15, p_2: 36;
+///   r = 3..N-2: p_{r-1}: 18, p_r: 36;   r = N-1: p_{N-2}: 18, p_{N-1}: 33, p_N: -6.
+/// For N = 3 the single last row is BOTH "row 2" and "row N-1"; its entries are
+/// p_1: 15 (the b_1^+ tie), p_2: 33, p_3: -6. N >= 3.
+Eigen::MatrixXd msa_matrix_C(int N);
+
+/// The C1 MSA optimum of eq. (5) (ERRATA 2 corrected energy): Y = A^{-1} C P,
+/// returned as Bminus ((N-1) x m). Solved as a tridiagonal system by the
+/// Thomas algorithm in O(N m) (stable without pivoting because A is strictly
+/// diagonally dominant); no dense matrix is formed. N >= 3.
+Eigen::MatrixXd c1_msa_controls(const Eigen::MatrixXd& P);
+
+/// Row i (1-based, 1..N-1) of D = A^{-1} C as a length N+1 vector of weights,
+/// so that b_i^- = sum_k D_ik p_k. O(N): A is symmetric, so row i of A^{-1} is
+/// the solution z of A z = e_i (one tridiagonal solve), and D_i = C^T z with C
+/// banded. Used by the SO(n) Algorithm 1, which needs only
+/// Y_i = sum_k D_ik Q_k in the tangent space at R_i (ERRATA 10). The weights
+/// sum to 1 (eq. (6)): constant data is reproduced. N >= 3.
+Eigen::VectorXd msa_weights_row(int N, int i);
+
+/// The MSA energy (5) of the composite curve with Bplus from the C1 ties, in
+/// closed form per segment (ERRATA 2): quadratic 4|b0 - 2b1 + b2|^2, cubic
+/// 12(|a|^2 + a.b + |b|^2), a = b0 - 2b1 + b2, b = b1 - 2b2 + b3. N >= 3.
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus);
+
+/// The same energy for arbitrary (not necessarily C1-tied) Bplus, e.g. for a
+/// curve whose end point was moved by (15c). N >= 3.
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                        const Eigen::MatrixXd& Bplus);
+
+// ---------------------------------------------------------------------------
+// Evaluation
+// ---------------------------------------------------------------------------
+
+/// Value and first and second derivative in t of the composite curve.
+struct FlatJet {
+  Eigen::RowVectorXd value, d1, d2;
+};
+
+/// Evaluates the composite curve at t in [0, N] from the Bernstein formulas.
+/// Bplus is used as given (the ties are NOT imposed), so that tests can check
+/// the ties rather than assume them. At an interior knot t = k, `right` selects
+/// the one-sided limit from segment [k, k+1] (true) or [k-1, k] (false); at
+/// t = 0 and t = N only one segment exists and `right` is ignored. N >= 3.
+/// Every call validates all of P, Bminus, Bplus (O(N m)), so that a NaN
+/// anywhere in the input is reported rather than depending on which segment
+/// is sampled.
+FlatJet evaluate(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                 const Eigen::MatrixXd& Bplus, double t, bool right);
+
+/// One-sided accelerations at the interior knots 1..N-1 (row k-1 = knot k),
+/// from beta_2'' = 2(b0 - 2b1 + b2), cubic beta''(0) = 6(b0 - 2b1 + b2),
+/// beta''(1) = 6(b1 - 2b2 + b3).
+struct KnotAccelerations {
+  Eigen::MatrixXd left, right;
+};
+
+/// See KnotAccelerations. Bplus used as given. N >= 3.
+KnotAccelerations knot_accelerations(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                                     const Eigen::MatrixXd& Bplus);
+
+// ---------------------------------------------------------------------------
+// C2: the paper's construction (15a)-(15c) and the exact alternative
+// ---------------------------------------------------------------------------
+
+/// Result of the paper's C2 construction. The curve it describes has data
+/// points p_0..p_{N-1} and the NEW end point moved_pN (ERRATA 6).
+struct PaperC2 {
+  Eigen::MatrixXd Bminus, Bplus;
+  Eigen::RowVectorXd moved_pN;
+};
+
+/// The paper's section-2 C2 construction: b_1^- = first row of the C1 MSA
+/// optimum; then the C2 condition at knot 1,
+///   (15a) corrected (ERRATA 5): b_2^- = 1/3 p_0 - 2 b_1^- + 8/3 p_1,
+/// the C2 conditions at the cubic-cubic knots i = 2..N-2,
+///   (15b): b_{i+1}^- = b_{i-1}^+ + 4 p_i - 4 b_i^-,
+/// the C1 ties (2)-(4) for the plus points, and finally the C2 condition at
+/// knot N-1 solved for the end point,
+///   (15c): p_N = 2 p_{N-1} + 2 b_{N-1}^+ - 6 b_{N-1}^- + 3 b_{N-2}^+.
+/// The forward recursion amplifies errors by 2 + sqrt(3) per knot (ERRATA 6),
+/// so moved_pN is far from p_N for all but tiny N; this reproduces the paper,
+/// it is not a usable interpolant (use c2_exact_controls).
+/// `printed_15a = true` uses the printed coefficient -1/2 instead of -2 (for
+/// the record: that curve is not C2 at knot 1). N >= 3; throws
+/// std::overflow_error if the recursion overflows (N of several hundred).
+PaperC2 c2_paper(const Eigen::MatrixXd& P, bool printed_15a = false);
+
+/// The same recursion (with the corrected (15a)) started from a given b_1^-
+/// (1 x m), e.g. for shooting on b_1^- so that moved_pN = p_N. Row p_N of P is
+/// not used (only checked for finiteness). N >= 3; std::overflow_error as
+/// c2_paper.
+PaperC2 c2_forward_from(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1minus);
+
+/// The square C2 system of ERRATA 7 as a dense (N-1) x (N-1) matrix M (for
+/// tests and docs): row k-1 is the C2 condition at knot k written in the
+/// unknowns x_j = b_j^-, with the C1 ties substituted:
+///   knot 1:             2 x_1 + x_2                 = (p_0 + 8 p_1)/3
+///   knot 2 (N >= 4):    2/3 x_1 + 4 x_2 + x_3       = 5/3 p_1 + 4 p_2
+///   knot k, 3..N-2:     x_{k-1} + 4 x_k + x_{k+1}   = 2 p_{k-1} + 4 p_k
+///   knot N-1 (N >= 4):  x_{N-2} + 3 x_{N-1}         = (6 p_{N-2} + 7 p_{N-1} - p_N)/3
+///   knot 2 = N-1 (N = 3): 2 x_1 + 9 x_2             = 5 p_1 + 7 p_2 - p_3.
+/// Every row is strictly diagonally dominant (2 > 1, 4 > 5/3, 4 > 2, 3 > 1,
+/// 9 > 2), so M is nonsingular (Levy-Desplanques) and the Thomas algorithm
+/// needs no pivoting. Each right-hand side's weights sum to the row sum of M
+/// (affine invariance). N >= 3.
+Eigen::MatrixXd c2_exact_matrix(int N);
+
+/// The right-hand side of the system of c2_exact_matrix, (N-1) x m.
+Eigen::MatrixXd c2_exact_rhs(const Eigen::MatrixXd& P);
+
+/// ERRATA 7: keeps every p_k and imposes C2 at all N-1 interior knots; returns
+/// Bminus (Bplus from c1_plus_from_minus). One tridiagonal solve, O(N m).
+/// N >= 3.
+Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P);
+
+}  // namespace riembez::flat

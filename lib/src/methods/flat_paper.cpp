@@ -1,0 +1,396 @@
+// Flat (R^m) part of Samir & Adouani, GSI 2019, section 2, with ERRATA 1-7.
+// See riembez/methods/flat_paper.hpp for the conventions and the derivations.
+#include "riembez/methods/flat_paper.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace riembez::flat {
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Input validation: every public entry point goes through these, so that no
+// size mismatch reaches Eigen (whose asserts vanish in Release builds) and no
+// NaN silently propagates into a curve.
+// ---------------------------------------------------------------------------
+
+void require_N(int N, const char* fn) {
+  if (N < kMinSegments) {
+    throw std::invalid_argument(std::string("riembez::flat::") + fn + ": need N >= 3 segments (at least 4 points p_0..p_3), got N = " +
+                                std::to_string(N));
+  }
+}
+
+int check_P(const Eigen::MatrixXd& P, const char* fn) {
+  const Eigen::Index rows = P.rows();
+  if (rows - 1 < kMinSegments) {
+    throw std::invalid_argument(std::string("riembez::flat::") + fn +
+                                ": need at least 4 data points (N >= 3), got " + std::to_string(rows));
+  }
+  if (P.cols() < 1) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": data dimension m must be >= 1");
+  if (!P.allFinite()) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": non-finite entry in data P");
+  return static_cast<int>(rows - 1);
+}
+
+void check_controls(const Eigen::MatrixXd& B, int N, Eigen::Index m, const char* name, const char* fn) {
+  if (B.rows() != N - 1 || B.cols() != m) {
+    throw std::invalid_argument(std::string("riembez::flat::") + fn + ": " + name + " must be (N-1) x m = " +
+                                std::to_string(N - 1) + " x " + std::to_string(m) + ", got " +
+                                std::to_string(B.rows()) + " x " + std::to_string(B.cols()));
+  }
+  if (!B.allFinite()) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": non-finite entry in " + name);
+}
+
+// ---------------------------------------------------------------------------
+// Tridiagonal solver (Thomas algorithm). n x n system with sub-diagonal
+// sub(r) = M(r, r-1) (sub(0) unused), diagonal diag(r), super-diagonal
+// sup(r) = M(r, r+1) (sup(n-1) unused), several right-hand sides (columns).
+// Only called on strictly diagonally dominant matrices, for which every pivot
+// is non-zero and |sup(r)/pivot(r)| < 1, so no pivoting is needed and the
+// elimination is backward stable.
+// ---------------------------------------------------------------------------
+
+Eigen::MatrixXd thomas(const Eigen::VectorXd& sub, const Eigen::VectorXd& diag, const Eigen::VectorXd& sup,
+                       Eigen::MatrixXd rhs) {
+  const Eigen::Index n = diag.size();
+  Eigen::VectorXd c(n);  // modified super-diagonal
+  double pivot = diag(0);
+  c(0) = n > 1 ? sup(0) / pivot : 0.0;
+  rhs.row(0) /= pivot;
+  for (Eigen::Index r = 1; r < n; ++r) {
+    pivot = diag(r) - sub(r) * c(r - 1);
+    c(r) = r + 1 < n ? sup(r) / pivot : 0.0;
+    rhs.row(r) = (rhs.row(r) - sub(r) * rhs.row(r - 1)) / pivot;
+  }
+  for (Eigen::Index r = n - 2; r >= 0; --r) rhs.row(r) -= c(r) * rhs.row(r + 1);
+  return rhs;
+}
+
+// ---------------------------------------------------------------------------
+// The bands of A and C (eqs. (7)-(10), ERRATA 3). Obtained by expanding (5)
+// with the ties (2)-(4) substituted and taking grad/4 (tests re-derive them
+// by numerical assembly of the energy). Indices are 1-based rows r = 1..N-1.
+// ---------------------------------------------------------------------------
+
+struct TriBands {
+  Eigen::VectorXd sub, diag, sup;
+};
+
+TriBands msa_bands_A(int N) {
+  const int n = N - 1;
+  TriBands b{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+  for (int r = 1; r <= n; ++r) {
+    // Hessian/4 of (5): b_1^- gets 8 from the first quadratic and 8 from the
+    // first cubic (through b_1^+ = 5/3 p_1 - 2/3 b_1^-); every other b_r^-
+    // gets 18 from each of its two neighbouring segments (cubic or, for
+    // r = N-1, the last quadratic through tie (4)).
+    b.diag(r - 1) = (r == 1) ? 16.0 : 36.0;
+    // Coupling b_r^- <-> b_{r+1}^- through the cubic between them; the
+    // 2/3 of tie (2) turns the generic 9 into 6 for the first pair.
+    if (r < n) b.sup(r - 1) = (r == 1) ? 6.0 : 9.0;
+    if (r > 1) b.sub(r - 1) = (r == 2) ? 6.0 : 9.0;
+  }
+  return b;
+}
+
+// Non-zero entries of row r of C: coefficients of p_{r-1}, p_r, p_{r+1}.
+// The rules are written so that N = 3 (row 2 is also row N-1) comes out right:
+// the p_{r-1} entry is set by the left end (ties (2)), the p_r and p_{r+1}
+// entries by the right end (tie (4)).
+struct CRow {
+  double prev, self, next;
+};
+
+CRow msa_C_row(int N, int r) {
+  CRow c{};
+  c.prev = (r == 1) ? 4.0 : (r == 2 ? 15.0 : 18.0);
+  c.self = (r == 1) ? 18.0 : (r == N - 1 ? 33.0 : 36.0);
+  c.next = (r == N - 1) ? -6.0 : 0.0;
+  return c;
+}
+
+// C P without forming C: row r-1 of the result.
+Eigen::MatrixXd msa_rhs(const Eigen::MatrixXd& P) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  Eigen::MatrixXd rhs(N - 1, P.cols());
+  for (int r = 1; r <= N - 1; ++r) {
+    const CRow c = msa_C_row(N, r);
+    rhs.row(r - 1) = c.prev * P.row(r - 1) + c.self * P.row(r) + c.next * P.row(r + 1);
+  }
+  return rhs;
+}
+
+// ---------------------------------------------------------------------------
+// The C2 system (ERRATA 7), derived in the header comment of c2_exact_matrix:
+// C2 at knot k is  left acceleration(k) = right acceleration(k)  with the C1
+// ties substituted; each condition involves b_{k-1}^-, b_k^-, b_{k+1}^- only.
+// ---------------------------------------------------------------------------
+
+TriBands c2_bands(int N) {
+  const int n = N - 1;
+  TriBands b{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+  // knot 1: 2 p0 - 4 x1 + 2 p1 = 6 (p1 - 2 b1+ + x2), b1+ = 5/3 p1 - 2/3 x1
+  //         => 12 x1 + 6 x2 = 2 p0 + 16 p1, divided by 6.
+  b.diag(0) = 2.0;
+  b.sup(0) = 1.0;
+  if (N == 3) {
+    // knot 2 = N-1: 6 (b1+ - 2 x2 + p2) = 2 (p2 - 2 b2+ + p3), b2+ = 5/2 p2 - 3/2 x2
+    //         => 2 x1 + 9 x2 = 5 p1 + 7 p2 - p3.
+    b.sub(1) = 2.0;
+    b.diag(1) = 9.0;
+    return b;
+  }
+  // knot 2: 6 (b1+ - 2 x2 + p2) = 6 (p2 - 2 b2+ + x3), b2+ = 2 p2 - x2
+  //         => 2/3 x1 + 4 x2 + x3 = 5/3 p1 + 4 p2.
+  b.sub(1) = 2.0 / 3.0;
+  b.diag(1) = 4.0;
+  b.sup(1) = 1.0;
+  // knots 3..N-2: x_{k-1} + 4 x_k + x_{k+1} = 2 p_{k-1} + 4 p_k.
+  for (int k = 3; k <= N - 2; ++k) {
+    b.sub(k - 1) = 1.0;
+    b.diag(k - 1) = 4.0;
+    b.sup(k - 1) = 1.0;
+  }
+  // knot N-1: 6 (b_{N-2}^+ - 2 x_{N-1} + p_{N-1}) = 2 (p_{N-1} - 2 b_{N-1}^+ + p_N)
+  //   with b_{N-2}^+ = 2 p_{N-2} - x_{N-2} (N-2 >= 2): x_{N-2} + 3 x_{N-1} = (6 p_{N-2} + 7 p_{N-1} - p_N)/3.
+  b.sub(n - 1) = 1.0;
+  b.diag(n - 1) = 3.0;
+  b.sup(n - 1) = 0.0;
+  return b;
+}
+
+Eigen::MatrixXd c2_rhs_impl(const Eigen::MatrixXd& P) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  Eigen::MatrixXd rhs(N - 1, P.cols());
+  rhs.row(0) = (P.row(0) + 8.0 * P.row(1)) / 3.0;
+  if (N == 3) {
+    rhs.row(1) = 5.0 * P.row(1) + 7.0 * P.row(2) - P.row(3);
+    return rhs;
+  }
+  rhs.row(1) = 5.0 / 3.0 * P.row(1) + 4.0 * P.row(2);
+  for (int k = 3; k <= N - 2; ++k) rhs.row(k - 1) = 2.0 * P.row(k - 1) + 4.0 * P.row(k);
+  rhs.row(N - 2) = (6.0 * P.row(N - 2) + 7.0 * P.row(N - 1) - P.row(N)) / 3.0;
+  return rhs;
+}
+
+Eigen::MatrixXd tri_dense(const TriBands& b) {
+  const Eigen::Index n = b.diag.size();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    M(r, r) = b.diag(r);
+    if (r > 0) M(r, r - 1) = b.sub(r);
+    if (r + 1 < n) M(r, r + 1) = b.sup(r);
+  }
+  return M;
+}
+
+// Plus point j (1-based) from the minus point by the C1 tie (2), (3) or (4).
+Eigen::RowVectorXd tie(const Eigen::MatrixXd& P, int N, int j, const Eigen::RowVectorXd& bm) {
+  if (j == 1) return 5.0 / 3.0 * P.row(1) - 2.0 / 3.0 * bm;
+  if (j == N - 1) return 2.5 * P.row(N - 1) - 1.5 * bm;
+  return 2.0 * P.row(j) - bm;
+}
+
+// Quadratic and cubic MSA energies (ERRATA 2): exact integrals over [0,1] of
+// |beta''|^2 with beta'' constant resp. linear in the Bernstein form.
+double quad_energy(const Eigen::RowVectorXd& b0, const Eigen::RowVectorXd& b1, const Eigen::RowVectorXd& b2) {
+  return 4.0 * (b0 - 2.0 * b1 + b2).squaredNorm();
+}
+
+double cubic_energy(const Eigen::RowVectorXd& b0, const Eigen::RowVectorXd& b1, const Eigen::RowVectorXd& b2,
+                    const Eigen::RowVectorXd& b3) {
+  const Eigen::RowVectorXd a = b0 - 2.0 * b1 + b2;
+  const Eigen::RowVectorXd b = b1 - 2.0 * b2 + b3;
+  // beta'' = 6(a(1-u) + b u); int_0^1 36 |a(1-u) + b u|^2 du = 12(|a|^2 + a.b + |b|^2).
+  return 12.0 * (a.squaredNorm() + a.dot(b) + b.squaredNorm());
+}
+
+// The recursion shared by c2_paper and c2_forward_from.
+PaperC2 forward_recursion(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1m, bool printed_15a) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  const Eigen::Index m = P.cols();
+  PaperC2 out;
+  out.Bminus.resize(N - 1, m);
+  out.Bplus.resize(N - 1, m);
+  out.Bminus.row(0) = b1m;
+  out.Bplus.row(0) = tie(P, N, 1, b1m);
+  // (15a): C2 at knot 1 (quadratic | cubic). ERRATA 5: the coefficient of
+  // b_1^- is -2 (the printed -1/2 makes the weights sum to 5/2, not 1).
+  const double c15a = printed_15a ? -0.5 : -2.0;
+  out.Bminus.row(1) = P.row(0) / 3.0 + c15a * b1m + 8.0 / 3.0 * P.row(1);
+  out.Bplus.row(1) = tie(P, N, 2, out.Bminus.row(1));
+  // (15b): C2 at the cubic-cubic knots i = 2..N-2, solved for b_{i+1}^-.
+  for (int i = 2; i <= N - 2; ++i) {
+    out.Bminus.row(i) = out.Bplus.row(i - 2) + 4.0 * P.row(i) - 4.0 * out.Bminus.row(i - 1);
+    out.Bplus.row(i) = tie(P, N, i + 1, out.Bminus.row(i));
+  }
+  // (15c): C2 at knot N-1 (cubic | quadratic) solved for a new end point.
+  out.moved_pN = 2.0 * P.row(N - 1) + 2.0 * out.Bplus.row(N - 2) - 6.0 * out.Bminus.row(N - 2) +
+                 3.0 * out.Bplus.row(N - 3);
+  if (!out.Bminus.allFinite() || !out.Bplus.allFinite() || !out.moved_pN.allFinite()) {
+    // ERRATA 6: errors grow by 2 + sqrt(3) per knot; beyond a few hundred
+    // knots the control points overflow. Returning inf/NaN would be a silent
+    // wrong curve.
+    throw std::overflow_error("riembez::flat::c2_paper: the forward recursion (15a)-(15c) overflowed at N = " +
+                              std::to_string(N) + " (errors grow by 2+sqrt(3) per knot, ERRATA 6); use c2_exact_controls");
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd c1_plus_from_minus(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus) {
+  const int N = check_P(P, "c1_plus_from_minus");
+  check_controls(Bminus, N, P.cols(), "Bminus", "c1_plus_from_minus");
+  Eigen::MatrixXd Bplus(N - 1, P.cols());
+  for (int j = 1; j <= N - 1; ++j) Bplus.row(j - 1) = tie(P, N, j, Bminus.row(j - 1));
+  return Bplus;
+}
+
+Eigen::MatrixXd msa_matrix_A(int N) {
+  require_N(N, "msa_matrix_A");
+  return tri_dense(msa_bands_A(N));
+}
+
+Eigen::MatrixXd msa_matrix_C(int N) {
+  require_N(N, "msa_matrix_C");
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(N - 1, N + 1);
+  for (int r = 1; r <= N - 1; ++r) {
+    const CRow c = msa_C_row(N, r);
+    C(r - 1, r - 1) = c.prev;
+    C(r - 1, r) = c.self;
+    C(r - 1, r + 1) = c.next;
+  }
+  return C;
+}
+
+Eigen::MatrixXd c1_msa_controls(const Eigen::MatrixXd& P) {
+  const int N = check_P(P, "c1_msa_controls");
+  const TriBands a = msa_bands_A(N);
+  return thomas(a.sub, a.diag, a.sup, msa_rhs(P));
+}
+
+Eigen::VectorXd msa_weights_row(int N, int i) {
+  require_N(N, "msa_weights_row");
+  if (i < 1 || i > N - 1) {
+    throw std::invalid_argument("riembez::flat::msa_weights_row: row i must be in 1..N-1 = 1.." + std::to_string(N - 1) +
+                                ", got " + std::to_string(i));
+  }
+  const TriBands a = msa_bands_A(N);
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(N - 1, 1);
+  e(i - 1, 0) = 1.0;
+  // A symmetric: row i of A^{-1} = (A^{-1} e_i)^T.
+  const Eigen::VectorXd z = thomas(a.sub, a.diag, a.sup, e).col(0);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(N + 1);
+  for (int r = 1; r <= N - 1; ++r) {
+    const CRow c = msa_C_row(N, r);
+    w(r - 1) += z(r - 1) * c.prev;
+    w(r) += z(r - 1) * c.self;
+    w(r + 1) += z(r - 1) * c.next;
+  }
+  return w;
+}
+
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus) {
+  const int N = check_P(P, "composite_energy");
+  check_controls(Bminus, N, P.cols(), "Bminus", "composite_energy");
+  check_controls(Bplus, N, P.cols(), "Bplus", "composite_energy");
+  // ERRATA 2: the cubic from p_i uses b_i^+ and the last quadratic uses b_{N-1}^+.
+  double e = quad_energy(P.row(0), Bminus.row(0), P.row(1));
+  for (int i = 1; i <= N - 2; ++i) e += cubic_energy(P.row(i), Bplus.row(i - 1), Bminus.row(i), P.row(i + 1));
+  e += quad_energy(P.row(N - 1), Bplus.row(N - 2), P.row(N));
+  return e;
+}
+
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus) {
+  return composite_energy(P, Bminus, c1_plus_from_minus(P, Bminus));
+}
+
+FlatJet evaluate(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus, double t,
+                 bool right) {
+  const int N = check_P(P, "evaluate");
+  check_controls(Bminus, N, P.cols(), "Bminus", "evaluate");
+  check_controls(Bplus, N, P.cols(), "Bplus", "evaluate");
+  if (!std::isfinite(t) || t < 0.0 || t > static_cast<double>(N)) {
+    throw std::invalid_argument("riembez::flat::evaluate: t must be a finite number in [0, N] = [0, " +
+                                std::to_string(N) + "], got " + std::to_string(t));
+  }
+  // Segment s covers [s, s+1]. At a knot, `right` picks [k, k+1].
+  int s = static_cast<int>(std::floor(t));
+  if (!right && static_cast<double>(s) == t) --s;
+  if (s < 0) s = 0;
+  if (s > N - 1) s = N - 1;
+  const double u = t - s, v = 1.0 - u;
+  FlatJet j;
+  if (s == 0 || s == N - 1) {
+    const Eigen::RowVectorXd b0 = P.row(s), b2 = P.row(s + 1);
+    const Eigen::RowVectorXd b1 = (s == 0) ? Eigen::RowVectorXd(Bminus.row(0)) : Eigen::RowVectorXd(Bplus.row(N - 2));
+    j.value = v * v * b0 + 2.0 * u * v * b1 + u * u * b2;
+    j.d1 = 2.0 * (v * (b1 - b0) + u * (b2 - b1));
+    j.d2 = 2.0 * (b0 - 2.0 * b1 + b2);
+  } else {
+    const Eigen::RowVectorXd b0 = P.row(s), b1 = Bplus.row(s - 1), b2 = Bminus.row(s), b3 = P.row(s + 1);
+    j.value = v * v * v * b0 + 3.0 * u * v * v * b1 + 3.0 * u * u * v * b2 + u * u * u * b3;
+    j.d1 = 3.0 * (v * v * (b1 - b0) + 2.0 * u * v * (b2 - b1) + u * u * (b3 - b2));
+    j.d2 = 6.0 * (v * (b0 - 2.0 * b1 + b2) + u * (b1 - 2.0 * b2 + b3));
+  }
+  return j;
+}
+
+KnotAccelerations knot_accelerations(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                                     const Eigen::MatrixXd& Bplus) {
+  const int N = check_P(P, "knot_accelerations");
+  check_controls(Bminus, N, P.cols(), "Bminus", "knot_accelerations");
+  check_controls(Bplus, N, P.cols(), "Bplus", "knot_accelerations");
+  KnotAccelerations acc{Eigen::MatrixXd(N - 1, P.cols()), Eigen::MatrixXd(N - 1, P.cols())};
+  for (int k = 1; k <= N - 1; ++k) {
+    // Left: end of segment [k-1, k].
+    if (k == 1)
+      acc.left.row(0) = 2.0 * (P.row(0) - 2.0 * Bminus.row(0) + P.row(1));
+    else
+      acc.left.row(k - 1) = 6.0 * (Bplus.row(k - 2) - 2.0 * Bminus.row(k - 1) + P.row(k));
+    // Right: start of segment [k, k+1].
+    if (k == N - 1)
+      acc.right.row(k - 1) = 2.0 * (P.row(N - 1) - 2.0 * Bplus.row(N - 2) + P.row(N));
+    else
+      acc.right.row(k - 1) = 6.0 * (P.row(k) - 2.0 * Bplus.row(k - 1) + Bminus.row(k));
+  }
+  return acc;
+}
+
+PaperC2 c2_paper(const Eigen::MatrixXd& P, bool printed_15a) {
+  check_P(P, "c2_paper");
+  // The paper keeps b_1^- of the C1 MSA optimum (first row of Y in (6)).
+  const Eigen::MatrixXd Y = c1_msa_controls(P);
+  return forward_recursion(P, Y.row(0), printed_15a);
+}
+
+PaperC2 c2_forward_from(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1minus) {
+  check_P(P, "c2_forward_from");
+  if (b1minus.size() != P.cols()) {
+    throw std::invalid_argument("riembez::flat::c2_forward_from: b1minus must have m = " + std::to_string(P.cols()) +
+                                " entries, got " + std::to_string(b1minus.size()));
+  }
+  if (!b1minus.allFinite()) throw std::invalid_argument("riembez::flat::c2_forward_from: non-finite entry in b1minus");
+  return forward_recursion(P, b1minus, false);
+}
+
+Eigen::MatrixXd c2_exact_matrix(int N) {
+  require_N(N, "c2_exact_matrix");
+  return tri_dense(c2_bands(N));
+}
+
+Eigen::MatrixXd c2_exact_rhs(const Eigen::MatrixXd& P) {
+  check_P(P, "c2_exact_rhs");
+  return c2_rhs_impl(P);
+}
+
+Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P) {
+  const int N = check_P(P, "c2_exact_controls");
+  const TriBands b = c2_bands(N);
+  return thomas(b.sub, b.diag, b.sup, c2_rhs_impl(P));
+}
+
+}  // namespace riembez::flat

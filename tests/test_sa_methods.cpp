@@ -1,0 +1,250 @@
+// The paper's methods on SO(n) and R^m: sa-c1 (Algorithm 1), sa-c2-printed
+// and sa-c2 (Algorithm 2 as printed and as corrected in ERRATA 11).
+//  - flat reductions: on SO(2) (angles) and R^m they equal the Euclidean
+//    section-2 constructions of flat_paper to 1e-12;
+//  - sa-c2-printed shows the flat-space failure of ERRATA 11;
+//  - on SO(3..6) sa-c1 interpolates to 1e-12 and is C1 to 1e-9;
+//  - the C2 defects of sa-c2 and sa-c2-printed on SO(3) are measured and
+//    printed knot by knot (not asserted to a hoped-for value).
+#include <cmath>
+#include <cstdio>
+
+#include "riembez/core/error.hpp"
+#include "riembez/methods/flat_paper.hpp"
+#include "riembez/methods/method.hpp"
+#include "riembez/metrics/metrics.hpp"
+#include "test_support.hpp"
+
+namespace riembez {
+namespace {
+
+Mat rot2(double a) {
+  Mat R(2, 2);
+  R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  return R;
+}
+
+Solution run(const std::string& method, const InterpolationProblem& p) {
+  return MethodRegistry::builtin().get(method).solve(p);
+}
+
+/// Z^- (or Z^+) matrices of a solution, in order.
+std::vector<Mat> controls(const Solution& s, char sign) {
+  std::vector<Mat> out;
+  for (const auto& [label, m] : s.control_points)
+    if (label.back() == sign) out.push_back(m);
+  return out;
+}
+
+struct AngleData {
+  Eigen::MatrixXd P;  // (N+1) x 1 angles
+  InterpolationProblem problem;
+};
+
+/// Angles 0.25 k - 1 plus uniform noise of the given amplitude. With N <= 12
+/// and noise < 0.1 they stay in a window of width < pi, so that every
+/// Log_{R_i}(R_k) is the plain angle difference (Theorem 1's hypothesis, no
+/// wrapping); amplitude 0 gives a geodesic.
+AngleData so2_data(int N, std::uint64_t seed, double noise) {
+  Rng rng(seed);
+  AngleData d;
+  d.P.resize(N + 1, 1);
+  for (int k = 0; k <= N; ++k) d.P(k, 0) = 0.25 * k - 1.0 + noise * (rng.uniform() - 0.5);
+  d.problem.manifold = make_special_orthogonal(2);
+  for (int k = 0; k <= N; ++k) d.problem.points.push_back(rot2(d.P(k, 0)));
+  d.problem.t0 = 1.0;
+  d.problem.dt = 4.0;
+  return d;
+}
+
+TEST(SaC1, SO2EqualsEuclideanOnAngles) {
+  for (int N : {3, 4, 7, 12}) {
+    const AngleData d = so2_data(N, 50 + N, 0.1);
+    const Solution s = run("sa-c1", d.problem);
+    const Eigen::MatrixXd Bm = flat::c1_msa_controls(d.P);
+    const Eigen::MatrixXd Bp = flat::c1_plus_from_minus(d.P, Bm);
+    const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
+    ASSERT_EQ(static_cast<int>(zm.size()), N - 1);
+    for (int j = 0; j < N - 1; ++j) {
+      EXPECT_MAT_NEAR(zm[j], rot2(Bm(j, 0)), 1e-12) << "N " << N << " Z" << j + 1 << "-";
+      EXPECT_MAT_NEAR(zp[j], rot2(Bp(j, 0)), 1e-12) << "N " << N << " Z" << j + 1 << "+";
+    }
+    // Curve values too, at points between the knots (t0 = 1, dt = 4).
+    for (double x : {0.3, 1.5, N - 0.2}) {
+      const flat::FlatJet fj = flat::evaluate(d.P, Bm, Bp, x, true);
+      EXPECT_MAT_NEAR(s.curve->evaluate(1.0 + 4.0 * x), rot2(fj.value(0)), 1e-12);
+    }
+  }
+}
+
+TEST(SaC2, SO2EqualsEuclideanSection2Construction) {
+  // The forward recursion amplifies the data's departure from C2 by 2+sqrt(3)
+  // per knot (ERRATA 6). On SO(2) the angles are only defined mod 2 pi, so
+  // the flat equality can hold only while every control point stays within
+  // pi of its neighbours: small noise keeps 3.73^N * noise well below pi.
+  for (int N : {3, 4, 6, 8}) {
+    const AngleData d = so2_data(N, 60 + N, 1e-5);
+    const Solution s = run("sa-c2", d.problem);
+    const flat::PaperC2 ref = flat::c2_paper(d.P);
+    const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
+    for (int j = 0; j < N - 1; ++j) {
+      // The recursion grows by 2+sqrt(3) per knot (ERRATA 6); compare
+      // relative to the size of the flat control points.
+      const double scale = std::max(1.0, std::abs(ref.Bminus(j, 0)));
+      EXPECT_MAT_NEAR(zm[j], rot2(ref.Bminus(j, 0)), 1e-12 * scale) << "N " << N << " Z" << j + 1 << "-";
+      EXPECT_MAT_NEAR(zp[j], rot2(ref.Bplus(j, 0)), 1e-12 * scale) << "N " << N << " Z" << j + 1 << "+";
+    }
+    ASSERT_EQ(s.moved_points.size(), 1u);
+    EXPECT_EQ(s.moved_points[0].index, N);
+    EXPECT_MAT_NEAR(s.moved_points[0].moved, rot2(ref.moved_pN(0)), 1e-11 * std::max(1.0, std::abs(ref.moved_pN(0))));
+    // On flat SO(2) the corrected recursion is C2 at every interior knot.
+    const auto defects = knot_defects(*s.curve);
+    for (const KnotDefect& k : defects)
+      EXPECT_LE(k.acceleration_jump, 1e-9 * std::max(1.0, k.acceleration_left)) << "N " << N << " t " << k.t;
+  }
+}
+
+TEST(SaC2, SO2DepartsFromTheEuclideanFormulaOnceTheRecursionWrapsAround) {
+  // The same construction on rougher data: the flat control points run more
+  // than pi away from their knots, the principal logs on SO(2) wrap, and the
+  // curve is no longer C2 there. Recorded as a finding (see the README):
+  // this is ERRATA 6's instability meeting ERRATA 14's cut locus.
+  const int N = 9;
+  const AngleData d = so2_data(N, 69, 0.1);
+  const flat::PaperC2 ref = flat::c2_paper(d.P);
+  double spread = 0.0;
+  for (int j = 0; j < N - 1; ++j) spread = std::max(spread, std::abs(ref.Bminus(j, 0) - d.P(j + 1, 0)));
+  ASSERT_GT(spread, so::kPi) << "the data no longer exercise the wrap-around";
+  const Solution s = run("sa-c2", d.problem);
+  double worst = 0.0;
+  for (const KnotDefect& k : knot_defects(*s.curve)) worst = std::max(worst, k.acceleration_jump);
+  EXPECT_GT(worst, 1e-3);
+}
+
+TEST(SaC2Printed, SO2ShowsTheFlatSpaceFailureOfErrata11) {
+  const int N = 7;
+  const AngleData d = so2_data(N, 71, 0.1);
+  const Solution s = run("sa-c2-printed", d.problem);
+  // As printed, line 6 reduces to b_2^- = (p_0 + b_1^- + p_1)/3 and line 9 to
+  // b_{i+1}^- = b_{i-1}^+ (ERRATA 11).
+  const Eigen::MatrixXd C1 = flat::c1_msa_controls(d.P);
+  std::vector<double> bm(N), bp(N);
+  bm[1] = C1(0, 0);
+  bp[1] = 5.0 / 3.0 * d.P(1, 0) - 2.0 / 3.0 * bm[1];
+  bm[2] = (d.P(0, 0) + bm[1] + d.P(1, 0)) / 3.0;
+  for (int i = 2; i <= N - 2; ++i) {
+    bp[i] = 2 * d.P(i, 0) - bm[i];
+    bm[i + 1] = bp[i - 1];
+  }
+  const std::vector<Mat> zm = controls(s, '-');
+  for (int j = 1; j <= N - 1; ++j) EXPECT_MAT_NEAR(zm[j - 1], rot2(bm[j]), 1e-12) << "Z" << j << "-";
+  // ... and the result is not C2: the printed recursion does not impose it.
+  double worst = 0.0;
+  for (const KnotDefect& k : knot_defects(*s.curve)) worst = std::max(worst, k.acceleration_jump);
+  EXPECT_GT(worst, 1e-3);
+  // Its end point is eq. (18) in T_{R_1}: the Euclidean moved p_N.
+  const flat::PaperC2 ref = flat::c2_paper(d.P);
+  EXPECT_MAT_NEAR(s.moved_points.at(0).moved, rot2(ref.moved_pN(0)), 1e-10 * std::max(1.0, std::abs(ref.moved_pN(0))));
+}
+
+TEST(PaperMethods, RmReductionsAreExact) {
+  auto M = make_euclidean(3);
+  Rng rng(81);
+  const int N = 6;
+  InterpolationProblem p;
+  p.manifold = M;
+  Eigen::MatrixXd P(N + 1, 3);
+  for (int k = 0; k <= N; ++k) {
+    p.points.push_back(M->random_point(rng));
+    P.row(k) = p.points.back().transpose();
+  }
+  const Solution c1 = run("sa-c1", p);
+  const Eigen::MatrixXd Bm = flat::c1_msa_controls(P);
+  const flat::PaperC2 c2ref = flat::c2_paper(P);
+  const Solution c2 = run("sa-c2", p);
+  for (int j = 0; j < N - 1; ++j) {
+    EXPECT_MAT_NEAR(controls(c1, '-')[j], Mat(Bm.row(j).transpose()), 1e-12);
+    EXPECT_MAT_NEAR(controls(c2, '-')[j], Mat(c2ref.Bminus.row(j).transpose()),
+                    1e-12 * std::max(1.0, c2ref.Bminus.row(j).norm()));
+  }
+  EXPECT_MAT_NEAR(c2.moved_points.at(0).moved, Mat(c2ref.moved_pN.transpose()), 1e-10 * c2ref.moved_pN.norm());
+}
+
+class SaC1OnSOn : public ::testing::TestWithParam<int> {};
+
+TEST_P(SaC1OnSOn, InterpolatesAndIsC1) {
+  const int n = GetParam();
+  auto M = make_special_orthogonal(n);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    InterpolationProblem p;
+    p.manifold = M;
+    p.points = testing::random_walk(*M, 6, 0.6, 1000 * n + seed);
+    p.t0 = 1.0;
+    p.dt = 4.0;
+    const Solution s = run("sa-c1", p);
+    EXPECT_TRUE(s.moved_points.empty());
+    const auto m = compute_metrics(*s.curve, p);
+    EXPECT_LE(m.at("interp_err_max"), 1e-12) << "SO(" << n << ") seed " << seed;
+    EXPECT_LE(m.at("c1_defect_max"), 1e-9) << "SO(" << n << ") seed " << seed;
+    // And not C2 (it is a C1 construction): the jump at knot 1 is O(1).
+    EXPECT_GT(m.at("c2_defect_max"), 1e-6);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SO3to6, SaC1OnSOn, ::testing::Values(3, 4, 5, 6));
+
+TEST(SaC2, C2DefectsOnSO3KnotByKnotAreMeasured) {
+  // Measured and printed, not asserted to a hoped-for value (ERRATA 12). What
+  // is asserted: both are C1 (by construction), and on curved SO(3) the
+  // corrected recursion is C2 only approximately.
+  auto M = make_special_orthogonal(3);
+  InterpolationProblem p;
+  p.manifold = M;
+  p.points = testing::random_walk(*M, 8, 0.5, 99);
+  for (const std::string method : {"sa-c2", "sa-c2-printed"}) {
+    const Solution s = run(method, p);
+    const auto defects = knot_defects(*s.curve);
+    std::printf("%s on SO(3), N = 8, sigma = 0.5: knot, |a+ - a-|, |a-|, |v+ - v-|\n", method.c_str());
+    for (const KnotDefect& k : defects) {
+      std::printf("  t = %g  c2 jump %.3e  |a-| %.3e  c1 jump %.1e\n", k.t, k.acceleration_jump, k.acceleration_left,
+                  k.velocity_jump);
+      EXPECT_LE(k.velocity_jump, 1e-9 * std::max(1.0, k.acceleration_left));
+    }
+    std::printf("  moved end point: d(R~_N, R_N) = %.3e\n",
+                M->distance(s.moved_points.at(0).moved, s.moved_points.at(0).original));
+  }
+}
+
+TEST(SaC1, FarApartDataIsACutLocusErrorNamingThePoints) {
+  auto M = make_special_orthogonal(3);
+  InterpolationProblem p;
+  p.manifold = M;
+  // Rotations about z by 0, 1, 2, pi (exactly), 4: R_0 and R_3 are antipodal.
+  for (double a : {0.0, 1.0, 2.0, so::kPi, 4.0}) {
+    Mat W = Mat::Zero(3, 3);
+    W(1, 0) = a;
+    W(0, 1) = -a;
+    p.points.push_back(so::exp_skew(W));
+  }
+  try {
+    (void)run("sa-c1", p);
+    FAIL() << "expected a CutLocusError";
+  } catch (const CutLocusError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("data points"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Theorem 1"), std::string::npos) << msg;
+  }
+}
+
+TEST(Registry, HasThePaperMethodsAndRejectsUnknownNames) {
+  const auto& r = MethodRegistry::builtin();
+  for (const char* name : {"sa-c1", "sa-c2", "sa-c2-printed"}) EXPECT_TRUE(r.contains(name)) << name;
+  EXPECT_THROW(r.get("no-such-method"), InputError);
+  InterpolationProblem p;
+  p.manifold = make_special_orthogonal(3);
+  p.points = testing::random_walk(*p.manifold, 2, 0.3, 5);  // N = 2 < 3
+  EXPECT_THROW(run("sa-c1", p), MethodError);
+}
+
+}  // namespace
+}  // namespace riembez
