@@ -1,6 +1,10 @@
 #include "riembez/metrics/metrics.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "riembez/core/error.hpp"
 
 namespace riembez {
 
@@ -12,8 +16,8 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
     const CurveJet r = curve.jet(b[i], Side::Right);
     KnotDefect d;
     d.t = b[i];
-    // Both jets are centred at (numerically) the same point gamma(t_i); the
-    // ambient vectors are compared directly.
+    // Both jets are centred at gamma(t_i) (the same point to rounding), so the
+    // ambient vectors are directly comparable.
     d.velocity_jump = (r.velocity - l.velocity).norm();
     d.acceleration_jump = (r.acceleration - l.acceleration).norm();
     d.acceleration_left = l.acceleration.norm();
@@ -30,22 +34,123 @@ std::vector<double> interpolation_errors(const Curve& curve, const Interpolation
   return e;
 }
 
-std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem) {
+namespace {
+
+// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+constexpr double kGLx[kMsaGaussPoints] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                          -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                          0.7966664774136267,  0.9602898564975363};
+constexpr double kGLw[kMsaGaussPoints] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                          0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                          0.2223810344533745, 0.1012285362903763};
+
+constexpr int kMaxDepth = 12;
+
+struct Quad {
+  double sq = 0.0;   // int |a|^2
+  double abs = 0.0;  // int |a|
+};
+
+Quad gauss(const Curve& c, double a, double b, int& evals) {
+  Quad q;
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+  for (int k = 0; k < kMsaGaussPoints; ++k) {
+    const double n = c.jet(mid + half * kGLx[k], Side::Right).acceleration.norm();
+    q.sq += kGLw[k] * n * n;
+    q.abs += kGLw[k] * n;
+  }
+  evals += kMsaGaussPoints;
+  q.sq *= half;
+  q.abs *= half;
+  return q;
+}
+
+Quad adaptive(const Curve& c, double a, double b, const Quad& whole, double abs_tol, int depth, int& evals,
+              double& err) {
+  const double m = 0.5 * (a + b);
+  const Quad l = gauss(c, a, m, evals), r = gauss(c, m, b, evals);
+  const double diff = std::abs(l.sq + r.sq - whole.sq);
+  if (diff <= abs_tol || depth >= kMaxDepth) {
+    err += diff;
+    return {l.sq + r.sq, l.abs + r.abs};
+  }
+  const Quad ql = adaptive(c, a, m, l, 0.5 * abs_tol, depth + 1, evals, err);
+  const Quad qr = adaptive(c, m, b, r, 0.5 * abs_tol, depth + 1, evals, err);
+  return {ql.sq + qr.sq, ql.abs + qr.abs};
+}
+
+}  // namespace
+
+MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
+  const std::vector<double> b = curve.breakpoints();
+  MsaResult res;
+  // First pass: one Gauss rule per piece gives the scale for the absolute
+  // tolerance; then each piece is refined to its share of it.
+  std::vector<Quad> first(b.size() - 1);
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+    first[i] = gauss(curve, b[i], b[i + 1], res.evaluations);
+    total += first[i].sq;
+  }
+  // Absolute floor: accelerations carry rounding noise of ~1e-13 (jets of
+  // rotation matrices), i.e. ~1e-26 in |a|^2; without a floor a geodesic
+  // (msa = 0) would be bisected to the depth limit.
+  const double span = curve.t_end() - curve.t_begin();
+  const double abs_tol = std::max(rel_tol * total, 1e-20 * span) / static_cast<double>(first.size());
+  double err = 0.0, sum_abs = 0.0;
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+    const Quad q = adaptive(curve, b[i], b[i + 1], first[i], abs_tol, 0, res.evaluations, err);
+    res.value += q.sq;
+    sum_abs += q.abs;
+  }
+  res.error_estimate = err;
+  res.mean_acceleration = sum_abs / (curve.t_end() - curve.t_begin());
+  if (!std::isfinite(res.value)) throw MethodError("msa: the acceleration is not finite along the curve");
+  return res;
+}
+
+double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece) {
+  const std::vector<double> b = curve.breakpoints();
+  double worst = 0.0;
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+    for (int k = 0; k <= per_piece; ++k) {
+      if (k == 0 && i > 0) continue;
+      const double t = b[i] + (b[i + 1] - b[i]) * k / per_piece;
+      worst = std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+    }
+  }
+  const double t = b.back();
+  return std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+}
+
+std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem,
+                                              const MetricOptions& options, const TruthCurve* truth) {
   std::map<std::string, double> m;
   const std::vector<double> e = interpolation_errors(curve, problem);
   m["interp_err_max"] = *std::max_element(e.begin(), e.end());
   m["interp_err_last"] = e.back();
-  const std::vector<KnotDefect> d = knot_defects(curve);
-  double c1 = 0.0, c2 = 0.0, acc = 0.0;
-  for (const KnotDefect& k : d) {
+  double c1 = 0.0, c2 = 0.0;
+  for (const KnotDefect& k : knot_defects(curve)) {
     c1 = std::max(c1, k.velocity_jump);
     c2 = std::max(c2, k.acceleration_jump);
-    acc += 0.5 * (k.acceleration_left + k.acceleration_right);
   }
   m["c1_defect_max"] = c1;
   m["c2_defect_max"] = c2;
-  const double mean_acc = d.empty() ? 0.0 : acc / static_cast<double>(d.size());
-  m["c2_defect_rel"] = mean_acc > 0.0 ? c2 / mean_acc : 0.0;
+  const MsaResult msa = mean_square_acceleration(curve, options.msa_rel_tol);
+  m["msa"] = msa.value;
+  m["c2_defect_rel"] = msa.mean_acceleration > 0.0 ? c2 / msa.mean_acceleration : 0.0;
+  if (truth) m["truth_err_max"] = truth_error_max(curve, *truth, options.truth_per_piece);
+  if (options.eval_samples > 0) {
+    const int K = options.eval_samples;
+    const double a = curve.t_begin(), span = curve.t_end() - curve.t_begin();
+    double sink = 0.0;
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < K; ++k) sink += curve.evaluate(a + span * (k + 0.5) / K)(0, 0);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    volatile double keep = sink;  // the evaluations must not be optimised away
+    (void)keep;
+    m["eval_ns"] = 1e9 * s / K;
+  }
   return m;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
-// Metrics of an interpolating curve (DESIGN.md "Metrics"; exact definitions).
-// They take any Curve, so every method is measured the same way.
+// Metrics of an interpolating curve, exactly as defined in DESIGN.md
+// ("Metrics"). They take any Curve, so every method is measured the same
+// way. All norms are Frobenius (the paper's metric); d(A, B) = |log(A^T B)|_F.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,21 +15,58 @@ namespace riembez {
 /// The one-sided jets at one interior breakpoint and their jumps.
 struct KnotDefect {
   double t = 0.0;
-  double velocity_jump = 0.0;      ///< |xi'(0+) - xi'(0-)|_F
-  double acceleration_jump = 0.0;  ///< |xi''(0+) - xi''(0-)|_F
-  double acceleration_left = 0.0;  ///< |xi''(0-)|_F
-  double acceleration_right = 0.0; ///< |xi''(0+)|_F
+  double velocity_jump = 0.0;       ///< |xi'(0+) - xi'(0-)|_F
+  double acceleration_jump = 0.0;   ///< |xi''(0+) - xi''(0-)|_F
+  double acceleration_left = 0.0;   ///< |xi''(0-)|_F
+  double acceleration_right = 0.0;  ///< |xi''(0+)|_F
 };
 
 /// Defects at every interior breakpoint of the curve, in order.
 std::vector<KnotDefect> knot_defects(const Curve& curve);
 
-/// d(gamma(t_i), R_i) for i = 0..N, with the ORIGINAL data of the problem.
+/// d(gamma(t_i), R_i) for i = 0..N, with the ORIGINAL data of the problem
+/// (a method that moves a data point pays for it here).
 std::vector<double> interpolation_errors(const Curve& curve, const InterpolationProblem& problem);
 
-/// Every metric that applies, by its DESIGN.md name: interp_err_max,
-/// interp_err_last, c1_defect_max, c2_defect_max, c2_defect_rel (c2_defect_max
-/// divided by the mean one-sided acceleration norm at the interior knots).
-std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem);
+/// Result of the mean-square-acceleration integral.
+struct MsaResult {
+  double value = 0.0;        ///< int |D_t gamma'|_F^2 dt over [t_begin, t_end]
+  double error_estimate = 0.0;
+  double mean_acceleration = 0.0;  ///< int |D_t gamma'|_F dt / (t_end - t_begin)
+  int evaluations = 0;
+};
+
+/// msa: composite Gauss-Legendre (kMsaGaussPoints nodes) on every piece
+/// between breakpoints, each piece bisected adaptively until two successive
+/// levels agree to rel_tol of the running total (default 1e-9, far inside
+/// DESIGN.md's 1e-6). The acceleration at each node is xi''(0) centred
+/// there (exact, from the curve's jet).
+MsaResult mean_square_acceleration(const Curve& curve, double rel_tol = 1e-9);
+inline constexpr int kMsaGaussPoints = 8;
+
+/// A known ground-truth curve t -> point (generator `smooth`).
+using TruthCurve = std::function<Mat(double)>;
+
+/// Max over a grid of `per_piece` equally spaced interior points between
+/// every pair of consecutive breakpoints (and the breakpoints themselves) of
+/// d(gamma(t), truth(t)).
+double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece = 16);
+
+struct MetricOptions {
+  double msa_rel_tol = 1e-9;
+  int truth_per_piece = 16;
+  /// Timing of evaluation (eval_ns): this many sorted evaluation times, 0 = skip.
+  int eval_samples = 2000;
+};
+
+/// Every metric that applies, by its DESIGN.md name:
+///   interp_err_max, interp_err_last, c1_defect_max, c2_defect_max,
+///   c2_defect_rel (c2_defect_max / the mean acceleration norm along the
+///   curve, from the msa integral), msa, truth_err_max (if truth is given),
+///   eval_ns (if options.eval_samples > 0).
+/// construct_s is the Solution's and is added by the caller.
+std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem,
+                                              const MetricOptions& options = {},
+                                              const TruthCurve* truth = nullptr);
 
 }  // namespace riembez

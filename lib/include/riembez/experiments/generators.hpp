@@ -1,0 +1,44 @@
+#pragma once
+// Data generators (DESIGN.md "Data generators"). Seeded and portable: the
+// same (generator, seed, manifold, N, parameters) gives bit-identical data on
+// every machine with IEEE doubles and a correctly rounded libm (glibc): the
+// random numbers come from std::mt19937_64 through our own transforms
+// (core/random.hpp), never from std::*_distribution.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "riembez/geometry/manifold.hpp"
+#include "riembez/metrics/metrics.hpp"
+
+namespace riembez {
+
+struct GeneratedData {
+  std::vector<Mat> points;
+  double t0 = 0.0;
+  double dt = 1.0;
+  TruthCurve truth;  ///< empty unless the data are samples of a known curve
+};
+
+/// R_0 = I (or a Haar-random point), R_{k+1} = Exp_{R_k}(sigma U_k), U_k a
+/// random unit tangent vector (|U_k|_F = 1, uniform direction): consecutive
+/// points exactly sigma apart. Knots t_k = k.
+GeneratedData generate_random_walk(const Manifold& M, int N, double sigma, std::uint64_t seed,
+                                   bool random_start = false);
+
+/// Samples at t_k = k h, k = 0..N, of the known smooth curve
+///   SO(n):  R(t) = exp(t A) exp(t^2 B)
+///   R^m:    p(t) = a sin(t) + b t^2
+/// with A, B (a, b) seeded random directions of Frobenius norm `speed` and
+/// `bend`. The truth curve is attached for truth_err_max.
+GeneratedData generate_smooth(const Manifold& M, int N, double h, std::uint64_t seed, double speed = 1.0,
+                              double bend = 1.0);
+
+/// The paper's Fig. 1: four rotations of SO(3) at times 1, 5, 9, 13 (the
+/// rotations are our choice, documented in scripts/make_fig1_data.py, which
+/// writes the same matrices to configs/data/paper-fig1.csv):
+/// exp(hat(w)) with w = (0,0,0), (0,0,1.2), (1,0.3,1.2), (0.9,1.1,0.2).
+GeneratedData generate_paper_fig1();
+
+}  // namespace riembez
