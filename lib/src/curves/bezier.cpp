@@ -68,34 +68,44 @@ Mat BezierSpline::evaluate(double t) const {
   return de_casteljau(*manifold_, segments_[i], u);
 }
 
-namespace {
-MatT2 constant(const Mat& m) {
+MatT2 to_taylor2(const Mat& m) {
   MatT2 out(m.rows(), m.cols());
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i) out(i, j) = Taylor2(m(i, j));
   return out;
 }
-Mat part(const MatT2& m, int which) {
+
+Mat taylor2_part(const MatT2& m, int order) {
   Mat out(m.rows(), m.cols());
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
-      out(i, j) = which == 0 ? m(i, j).v : which == 1 ? m(i, j).d : m(i, j).dd;
+      out(i, j) = order == 0 ? m(i, j).v : order == 1 ? m(i, j).d : m(i, j).dd;
   return out;
 }
+
+namespace {
+/// Normal coordinates at the value: xi(s) = Log_c(gamma(t+s)), c = gamma(t).
+CurveJet jet_from_taylor2(const Manifold& M, const MatT2& g) {
+  const Mat c = taylor2_part(g, 0);
+  const MatT2 xi = M.log(to_taylor2(c), g);
+  return {c, taylor2_part(xi, 1), taylor2_part(xi, 2)};
+}
 }  // namespace
+
+Mat Taylor2Curve::evaluate(double t) const { return taylor2_part(evaluate_t2(Taylor2(t), Side::Right), 0); }
+
+CurveJet Taylor2Curve::jet(double t, Side side) const {
+  return jet_from_taylor2(manifold(), evaluate_t2(Taylor2::variable(t), side));
+}
 
 CurveJet BezierSpline::jet(double t, Side side) const {
   const auto [i, u] = locate(t, side);
   std::vector<MatT2> ctrl;
   ctrl.reserve(segments_[i].size());
-  for (const Mat& c : segments_[i]) ctrl.push_back(constant(c));
+  for (const Mat& c : segments_[i]) ctrl.push_back(to_taylor2(c));
   // u(s) = u + s / dt: derivatives in t, not in the local parameter.
   const Taylor2 us(u, 1.0 / dt_, 0.0);
-  const MatT2 g = de_casteljau(*manifold_, ctrl, us);
-  const Mat c = part(g, 0);
-  // Normal coordinates at c: xi(s) = Log_c(gamma(t+s)).
-  const MatT2 xi = manifold_->log(constant(c), g);
-  return {c, part(xi, 1), part(xi, 2)};
+  return jet_from_taylor2(*manifold_, de_casteljau(*manifold_, ctrl, us));
 }
 
 std::vector<double> BezierSpline::breakpoints() const {

@@ -35,4 +35,23 @@ class Curve {
   virtual std::vector<double> breakpoints() const = 0;
 };
 
+/// A curve defined by one scalar-generic formula: subclasses implement
+/// evaluate_t2 (the point at a Taylor2 time, exact derivatives propagated),
+/// and get evaluate() and exact jets for free. Override evaluate() too when a
+/// faster double path exists.
+class Taylor2Curve : public Curve {
+ public:
+  Mat evaluate(double t) const override;
+  CurveJet jet(double t, Side side) const override;
+
+ protected:
+  /// The point at time t (t.v in [t_begin, t_end]); at a breakpoint, `side`
+  /// selects the piece.
+  virtual MatT2 evaluate_t2(const Taylor2& t, Side side) const = 0;
+};
+
+/// Helpers to move between double and Taylor2 matrices.
+MatT2 to_taylor2(const Mat& m);
+Mat taylor2_part(const MatT2& m, int order);  ///< 0: value, 1: first, 2: second derivative
+
 }  // namespace riembez

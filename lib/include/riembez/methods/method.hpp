@@ -65,6 +65,10 @@ struct Solution {
   std::vector<std::string> notes;
   std::vector<IterationRecord> trace;
   double construct_s = 0.0;
+  /// Method-reported quantities beyond the common metrics, by name (e.g.
+  /// "msa_discrete" of a discretised energy, "iterations"); the sweep
+  /// writes them to their own columns when configured.
+  std::map<std::string, double> extra;
 };
 
 class Method {
