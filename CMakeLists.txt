@@ -22,6 +22,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Ceres (with SuiteSparse: SPARSE_NORMAL_CHOLESKY) for msa-ceres and
+# riemannian-cubic; NLopt's full C++ build (the plain find gives a library
+# without the C++ algorithms) for sa-c2-shoot.
+find_package(Ceres REQUIRED)
+find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 
 set(RIEMBEZ_WARNINGS -Wall -Wextra -Wpedantic)
 if(RIEMBEZ_SANITIZE)
@@ -36,7 +41,8 @@ add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
 target_include_directories(riembez PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib/include>)
-target_link_libraries(riembez PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(riembez PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Ceres::ceres NLopt::nlopt_cxx)
 target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
 target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
 

@@ -14,8 +14,8 @@ foreach(src ${RIEMBEZ_TEST_SOURCES})
     RIEMBEZ_CLI="$<TARGET_FILE:riembez_cli>"
     RIEMBEZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     RIEMBEZ_PYTHON="${Python3_EXECUTABLE}")
-  if(name MATCHES "jet")
-    # Only the Jet instantiation tests need Ceres (header-only use of ceres/jet.h).
+  if(name MATCHES "jet|ceres|cubic")
+    # Tests that use Ceres headers themselves (Jets, manifold checks).
     target_link_libraries(${name} PRIVATE Ceres::ceres)
   endif()
   add_dependencies(${name} riembez_cli)
