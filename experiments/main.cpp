@@ -1,0 +1,211 @@
+// The `riembez` command-line program (DESIGN.md "Interfaces that other tools
+// rely on"). The only file that includes CLI11 (its headers are slow to
+// compile); everything it reads or writes is done by riembez/experiments/io.hpp.
+//
+// Subcommands are small: each has an add_<name>() that declares its options
+// on a CLI::App and returns the function to run once the command line has
+// been parsed. A new subcommand (`run`, `merge`) is one such function plus a
+// line in main().
+//
+// Exit codes: 0 success; 2 bad input or bad usage (unknown method, malformed
+// or invalid data, too few points, missing file, bad option), with a message
+// on stderr naming the file, line and problem; 1 internal failure (a method
+// failing on valid data, e.g. a CutLocusError between non-consecutive points
+// deep inside sa-c1, or any other exception).
+#include <algorithm>
+#include <exception>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "riembez/core/error.hpp"
+#include "riembez/experiments/io.hpp"
+#include "riembez/methods/method.hpp"
+
+#ifndef RIEMBEZ_VERSION
+#define RIEMBEZ_VERSION "unknown"
+#endif
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitInput = 2;
+/// The curve CSV is built in memory before the atomic write; 10^6 rows of
+/// SO(3) are ~240 MB.
+constexpr int kMaxSamples = 1000000;
+
+using Action = std::function<int()>;
+
+/// A subcommand: its CLI11 node and what to run once it has been parsed.
+struct Command {
+  CLI::App* app;
+  Action run;
+};
+
+/// Runs a subcommand and maps every exception to an exit code and one
+/// message on stderr.
+int run_guarded(const Action& action) {
+  try {
+    return action();
+  } catch (const riembez::InputError& e) {
+    std::cerr << "riembez: error: " << e.what() << "\n";
+    return kExitInput;
+  } catch (const std::exception& e) {
+    // CutLocusError, MethodError (the data passed every input check, so the
+    // method itself failed), Error, std::bad_alloc, ...
+    std::cerr << "riembez: internal failure: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "riembez: internal failure: unknown exception\n";
+    return kExitInternal;
+  }
+}
+
+// ---------------------------------------------------------------- methods --
+
+Command add_methods(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("methods", "List the interpolation methods: one line each, the name then the description");
+  return {cmd, [] {
+    const riembez::MethodRegistry& registry = riembez::MethodRegistry::builtin();
+    std::size_t width = 0;
+    for (const std::string& name : registry.names()) width = std::max(width, name.size());
+    for (const std::string& name : registry.names())
+      std::cout << std::left << std::setw(static_cast<int>(width + 2)) << name << registry.get(name).description()
+                << "\n";
+    return kExitOk;
+  }};
+}
+
+// ------------------------------------------------------------ interpolate --
+
+struct InterpolateArgs {
+  std::string method, input, output, json, format = "matrix";
+  double t0 = 0.0, dt = 1.0;
+  bool t0_given = false, dt_given = false;
+  int samples = 0;  // 0: io::default_sample_count(N)
+};
+
+int interpolate(const InterpolateArgs& a) {
+  namespace io = riembez::io;
+  // Everything the user can get wrong is checked before any output exists.
+  const riembez::Method& method = riembez::MethodRegistry::builtin().get(a.method);
+  io::DataReadOptions read_options;
+  read_options.format = io::parse_data_format(a.format);
+  if (a.t0_given) read_options.t0 = a.t0;
+  if (a.dt_given) read_options.dt = a.dt;
+  if (!a.json.empty() && a.json == a.output)
+    throw riembez::InputError("--json", "the summary and the curve cannot be the same file '" + a.output + "'");
+
+  const io::DataSet data = io::read_data_csv(a.input, read_options);
+  io::check_data_for_method(data, method);
+  const riembez::InterpolationProblem problem = io::make_problem(data);
+  try {
+    riembez::validate_problem(method, problem);
+  } catch (const riembez::MethodError& e) {
+    throw riembez::InputError(a.input, e.what());
+  }
+  const int K = a.samples > 0 ? a.samples : io::default_sample_count(data.N());
+
+  // Temporaries now (an unwritable output directory is reported before the
+  // method runs); renamed into place only at the very end.
+  io::AtomicFile curve_file(a.output);
+  std::unique_ptr<io::AtomicFile> json_file;
+  if (!a.json.empty()) json_file = std::make_unique<io::AtomicFile>(a.json);
+
+  io::RunSummary summary;
+  summary.method = method.name();
+  summary.input = a.input;
+  summary.data = &data;
+
+  riembez::Solution solution;
+  std::string curve_text;
+  try {
+    solution = method.solve(problem);
+    if (!solution.curve) throw riembez::Error(method.name() + " returned no curve");
+    curve_text = io::curve_csv(*solution.curve, K);
+    summary.metrics = io::solution_metrics(solution, problem);
+  } catch (const riembez::InputError&) {
+    throw;  // e.g. a malformed method option: bad input, nothing written
+  } catch (const std::exception& e) {
+    // The method failed on valid data: record the failure in the summary (a
+    // sweep wants to see it), leave any existing curve file untouched.
+    if (json_file) {
+      summary.status = "error";
+      summary.error = e.what();
+      json_file->write(io::summary_json(summary));
+      json_file->commit();
+    }
+    throw;
+  }
+
+  summary.solution = &solution;
+  summary.status = solution.status;
+  summary.samples = K;
+  curve_file.write(curve_text);
+  if (json_file) json_file->write(io::summary_json(summary));
+  curve_file.commit();
+  if (json_file) json_file->commit();
+  return kExitOk;
+}
+
+Command add_interpolate(CLI::App& app) {
+  auto args = std::make_shared<InterpolateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "interpolate", "Interpolate the rotations of a data CSV with one method; write the sampled curve (and a JSON summary)");
+  cmd->footer(
+      "Data CSV: one point per line, an optional header line (a line with no numeric field), n*n numbers (a\n"
+      "row-major n x n rotation) or 1 + n*n (time first; times strictly increasing and uniformly spaced).\n"
+      "With --format quat: w,x,y,z or t,w,x,y,z (SO(3)). Outputs are written atomically: on bad input nothing\n"
+      "is written; if the method fails on valid data only the --json summary is written, with status \"error\".\n"
+      "Exit codes: 0 success, 2 bad input or usage, 1 internal failure.");
+  cmd->add_option("--method,-m", args->method, "Method name (see `riembez methods`)")->required();
+  cmd->add_option("--input,-i", args->input, "Data CSV")->required();
+  cmd->add_option("--output,-o", args->output, "Curve CSV to write: header t,m11,...,mnn, then K rows")->required();
+  cmd->add_option("--json", args->json, "Summary JSON to write (method, n, N, status, control points, metrics, ...)");
+  cmd->add_option("--t0", args->t0, "Time of the first point, for data without a time column (default 0)")
+      ->each([args](const std::string&) { args->t0_given = true; });
+  cmd->add_option("--dt", args->dt, "Time step, for data without a time column (default 1)")
+      ->each([args](const std::string&) { args->dt_given = true; });
+  cmd->add_option("--format", args->format, "Data format: matrix (default) or quat")
+      ->check(CLI::IsMember({"matrix", "quat"}));
+  cmd->add_option("--samples,-K", args->samples,
+                  "Number K >= 2 of curve samples, equally spaced from t_0 to t_N inclusive (default: m N + 1 "
+                  "with m = max(10, ceil(100/N)), so that every knot is a sample)")
+      ->check(CLI::Range(2, kMaxSamples));
+  return {cmd, [args] { return interpolate(*args); }};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"riembez: Bezier interpolation on SO(n) (Samir & Adouani, GSI 2019, and the alternatives)",
+               "riembez"};
+  app.set_version_flag("--version", std::string("riembez ") + RIEMBEZ_VERSION);
+  app.require_subcommand(1);
+
+  const std::vector<Command> commands = {
+      add_methods(app),
+      add_interpolate(app),
+      // add_run(app),    sweeps over a YAML config (to come)
+      // add_merge(app),  merging shard tables (to come)
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every usage error is "bad usage" (2).
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitInput;
+  }
+  for (const Command& c : commands)
+    if (c.app->parsed()) return run_guarded(c.run);
+  std::cerr << "riembez: error: no subcommand given (try --help)\n";
+  return kExitInput;
+}

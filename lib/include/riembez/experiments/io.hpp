@@ -1,0 +1,199 @@
+#pragma once
+// File formats of the `riembez` command line (DESIGN.md "Interfaces that
+// other tools rely on"): the data CSV it reads, the curve CSV and summary
+// JSON it writes, and the atomic file writing that guarantees a rejected
+// input never leaves a half-written or clobbered output behind.
+//
+// Every problem with user input is an InputError whose where() is
+// "FILE:LINE" (1-based line of the file, counting header and blank lines), or
+// "FILE" when no single line is to blame, and whose problem() says what is
+// wrong, so that the CLI can print "FILE:LINE: problem" and exit with 2.
+//
+// ---- Data CSV (input) ----
+// One data point per line, comma-separated; surrounding whitespace, blank
+// lines, CRLF line ends and a UTF-8 byte-order mark are tolerated.
+//
+//  Header: the first non-blank line is a header iff NONE of its fields is a
+//    number (e.g. "t,m11,m12,..."). A line with some numeric and some
+//    non-numeric fields is data with a malformed number: treating it as a
+//    header would silently drop a data point. ("nan" and "inf" count as
+//    numbers, so a first line with a NaN is reported as NaN, not skipped.)
+//
+//  Width (format matrix): the first data line has k fields.
+//    k == n*n with n >= 2    -> a row-major n x n matrix, no time column;
+//    k == 1 + n*n, n >= 2    -> time first, then the matrix;
+//    anything else (k = 1, 2, 3, 6, 7, ...) is an error.
+//    Both readings can never apply at once for n >= 2 (the only squares one
+//    apart are 0 and 1), so the rule is unambiguous. SO(2) data therefore has
+//    4 (or 5) fields; quaternions need --format quat.
+//  Width (format quat, SO(3)): k == 4 -> (w, x, y, z), k == 5 -> (t, w, x, y, z).
+//    Scalar first (Hamilton convention: q = (cos(a/2), sin(a/2) u) is the
+//    rotation by angle a about the unit axis u, R = the usual active
+//    rotation matrix). q and -q give the same R. |q| must be within 1e-6 of
+//    1; it is then normalised.
+//  Every later data line must have the same number of fields.
+//
+//  Points: finite, |R^T R - I|_F <= 1e-9 and det R > 0 (no re-projection:
+//    data that are only approximately orthogonal are rejected, not silently
+//    changed; print them with 17 significant digits).
+//  Times: with a time column the times must be strictly increasing and
+//    uniform (the methods use the knots t_i = t0 + i dt): t0 = t_first,
+//    dt = (t_last - t_first) / N, and every |t_i - (t0 + i dt)| must be at
+//    most 1e-9 dt + 8 eps max_i |t_i| (the second term is the rounding of
+//    the time values themselves). Without a time column t0 and dt come from
+//    the options (default 0 and 1); giving --t0/--dt for a file WITH a time
+//    column is an error (two sources of truth).
+//  Consecutive points R_k, R_{k+1} whose relative rotation R_k^T R_{k+1} has
+//    an angle within 1e-10 of pi (so::kCutLocusAngleTol) are rejected: the
+//    geodesic between them is not unique. Both line numbers are named.
+//
+// ---- Curve CSV (output) ----
+// Header "t,m11,m12,...,mnn", then K >= 2 rows at the K equally spaced times
+// t_begin + j (t_end - t_begin) / (K - 1), j = 0..K-1 (the last row exactly
+// t_end), each the time and the row-major matrix, every number printed with
+// 17 significant digits ("%.17g", locale independent), so it reads back to
+// the same double. The CLI's default K is default_sample_count(N): at least
+// 101 rows and always a multiple of N plus one, so that every knot t_i is a
+// sample time.
+//
+// ---- Summary JSON (output) ----
+// See summary_json(): method, manifold, n, N, t0, dt, status, error,
+// control_points, moved_points, construct_s, metrics (and input, samples,
+// notes, version).
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "riembez/curves/curve.hpp"
+#include "riembez/methods/method.hpp"
+
+namespace riembez::io {
+
+enum class DataFormat { Matrix, Quaternion };
+
+/// "matrix" or "quat" (also "quaternion"); throws InputError otherwise.
+DataFormat parse_data_format(const std::string& text);
+
+struct DataReadOptions {
+  DataFormat format = DataFormat::Matrix;
+  /// Times for a file without a time column: t_i = t0 + i dt. Must be unset
+  /// for a file with a time column.
+  std::optional<double> t0;
+  std::optional<double> dt;
+};
+
+/// Tolerances of the reader (documented above).
+inline constexpr double kOrthogonalityTol = 1e-9;
+inline constexpr double kQuaternionNormTol = 1e-6;
+inline constexpr double kUniformTimeRelTol = 1e-9;
+
+struct DataSet {
+  std::string source;           ///< the file name used in messages
+  int n = 0;                    ///< SO(n)
+  bool has_time_column = false;
+  std::vector<Mat> points;      ///< R_0 .. R_N
+  std::vector<int> lines;       ///< 1-based line of each point
+  std::vector<double> times;    ///< as read, or t0 + i dt
+  double t0 = 0.0;
+  double dt = 1.0;
+
+  int N() const { return static_cast<int>(points.size()) - 1; }
+};
+
+/// Reads and validates a data CSV (rules above). Throws InputError.
+DataSet read_data_csv(const std::string& path, const DataReadOptions& options = {});
+/// The same from already-read text; `source` names it in messages.
+DataSet parse_data_csv(const std::string& text, const std::string& source, const DataReadOptions& options = {});
+
+/// Throws InputError naming the file, the method and its minimum when the
+/// data have fewer points than `method` needs, or are on a manifold the
+/// method does not handle.
+void check_data_for_method(const DataSet& data, const Method& method);
+
+/// The problem for the methods: SO(n), the points, t0 and dt.
+InterpolationProblem make_problem(const DataSet& data);
+
+// ---- numbers ----
+
+/// Parses one CSV field (surrounding whitespace allowed, one leading '+'
+/// allowed; "nan", "inf" accepted and returned as such). Locale independent,
+/// the whole field must be consumed. Returns nullopt if it is not a number.
+std::optional<double> parse_number(const std::string& field);
+/// "%.17g" without locale dependence: reads back to the same double.
+std::string format_double(double x);
+
+// ---- curve CSV ----
+
+/// The CLI's default number of samples: m N + 1 with m = max(10, ceil(100/N)),
+/// so at least 101 rows and every knot is a sample time.
+int default_sample_count(int N);
+/// The K sample times on [t_begin, t_end] (first and last exact).
+std::vector<double> sample_times(double t_begin, double t_end, int K);
+/// Header "t,m11,...,mnn" for n x n points.
+std::string curve_csv_header(int rows, int cols);
+/// Header plus K rows. Throws InputError if K < 2.
+void write_curve_csv(std::ostream& out, const Curve& curve, int K);
+std::string curve_csv(const Curve& curve, int K);
+
+// ---- summary JSON ----
+
+struct RunSummary {
+  std::string method;
+  std::string input;          ///< data file
+  const DataSet* data = nullptr;
+  std::string status = "ok";  ///< "ok" or "error" (or a method's own status)
+  std::string error;          ///< message when status is not "ok"
+  const Solution* solution = nullptr;  ///< null when the method failed
+  std::map<std::string, double> metrics;
+  int samples = 0;            ///< K of the curve CSV, 0 if none written
+};
+
+/// Pretty-printed JSON (2-space indent, trailing newline) with keys:
+/// version, method, manifold ("SO(3)"), n, N, t0, dt, input, status, error
+/// (null when ok), control_points [{label, matrix}], moved_points [{index,
+/// original, moved}], notes, construct_s (null if the method failed),
+/// samples, metrics {name: value}. Matrices are row-major nested lists.
+/// Non-finite metric values are written as null.
+std::string summary_json(const RunSummary& summary);
+
+/// The metrics of DESIGN.md that apply to a finished solution:
+/// riembez::compute_metrics (metrics/metrics.hpp) plus construct_s.
+std::map<std::string, double> solution_metrics(const Solution& solution, const InterpolationProblem& problem);
+
+// ---- atomic output ----
+
+/// A file written to a temporary sibling ".NAME.tmp.XXXXXX" in the same
+/// directory and renamed onto NAME only by commit(). If it is destroyed
+/// uncommitted (an exception, a rejected input) the temporary is removed and
+/// an existing NAME is left untouched. Several AtomicFiles can be written
+/// first and committed last, so that either all outputs appear or none.
+class AtomicFile {
+ public:
+  /// Creates the temporary. Throws InputError naming `path` if its directory
+  /// is not writable or does not exist.
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// Appends to the temporary. Throws Error on an I/O failure.
+  void write(const std::string& data);
+  /// Flushes, closes and renames into place. Throws Error on failure (the
+  /// temporary is then removed).
+  void commit();
+  const std::string& path() const { return path_; }
+  const std::string& temp_path() const { return temp_path_; }
+
+ private:
+  void discard() noexcept;
+  std::string path_, temp_path_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+/// AtomicFile in one call.
+void write_file_atomic(const std::string& path, const std::string& contents);
+
+}  // namespace riembez::io

@@ -1,0 +1,443 @@
+// End-to-end tests of the `riembez` program (RIEMBEZ_CLI): exit codes, error
+// messages naming file and line, no output on rejected input, and the exact
+// curve CSV / summary JSON formats of DESIGN.md on a small SO(3) data set.
+// Every test runs in a fresh mkdtemp directory; data are fixed.
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <nlohmann/json.hpp>
+
+#include "riembez/geometry/manifold.hpp"
+#include "riembez/methods/method.hpp"
+#include "test_support.hpp"
+
+namespace riembez {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+}
+
+std::string g17(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string data_line(const Mat& R, std::optional<double> t = std::nullopt) {
+  std::string s = t ? g17(*t) : "";
+  for (int i = 0; i < R.rows(); ++i)
+    for (int j = 0; j < R.cols(); ++j) s += (s.empty() ? "" : ",") + g17(R(i, j));
+  return s + "\n";
+}
+
+Mat rot(double angle, const Eigen::Vector3d& axis) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+
+/// R_k = exp(t_k A) exp(t_k^2 B) for fixed skew A, B, t_k = 0.5 k: samples of
+/// a smooth curve that is not a geodesic (a nontrivial interpolation).
+std::vector<Mat> smooth_data(int count = 5) {
+  const Eigen::Vector3d a(0.2, -0.1, 0.3), b(0.0, 0.4, 0.1);
+  std::vector<Mat> R;
+  for (int k = 0; k < count; ++k) {
+    const double t = 0.5 * k;
+    R.push_back(rot(t * a.norm(), a) * rot(t * t * b.norm(), b));
+  }
+  return R;
+}
+
+/// R_k = exp(t_k A), t_k = 0.5 k: samples of a geodesic (constant angular
+/// velocity, common in practice); every interpolant should reproduce it.
+std::vector<Mat> geodesic_data(int count = 5) {
+  const Eigen::Vector3d a(0.2, -0.1, 0.3);
+  std::vector<Mat> R;
+  for (int k = 0; k < count; ++k) R.push_back(rot(0.5 * k * a.norm(), a));
+  return R;
+}
+
+std::string header() { return "t,m11,m12,m13,m21,m22,m23,m31,m32,m33\n"; }
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  static constexpr int kTimeoutSeconds = 60;
+  void SetUp() override {
+    char tmpl[] = "/tmp/riembez_test_cli_XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    root = tmpl;
+    fs::create_directories(root / "in");
+    fs::create_directories(root / "out");
+    fs::create_directories(root / "log");
+    input = (root / "in" / "data.csv").string();
+    curve = (root / "out" / "curve.csv").string();
+    summary = (root / "out" / "summary.json").string();
+  }
+  void TearDown() override { fs::remove_all(root); }
+
+  /// Runs the program under coreutils `timeout`, so that a hang fails the
+  /// test (exit code 124) instead of blocking the suite.
+  RunResult run(const std::string& args) {
+    const std::string out = (root / "log" / "stdout").string(), err = (root / "log" / "stderr").string();
+    const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutSeconds) + " " + quote(RIEMBEZ_CLI) + " " +
+                            args + " > " + quote(out) + " 2> " + quote(err);
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (r.code == 124) ADD_FAILURE() << "timed out after " << kTimeoutSeconds << " s: " << cmd;
+    r.out = read_file(out);
+    r.err = read_file(err);
+    return r;
+  }
+  RunResult interpolate(const std::string& method, const std::string& extra = "") {
+    return run("interpolate --method " + quote(method) + " --input " + quote(input) + " --output " + quote(curve) +
+               " --json " + quote(summary) + " " + extra);
+  }
+  std::vector<std::string> outputs() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(root / "out")) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path root;
+  std::string input, curve, summary;
+};
+
+// ------------------------------------------------------------ bad input ----
+
+struct BadInput {
+  const char* name;
+  std::string text;   // the data file
+  int line;           // the line the message must name (0: none)
+  std::string problem;
+  std::string extra = "";
+};
+
+std::vector<BadInput> bad_inputs() {
+  const auto R = smooth_data();
+  auto with_time = [&](const std::string& bad) {
+    return header() + data_line(R[0], 0) + data_line(R[1], 0.5) + bad + data_line(R[3], 1.5) + data_line(R[4], 2);
+  };
+  const Mat I = Mat::Identity(3, 3);
+  const Mat Rx = (Mat(3, 3) << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();
+  return {
+      {"MalformedNumber", with_time("1,1,0x,0,0,1,0,0,0,1\n"), 4, "field 3 is not a number: '0x'"},
+      {"WrongRowLength", with_time("1,1,0,0,0,1,0,0,0\n"), 4, "expected 10 fields"},
+      {"NotOrthogonal", with_time("1,1,0,0,0,1.01,0,0,0,1\n"), 4, "|R^T R - I|_F"},
+      {"DetMinusOne", with_time("1,-1,0,0,0,1,0,0,0,1\n"), 4, "det R = -1"},
+      {"NaN", with_time("1,1,0,0,0,nan,0,0,0,1\n"), 4, "field 6 is NaN"},
+      {"Inf", with_time("1,1,0,0,0,1,0,0,0,inf\n"), 4, "field 10 is +Inf"},
+      {"NonUniformTimes", with_time(data_line(R[2], 1.2)), 4, "uniformly spaced"},
+      {"DecreasingTimes", with_time(data_line(R[2], 0.4)), 4, "strictly increasing"},
+      {"ConsecutiveCutLocus", data_line(I) + data_line(rot(0.2, Eigen::Vector3d(0, 0, 1))) + "\n" + data_line(Rx) + data_line(I), 4,
+       "lines 2 and 4"},
+      {"CannotInferN", "1,0,0,0,1,0,0\n", 1, "cannot infer n"},
+      {"TooFewPoints", header() + data_line(R[0], 0) + data_line(R[1], 1) + data_line(R[2], 2), 0,
+       "'sa-c1' needs at least 4 data points"},
+      {"TimeColumnAndDt", with_time(data_line(R[2], 1.0)), 2, "time column", "--dt 0.5"},
+      {"QuatNotUnit", "1,0,0,0\n0.9,0,0,0\n", 2, "norm", "--format quat"},
+  };
+}
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+
+class CliBadInput : public Cli, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoNamesFileAndLineWritesNothing) {
+  const BadInput& c = GetParam();
+  write_file(input, c.text);
+  const RunResult r = interpolate("sa-c1", c.extra);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, StartsWith("riembez: error: "));
+  EXPECT_THAT(r.err, HasSubstr(c.line > 0 ? input + ":" + std::to_string(c.line) + ": " : input + ": ")) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(c.problem)) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one message line: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(outputs().empty()) << "no output file (not even a temporary) on rejected input";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, CliBadInput, ::testing::ValuesIn(bad_inputs()),
+                         [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST_F(Cli, RejectedInputLeavesExistingOutputsUntouched) {
+  write_file(curve, "old curve\n");
+  write_file(summary, "old summary\n");
+  const auto R = smooth_data();
+  write_file(input, data_line(R[0]) + data_line(R[1]) + "1,0,0,0,1,0,0,0,-1\n" + data_line(R[3]) + data_line(R[4]));
+  const RunResult r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(input + ":3: "));
+  EXPECT_EQ(read_file(curve), "old curve\n");
+  EXPECT_EQ(read_file(summary), "old summary\n");
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"curve.csv", "summary.json"}));
+}
+
+TEST_F(Cli, UnknownMethod) {
+  write_file(input, data_line(Mat::Identity(3, 3)));
+  const RunResult r = interpolate("no-such-method");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, AllOf(HasSubstr("'no-such-method'"), HasSubstr("unknown method"), HasSubstr("sa-c1")));
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(Cli, MissingInputFile) {
+  const RunResult r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, AllOf(HasSubstr(input + ": "), HasSubstr("No such file")));
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(Cli, BadUsageExitsTwo) {
+  const auto R = smooth_data();
+  std::string text;
+  for (const Mat& m : R) text += data_line(m);
+  write_file(input, text);
+  for (const std::string& args : {
+           std::string("interpolate --method sa-c1 --input ") + quote(input),  // no --output
+           std::string("interpolate --method sa-c1 --input ") + quote(input) + " --output " + quote(curve) + " --samples 1",
+           std::string("interpolate --method sa-c1 --input ") + quote(input) + " --output " + quote(curve) + " --format euler",
+           std::string("interpolate --method sa-c1 --input ") + quote(input) + " --output " + quote(curve) + " --dt 0",
+           std::string("interpolate --method sa-c1 --input ") + quote(input) + " --output " + quote(curve) + " --dt x",
+           std::string("interpolate --method sa-c1 --input ") + quote(input) + " --output " + quote(curve) + " --json " +
+               quote(curve),
+           std::string("no-such-subcommand"),
+           std::string(""),
+       }) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  EXPECT_TRUE(outputs().empty());
+  const std::string missing_dir = (root / "out" / "nope" / "curve.csv").string();
+  const RunResult r = run("interpolate -m sa-c1 -i " + quote(input) + " -o " + quote(missing_dir));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(missing_dir));
+}
+
+// ------------------------------------------------------------- success -----
+
+struct CurveCsv {
+  std::string header;
+  std::vector<double> t;
+  std::vector<Mat> m;
+};
+
+CurveCsv parse_curve(const std::string& text) {
+  CurveCsv c;
+  std::istringstream in(text);
+  std::getline(in, c.header);
+  for (std::string l; std::getline(in, l);) {
+    std::vector<double> v;
+    std::stringstream ss(l);
+    for (std::string f; std::getline(ss, f, ',');) {
+      char* end = nullptr;
+      v.push_back(std::strtod(f.c_str(), &end));
+      EXPECT_EQ(*end, '\0') << "not a number: '" << f << "'";
+      EXPECT_EQ(f, g17(v.back())) << "17 significant digits";
+    }
+    EXPECT_EQ(v.size(), 10u) << l;
+    if (v.size() != 10u) continue;
+    c.t.push_back(v[0]);
+    Mat M(3, 3);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M(i, j) = v[static_cast<std::size_t>(1 + 3 * i + j)];
+    c.m.push_back(M);
+  }
+  return c;
+}
+
+TEST_F(Cli, InterpolatesSo3DataWithSaC1) {
+  const auto R = smooth_data(5);
+  std::string text = header();
+  for (int k = 0; k < 5; ++k) text += data_line(R[static_cast<std::size_t>(k)], 0.5 * k);
+  write_file(input, text);
+  write_file(curve, "stale\n");  // replaced on success
+  const RunResult r = interpolate("sa-c1", "--samples 9");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"curve.csv", "summary.json"}));
+
+  const CurveCsv c = parse_curve(read_file(curve));
+  EXPECT_EQ(c.header, "t,m11,m12,m13,m21,m22,m23,m31,m32,m33");
+  ASSERT_EQ(c.t.size(), 9u);
+  EXPECT_EQ(c.t.front(), 0.0);
+  EXPECT_EQ(c.t.back(), 2.0);
+  for (std::size_t j = 0; j < 9; ++j) {
+    EXPECT_NEAR(c.t[j], 0.25 * static_cast<double>(j), 1e-15);
+    EXPECT_LE((c.m[j].transpose() * c.m[j] - Mat::Identity(3, 3)).norm(), 1e-12) << "row " << j;
+    EXPECT_GT(c.m[j].determinant(), 0.0);
+    if (j % 2 == 0) {
+      EXPECT_MAT_NEAR(c.m[j], R[j / 2], 1e-12);  // knot t_i = 0.5 i is sample 2 i
+    }
+  }
+  // Between knots the curve is not a data point (the test can fail).
+  EXPECT_GT((c.m[1] - R[0]).norm(), 1e-3);
+
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  for (const char* key : {"method", "manifold", "n", "N", "t0", "dt", "status", "error", "control_points",
+                          "moved_points", "construct_s", "metrics"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "sa-c1");
+  EXPECT_EQ(j["manifold"], "SO(3)");
+  EXPECT_EQ(j["n"], 3);
+  EXPECT_EQ(j["N"], 4);
+  EXPECT_EQ(j["t0"], 0.0);
+  EXPECT_EQ(j["dt"], 0.5);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_TRUE(j["error"].is_null());
+  EXPECT_EQ(j["samples"], 9);
+  EXPECT_EQ(j["control_points"].size(), 6u) << "Z1-, Z1+, ..., Z3-, Z3+";
+  EXPECT_EQ(j["control_points"][0]["label"], "Z1-");
+  EXPECT_EQ(j["control_points"][0]["matrix"].size(), 3u);
+  EXPECT_EQ(j["control_points"][0]["matrix"][0].size(), 3u);
+  EXPECT_TRUE(j["moved_points"].is_array());
+  EXPECT_TRUE(j["moved_points"].empty()) << "sa-c1 interpolates every point";
+  EXPECT_GE(j["construct_s"].get<double>(), 0.0);
+  ASSERT_TRUE(j["metrics"].contains("interp_err_max"));
+  ASSERT_TRUE(j["metrics"].contains("interp_err_last"));
+  EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
+  EXPECT_LT(j["metrics"]["interp_err_last"].get<double>(), 1e-12);
+}
+
+TEST_F(Cli, GeodesicDataAreReproducedQuickly) {
+  // Zero acceleration everywhere: every metric must still finish (msa = 0 is
+  // a legitimate value, not a reason to refine forever).
+  const auto R = geodesic_data(5);
+  std::string text = header();
+  for (int k = 0; k < 5; ++k) text += data_line(R[static_cast<std::size_t>(k)], 0.5 * k);
+  write_file(input, text);
+  for (const char* method : {"sa-c1", "sa-c2"}) {
+    const RunResult r = interpolate(method, "--samples 17");
+    ASSERT_EQ(r.code, 0) << method << ": " << r.err;
+    const CurveCsv c = parse_curve(read_file(curve));
+    ASSERT_EQ(c.t.size(), 17u);
+    for (std::size_t j = 0; j < 17; ++j) {
+      const Eigen::Vector3d a(0.2, -0.1, 0.3);
+      EXPECT_MAT_NEAR(c.m[j], rot(c.t[j] * a.norm(), a), 1e-12) << method << " must reproduce the geodesic";
+    }
+    const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+    EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12) << method;
+  }
+}
+
+TEST_F(Cli, TimesFromOptionsAndDefaultSampleCount) {
+  const auto R = smooth_data(5);
+  std::string text;
+  for (const Mat& m : R) text += data_line(m);
+  write_file(input, text);
+  const RunResult r = run("interpolate -m sa-c1 -i " + quote(input) + " -o " + quote(curve) + " --t0 1 --dt 0.25");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(outputs(), std::vector<std::string>{"curve.csv"});
+  const CurveCsv c = parse_curve(read_file(curve));
+  ASSERT_EQ(c.t.size(), 101u) << "default K for N = 4: 25 samples per segment";
+  EXPECT_EQ(c.t.front(), 1.0);
+  EXPECT_EQ(c.t.back(), 2.0);
+  for (int i = 0; i <= 4; ++i) EXPECT_MAT_NEAR(c.m[static_cast<std::size_t>(25 * i)], R[static_cast<std::size_t>(i)], 1e-12);
+}
+
+TEST_F(Cli, QuaternionInput) {
+  std::string text = "t,w,x,y,z\n";
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Matrix3d Rk = smooth_data()[static_cast<std::size_t>(k)];
+    const Eigen::Quaterniond q(Rk);
+    const double s = k == 2 ? -1.0 : 1.0;  // -q is the same rotation
+    text += g17(10.0 + 2.0 * k) + "," + g17(s * q.w()) + "," + g17(s * q.x()) + "," + g17(s * q.y()) + "," +
+            g17(s * q.z()) + "\n";
+  }
+  write_file(input, text);
+  const RunResult r = interpolate("sa-c1", "--format quat --samples 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const CurveCsv c = parse_curve(read_file(curve));
+  ASSERT_EQ(c.t.size(), 5u);
+  EXPECT_EQ(c.t.front(), 10.0);
+  EXPECT_EQ(c.t.back(), 18.0);
+  EXPECT_MAT_NEAR(c.m[2], smooth_data()[2], 1e-12);
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(j["t0"], 10.0);
+  EXPECT_EQ(j["dt"], 2.0);
+}
+
+TEST_F(Cli, MethodFailureOnValidDataExitsOneAndRecordsTheError) {
+  // Quarter turns about z: consecutive points are fine (pi/2 apart), but
+  // sa-c1 maps every point into every tangent space and R_1, R_3 are pi
+  // apart: a CutLocusError deep inside the method, an internal failure.
+  std::string text;
+  for (int k = 0; k < 4; ++k) text += data_line(rot(0.5 * so::kPi * k, Eigen::Vector3d(0, 0, 1)));
+  write_file(input, text);
+  const RunResult r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_THAT(r.err, AllOf(StartsWith("riembez: internal failure: "), HasSubstr("cut locus")));
+  EXPECT_EQ(outputs(), std::vector<std::string>{"summary.json"}) << "no curve";
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("cut locus"));
+  EXPECT_EQ(j["N"], 3);
+  EXPECT_TRUE(j["control_points"].empty());
+}
+
+// ------------------------------------------------------- other commands ----
+
+TEST_F(Cli, MethodsListsEveryRegisteredMethod) {
+  const RunResult r = run("methods");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> names;
+  std::istringstream in(r.out);
+  for (std::string l; std::getline(in, l);) {
+    std::istringstream ls(l);
+    std::string name, rest;
+    ls >> name;
+    std::getline(ls, rest);
+    EXPECT_FALSE(rest.empty()) << "a description after the name: " << l;
+    names.push_back(name);
+  }
+  EXPECT_EQ(names, MethodRegistry::builtin().names());
+  EXPECT_THAT(r.out, HasSubstr(MethodRegistry::builtin().get("sa-c1").description()));
+}
+
+TEST_F(Cli, VersionAndHelp) {
+  RunResult r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, StartsWith("riembez "));
+  r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, AllOf(HasSubstr("interpolate"), HasSubstr("methods")));
+  r = run("interpolate --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, AllOf(HasSubstr("--samples"), HasSubstr("--format"), HasSubstr("--json")));
+}
+
+}  // namespace
+}  // namespace riembez

@@ -1,0 +1,626 @@
+// Unit tests of riembez/experiments/io.hpp: the data CSV reader (header
+// detection, time column, quaternions, every error with its line number),
+// the curve CSV writer (exact header, sample times, 17-digit round trip), the
+// summary JSON and the atomic output files. Fixed data and seeds only.
+#include "riembez/experiments/io.hpp"
+
+#include <stdlib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <nlohmann/json.hpp>
+
+#include "riembez/core/error.hpp"
+#include "riembez/methods/method.hpp"
+#include "test_support.hpp"
+
+namespace riembez {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+Mat rot(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+/// One data line: optional time, then the row-major matrix, 17 digits.
+std::string line(const Mat& R, std::optional<double> t = std::nullopt) {
+  std::string s = t ? io::format_double(*t) : "";
+  for (int i = 0; i < R.rows(); ++i)
+    for (int j = 0; j < R.cols(); ++j) s += (s.empty() ? "" : ",") + io::format_double(R(i, j));
+  return s + "\n";
+}
+
+/// Four small rotations along a smooth path.
+std::vector<Mat> sample_rotations(int count = 4) {
+  std::vector<Mat> R;
+  for (int k = 0; k < count; ++k) R.push_back(rot(0.3 * k, Eigen::Vector3d(1, 2, 3)) * rot(0.1 * k * k, Eigen::Vector3d(0, 1, 0)));
+  return R;
+}
+
+std::string data_text(const std::vector<Mat>& R, std::optional<double> t0 = std::nullopt, double dt = 1.0) {
+  std::string s;
+  for (std::size_t k = 0; k < R.size(); ++k)
+    s += line(R[k], t0 ? std::optional<double>(*t0 + dt * static_cast<double>(k)) : std::nullopt);
+  return s;
+}
+
+/// The InputError thrown by f (fails the test if none is).
+InputError input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
+    return InputError("", "");
+  }
+  ADD_FAILURE() << "expected InputError, nothing was thrown";
+  return InputError("", "");
+}
+
+InputError parse_error(const std::string& text, const io::DataReadOptions& opt = {}) {
+  return input_error_of([&] { (void)io::parse_data_csv(text, "data.csv", opt); });
+}
+
+// ---------------------------------------------------------------- numbers --
+
+TEST(IoParseNumber, AcceptsCNumbersOnlyWhenTheWholeFieldIsConsumed) {
+  EXPECT_EQ(io::parse_number("1.5"), 1.5);
+  EXPECT_EQ(io::parse_number("  -2e-3 "), -2e-3);
+  EXPECT_EQ(io::parse_number("+3"), 3.0);
+  EXPECT_EQ(io::parse_number("0"), 0.0);
+  EXPECT_TRUE(std::isnan(*io::parse_number("nan")));
+  EXPECT_TRUE(std::isnan(*io::parse_number("NaN")));
+  EXPECT_EQ(io::parse_number("-inf"), -HUGE_VAL);
+  EXPECT_EQ(io::parse_number("1e400"), HUGE_VAL);  // overflow: reported later as not finite
+  for (const char* bad : {"", " ", "1.5x", "x", "1..5", "0x10", "+-1", "++1", "1 2", "1,5", "--1", "e5"})
+    EXPECT_FALSE(io::parse_number(bad).has_value()) << "'" << bad << "'";
+}
+
+TEST(IoFormatDouble, IsPercent17gAndRoundTripsBitExactly) {
+  EXPECT_EQ(io::format_double(0.1), "0.10000000000000001");
+  EXPECT_EQ(io::format_double(1.0), "1");
+  std::mt19937_64 gen(20190826);  // fixed seed
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    double x;
+    if (trial % 2 == 0) {
+      x = unit(gen);
+    } else {  // arbitrary finite bit patterns, all exponents
+      const std::uint64_t bits = gen();
+      std::memcpy(&x, &bits, sizeof x);
+      if (!std::isfinite(x)) continue;
+    }
+    const std::string s = io::format_double(x);
+    char ref[64];
+    std::snprintf(ref, sizeof ref, "%.17g", x);
+    ASSERT_EQ(s, ref);
+    const auto back = io::parse_number(s);
+    ASSERT_TRUE(back.has_value()) << s;
+    ASSERT_EQ(std::memcmp(&x, &*back, sizeof x), 0) << s;
+  }
+}
+
+// ---------------------------------------------------------------- reader ---
+
+TEST(IoReadDataCsv, MatricesWithoutHeaderOrTimes) {
+  const auto R = sample_rotations();
+  const io::DataSet d = io::parse_data_csv(data_text(R), "data.csv");
+  EXPECT_EQ(d.n, 3);
+  EXPECT_EQ(d.N(), 3);
+  EXPECT_FALSE(d.has_time_column);
+  EXPECT_EQ(d.t0, 0.0);
+  EXPECT_EQ(d.dt, 1.0);
+  EXPECT_EQ(d.lines, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(d.times, (std::vector<double>{0, 1, 2, 3}));
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(d.points[k], R[k]) << "17 digits must read back exactly";
+}
+
+TEST(IoReadDataCsv, HeaderBlankLinesWhitespaceCrlfAndBom) {
+  const auto R = sample_rotations();
+  std::string text = "\xEF\xBB\xBF t , m11,m12,m13,m21,m22,m23,m31,m32,m33\r\n\r\n";
+  for (std::size_t k = 0; k < R.size(); ++k) {
+    std::string l = line(R[k], 0.5 * k);
+    std::string spaced;
+    for (char c : l) spaced += c == ',' ? std::string(" ,\t") : std::string(1, c);
+    spaced.insert(spaced.size() - 1, "  \r");
+    text += "   " + spaced + "\n";  // blank line after every point
+  }
+  const io::DataSet d = io::parse_data_csv(text, "data.csv");
+  EXPECT_EQ(d.N(), 3);
+  EXPECT_TRUE(d.has_time_column);
+  EXPECT_EQ(d.lines, (std::vector<int>{3, 5, 7, 9}));
+  EXPECT_EQ(d.t0, 0.0);
+  EXPECT_EQ(d.dt, 0.5);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(d.points[k], R[k]);
+}
+
+TEST(IoReadDataCsv, AFirstLineWithSomeNumbersIsDataNotAHeader) {
+  // A typo in the first data line must not be swallowed as a header.
+  const auto R = sample_rotations();
+  std::string text = data_text(R);
+  text.replace(text.find(','), 1, ",O");  // field 2 becomes "O<number>"
+  const InputError e = parse_error(text);
+  EXPECT_EQ(e.where(), "data.csv:1");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("field 2"), HasSubstr("not a number")));
+}
+
+TEST(IoReadDataCsv, OnlyTheFirstLineCanBeAHeader) {
+  const auto R = sample_rotations();
+  const InputError e = parse_error("a,b,c,d,e,f,g,h,i\n" + line(R[0]) + "a,b,c,d,e,f,g,h,i\n");
+  EXPECT_EQ(e.where(), "data.csv:3");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("field 1"), HasSubstr("'a'")));
+}
+
+TEST(IoReadDataCsv, TimeColumnGivesT0AndDt) {
+  const auto R = sample_rotations(5);
+  const io::DataSet d = io::parse_data_csv(data_text(R, 1.0, 2.0), "data.csv");
+  EXPECT_TRUE(d.has_time_column);
+  EXPECT_EQ(d.t0, 1.0);
+  EXPECT_EQ(d.dt, 2.0);
+  EXPECT_EQ(d.times, (std::vector<double>{1, 3, 5, 7, 9}));
+  const InterpolationProblem p = io::make_problem(d);
+  EXPECT_EQ(p.manifold->name(), "SO(3)");
+  EXPECT_EQ(p.t0, 1.0);
+  EXPECT_EQ(p.dt, 2.0);
+  EXPECT_EQ(p.N(), 4);
+}
+
+TEST(IoReadDataCsv, TimesAreUniformToRoundingOfDecimalSteps) {
+  // 0.1 * k is not exactly representable; printed values are still uniform.
+  const auto R = sample_rotations(5);
+  std::string text;
+  for (int k = 0; k < 5; ++k) text += line(R[k], 1e3 + 0.1 * k);
+  const io::DataSet d = io::parse_data_csv(text, "data.csv");
+  EXPECT_NEAR(d.dt, 0.1, 1e-12);
+  EXPECT_EQ(d.t0, 1e3);
+}
+
+TEST(IoReadDataCsv, OptionsGiveTimesWithoutATimeColumn) {
+  io::DataReadOptions opt;
+  opt.t0 = 2.0;
+  opt.dt = 0.25;
+  const io::DataSet d = io::parse_data_csv(data_text(sample_rotations()), "data.csv", opt);
+  EXPECT_EQ(d.t0, 2.0);
+  EXPECT_EQ(d.dt, 0.25);
+  EXPECT_EQ(d.times, (std::vector<double>{2, 2.25, 2.5, 2.75}));
+}
+
+TEST(IoReadDataCsv, TimeColumnAndTimeOptionsConflict) {
+  io::DataReadOptions opt;
+  opt.dt = 0.5;
+  const InputError e = parse_error("time,a,b,c,d,e,f,g,h,i\n" + data_text(sample_rotations(), 0.0), opt);
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), HasSubstr("time column"));
+}
+
+TEST(IoReadDataCsv, BadTimeOptions) {
+  io::DataReadOptions opt;
+  opt.dt = 0.0;
+  EXPECT_THAT(parse_error(data_text(sample_rotations()), opt).what(), HasSubstr("--dt"));
+  opt.dt = -1.0;
+  EXPECT_THAT(parse_error(data_text(sample_rotations()), opt).what(), HasSubstr("--dt"));
+  opt.dt.reset();
+  opt.t0 = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(parse_error(data_text(sample_rotations()), opt).what(), HasSubstr("--t0"));
+}
+
+TEST(IoReadDataCsv, TimesMustIncreaseStrictly) {
+  const auto R = sample_rotations();
+  const std::string text = "t,a,b,c,d,e,f,g,h,i\n" + line(R[0], 0.0) + line(R[1], 1.0) + line(R[2], 1.0) + line(R[3], 3.0);
+  const InputError e = parse_error(text);
+  EXPECT_EQ(e.where(), "data.csv:4");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("strictly increasing"), HasSubstr("line 3")));
+}
+
+TEST(IoReadDataCsv, TimesMustBeUniform) {
+  const auto R = sample_rotations(5);
+  const std::string text = line(R[0], 0.0) + line(R[1], 1.0) + line(R[2], 2.0) + line(R[3], 3.5) + line(R[4], 4.0);
+  const InputError e = parse_error(text);
+  EXPECT_EQ(e.where(), "data.csv:4");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("uniformly spaced"), HasSubstr("should be 3")));
+  // The tolerance is 1e-9 relative to dt: 1e-8 off is rejected, 1e-11 accepted.
+  const std::string slightly = line(R[0], 0.0) + line(R[1], 1.0 + 1e-8) + line(R[2], 2.0) + line(R[3], 3.0);
+  EXPECT_EQ(parse_error(slightly).where(), "data.csv:2");
+  const std::string tiny = line(R[0], 0.0) + line(R[1], 1.0 + 1e-11) + line(R[2], 2.0) + line(R[3], 3.0);
+  EXPECT_NO_THROW((void)io::parse_data_csv(tiny, "data.csv"));
+}
+
+TEST(IoReadDataCsv, InfersNFromTheFieldCount) {
+  const Mat R2 = (Mat(2, 2) << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3)).finished();
+  io::DataSet d = io::parse_data_csv(line(Mat::Identity(2, 2)) + line(R2), "so2.csv");
+  EXPECT_EQ(d.n, 2);
+  EXPECT_FALSE(d.has_time_column);
+  d = io::parse_data_csv(line(Mat::Identity(2, 2), 0.0) + line(R2, 1.0), "so2.csv");
+  EXPECT_EQ(d.n, 2);
+  EXPECT_TRUE(d.has_time_column);
+  Mat R4 = Mat::Identity(4, 4);
+  R4.block(0, 0, 3, 3) = rot(0.4, Eigen::Vector3d(0, 0, 1));
+  d = io::parse_data_csv(line(Mat::Identity(4, 4), 5.0) + line(R4, 6.0), "so4.csv");
+  EXPECT_EQ(d.n, 4);
+  EXPECT_TRUE(d.has_time_column);
+  EXPECT_EQ(d.points[1], R4);
+  for (const char* bad : {"1\n", "1,0\n", "1,0,0\n", "1,0,0,0,1,0,0\n", "1,0,0,0,0,1,0,0,0,0,1\n"}) {
+    const InputError e = parse_error(bad);
+    EXPECT_EQ(e.where(), "data.csv:1") << bad;
+    EXPECT_THAT(e.problem(), HasSubstr("cannot infer n")) << bad;
+  }
+}
+
+TEST(IoReadDataCsv, Quaternions) {
+  io::DataReadOptions opt;
+  opt.format = io::DataFormat::Quaternion;
+  const double c = std::cos(so::kPi / 4), s = std::sin(so::kPi / 4);
+  const std::string text = "w,x,y,z\n1,0,0,0\n" + io::format_double(c) + ",0,0," + io::format_double(s) + "\n" +
+                           io::format_double(-c) + ",0,0," + io::format_double(-s) + "\n" +
+                           "1.0000005,0,0,0\n";  // |q| within 1e-6 of 1: normalised
+  const io::DataSet d = io::parse_data_csv(text, "q.csv", opt);
+  ASSERT_EQ(d.N(), 3);
+  EXPECT_EQ(d.n, 3);
+  EXPECT_EQ(d.lines, (std::vector<int>{2, 3, 4, 5}));
+  const Mat Rz = (Mat(3, 3) << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished();  // +90 degrees about z
+  EXPECT_MAT_NEAR(d.points[0], Mat::Identity(3, 3), 0.0);
+  EXPECT_MAT_NEAR(d.points[1], Rz, 1e-15);
+  EXPECT_MAT_NEAR(d.points[2], Rz, 1e-15);  // -q is the same rotation
+  EXPECT_MAT_NEAR(d.points[3], Mat::Identity(3, 3), 1e-15);
+  // Scalar first: (w,x,y,z) = (cos a/2, sin a/2 u) against Eigen's AngleAxis.
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, -2, 0.5).normalized()));
+  const std::string one = io::format_double(q.w()) + "," + io::format_double(q.x()) + "," + io::format_double(q.y()) +
+                          "," + io::format_double(q.z()) + "\n";
+  EXPECT_MAT_NEAR(io::parse_data_csv(one, "q.csv", opt).points[0], Mat(q.toRotationMatrix()), 1e-15);
+}
+
+TEST(IoReadDataCsv, QuaternionsWithTimeAndErrors) {
+  io::DataReadOptions opt;
+  opt.format = io::DataFormat::Quaternion;
+  const io::DataSet d = io::parse_data_csv("0,1,0,0,0\n0.5,1,0,0,0\n1,1,0,0,0\n", "q.csv", opt);
+  EXPECT_TRUE(d.has_time_column);
+  EXPECT_EQ(d.dt, 0.5);
+  InputError e = parse_error("1,0,0,0\n1.01,0,0,0\n", opt);
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("norm"), HasSubstr("1.01")));
+  e = parse_error("1,0,0\n", opt);
+  EXPECT_EQ(e.where(), "data.csv:1");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("expected 4 fields"), HasSubstr("got 3")));
+  e = parse_error("1,0,0,0\n1,0,0,0,0\n", opt);
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("expected 4 fields"), HasSubstr("got 5")));
+  // q = (0,1,0,0) vs (1,0,0,0): 180 degrees apart, consecutive -> cut locus.
+  e = parse_error("1,0,0,0\n0,1,0,0\n", opt);
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), HasSubstr("cut locus"));
+}
+
+struct BadLine {
+  const char* name;
+  std::string bad_line;  // replaces data line 3 (file line 4, after a header)
+  std::vector<std::string> expected;
+};
+
+void PrintTo(const BadLine& b, std::ostream* os) { *os << b.name; }
+
+class IoReadDataCsvErrors : public ::testing::TestWithParam<BadLine> {};
+
+TEST_P(IoReadDataCsvErrors, NameFileLineAndProblem) {
+  const auto R = sample_rotations(5);
+  std::string text = "t,a,b,c,d,e,f,g,h,i\n" + line(R[0], 0) + line(R[1], 1) + GetParam().bad_line + line(R[3], 3) +
+                     line(R[4], 4);
+  const InputError e = parse_error(text);
+  EXPECT_EQ(e.where(), "data.csv:4");
+  EXPECT_THAT(std::string(e.what()), StartsWith("data.csv:4: "));
+  for (const std::string& s : GetParam().expected) EXPECT_THAT(e.problem(), HasSubstr(s));
+}
+
+std::string with_field(const Mat& R, double t, int field, const std::string& value) {
+  std::string l = line(R, t);
+  l.pop_back();
+  std::vector<std::string> f;
+  std::stringstream ss(l);
+  for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+  f[static_cast<std::size_t>(field - 1)] = value;
+  std::string out;
+  for (const auto& x : f) out += (out.empty() ? "" : ",") + x;
+  return out + "\n";
+}
+
+const Mat kR = rot(0.6, Eigen::Vector3d(1, 2, 3)) * rot(0.4, Eigen::Vector3d(0, 1, 0));  // = sample_rotations()[2]
+
+INSTANTIATE_TEST_SUITE_P(
+    All, IoReadDataCsvErrors,
+    ::testing::Values(
+        BadLine{"MalformedNumber", with_field(kR, 2, 5, "0.3.1"), {"field 5", "not a number", "'0.3.1'"}},
+        BadLine{"EmptyField", with_field(kR, 2, 7, ""), {"field 7", "empty"}},
+        BadLine{"MalformedTime", with_field(kR, 2, 1, "two"), {"field 1 (the time)", "not a number"}},
+        BadLine{"TooShort", "2,1,0,0,0,1,0,0,0\n", {"wrong number of fields", "expected 10", "got 9", "line 2"}},
+        BadLine{"TooLong", "2,1,0,0,0,1,0,0,0,1,0\n", {"expected 10", "got 11"}},
+        BadLine{"NotOrthogonal", "2,1,0,0,0,1.001,0,0,0,1\n", {"|R^T R - I|_F = 0.002", "exceeds 1e-09"}},
+        BadLine{"SlightlyNotOrthogonal", "2,1,0,0,0,1.00000001,0,0,0,1\n", {"|R^T R - I|_F = 2e-08"}},
+        BadLine{"DetMinusOne", "2,1,0,0,0,1,0,0,0,-1\n", {"det R = -1", "reflection"}},
+        BadLine{"NaN", with_field(kR, 2, 4, "nan"), {"field 4", "NaN"}},
+        BadLine{"Inf", with_field(kR, 2, 10, "-inf"), {"field 10", "-Inf"}},
+        BadLine{"Overflow", with_field(kR, 2, 3, "1e999"), {"field 3", "+Inf"}},
+        BadLine{"InfTime", with_field(kR, 2, 1, "inf"), {"field 1 (the time)", "+Inf"}}),
+    [](const ::testing::TestParamInfo<BadLine>& info) { return std::string(info.param.name); });
+
+TEST(IoReadDataCsv, ConsecutiveCutLocusPointsNameBothLines) {
+  const Mat I = Mat::Identity(3, 3);
+  const Mat Rx = (Mat(3, 3) << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();  // pi about x
+  const Mat near = rot(so::kPi - 1e-12, Eigen::Vector3d(0, 1, 1));
+  InputError e = parse_error("# comment-free header\n" + line(rot(0.1, Eigen::Vector3d(0, 0, 1))) + line(I) + line(Rx) + line(I));
+  EXPECT_EQ(e.where(), "data.csv:4");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("lines 3 and 4"), HasSubstr("cut locus"), HasSubstr("pi")));
+  e = parse_error(line(I) + "\n" + line(near));
+  EXPECT_EQ(e.where(), "data.csv:3");
+  EXPECT_THAT(e.problem(), HasSubstr("lines 1 and 3"));
+  // pi - 1e-8 is far enough from the cut locus (1e-10) to be accepted.
+  EXPECT_NO_THROW((void)io::parse_data_csv(line(I) + line(rot(so::kPi - 1e-8, Eigen::Vector3d(0, 1, 1))), "d.csv"));
+  // Non-consecutive points at pi are fine for the reader (a method may still fail).
+  const Mat Rz90 = rot(so::kPi / 2, Eigen::Vector3d(0, 0, 1));
+  EXPECT_NO_THROW((void)io::parse_data_csv(line(I) + line(Rz90) + line(Rz90 * Rz90), "d.csv"));
+}
+
+TEST(IoReadDataCsv, EmptyOrHeaderOnly) {
+  EXPECT_THAT(parse_error("").what(), AllOf(HasSubstr("data.csv"), HasSubstr("no data points")));
+  EXPECT_THAT(parse_error("\n  \n").what(), HasSubstr("no data points"));
+  EXPECT_THAT(parse_error("t,m11\n").what(), HasSubstr("only a header"));
+}
+
+TEST(IoReadDataCsv, FromAFileAndMissingFile) {
+  const fs::path dir = fs::temp_directory_path() / "riembez_test_io_read";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "d.csv").string();
+  {
+    std::ofstream f(path);
+    f << "h\n" << line(Mat::Identity(3, 3)) << "1,0,0\n";
+  }
+  InputError e = input_error_of([&] { (void)io::read_data_csv(path); });
+  EXPECT_EQ(e.where(), path + ":3");
+  e = input_error_of([&] { (void)io::read_data_csv((dir / "missing.csv").string()); });
+  EXPECT_EQ(e.where(), (dir / "missing.csv").string());
+  EXPECT_THAT(e.problem(), HasSubstr("No such file"));
+  e = input_error_of([&] { (void)io::read_data_csv(dir.string()); });
+  EXPECT_THAT(e.problem(), HasSubstr("directory"));
+  fs::remove_all(dir);
+}
+
+TEST(IoCheckDataForMethod, TooFewPointsNamesMethodAndMinimum) {
+  const Method& m = MethodRegistry::builtin().get("sa-c1");
+  const io::DataSet few = io::parse_data_csv("h\n" + data_text(sample_rotations(m.min_N())), "few.csv");
+  const InputError e = input_error_of([&] { io::check_data_for_method(few, m); });
+  EXPECT_EQ(e.where(), "few.csv");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("'sa-c1'"), HasSubstr("at least " + std::to_string(m.min_N() + 1)),
+                                 HasSubstr("got " + std::to_string(m.min_N())), HasSubstr("lines 2-")));
+  const io::DataSet enough = io::parse_data_csv(data_text(sample_rotations(m.min_N() + 1)), "ok.csv");
+  EXPECT_NO_THROW(io::check_data_for_method(enough, m));
+}
+
+// ---------------------------------------------------------------- curve CSV
+
+/// gamma(t) = R0 exp((t - a) W): a known smooth curve on [a, b].
+class GeodesicCurve : public Curve {
+ public:
+  GeodesicCurve(double a, double b) : M_(make_special_orthogonal(3)), a_(a), b_(b) {
+    R0_ = rot(0.7, Eigen::Vector3d(1, 0, 1));
+    W_ = so::hat3(0.3, -0.2, 0.5);
+  }
+  const Manifold& manifold() const override { return *M_; }
+  double t_begin() const override { return a_; }
+  double t_end() const override { return b_; }
+  Mat evaluate(double t) const override { return R0_ * so::exp_skew(Mat(W_ * (t - a_))); }
+  CurveJet jet(double t, Side) const override { return {evaluate(t), evaluate(t) * W_, Mat::Zero(3, 3)}; }
+  std::vector<double> breakpoints() const override { return {a_, b_}; }
+
+ private:
+  ManifoldPtr M_;
+  double a_, b_;
+  Mat R0_, W_;
+};
+
+TEST(IoCurveCsv, HeaderIsExact) {
+  EXPECT_EQ(io::curve_csv_header(3, 3), "t,m11,m12,m13,m21,m22,m23,m31,m32,m33");
+  EXPECT_EQ(io::curve_csv_header(2, 2), "t,m11,m12,m21,m22");
+  const std::string h10 = io::curve_csv_header(10, 10);
+  EXPECT_THAT(h10, StartsWith("t,m1_1,m1_2,"));
+  EXPECT_THAT(h10, ::testing::EndsWith(",m10_9,m10_10"));
+}
+
+TEST(IoCurveCsv, SampleTimesAndDefaultCount) {
+  const auto t = io::sample_times(0.1, 0.7, 7);
+  ASSERT_EQ(t.size(), 7u);
+  EXPECT_EQ(t.front(), 0.1);
+  EXPECT_EQ(t.back(), 0.7);
+  for (std::size_t j = 1; j < t.size(); ++j) EXPECT_NEAR(t[j] - t[j - 1], 0.1, 1e-15);
+  EXPECT_THROW((void)io::sample_times(0, 1, 1), InputError);
+  EXPECT_THROW((void)io::sample_times(0, 1, 0), InputError);
+  EXPECT_EQ(io::default_sample_count(4), 101);
+  EXPECT_EQ(io::default_sample_count(3), 103);
+  EXPECT_EQ(io::default_sample_count(20), 201);
+  for (int N = 1; N <= 60; ++N) {
+    const int K = io::default_sample_count(N);
+    EXPECT_GE(K, 101) << N;
+    EXPECT_EQ((K - 1) % N, 0) << "every knot must be a sample, N = " << N;
+    EXPECT_GE((K - 1) / N, 10) << N;
+  }
+}
+
+TEST(IoCurveCsv, RowsRoundTripBitExactly) {
+  const GeodesicCurve c(0.3, 2.3);
+  const int K = 9;
+  const std::string csv = io::curve_csv(c, K);
+  std::istringstream in(csv);
+  std::string l;
+  ASSERT_TRUE(std::getline(in, l));
+  EXPECT_EQ(l, "t,m11,m12,m13,m21,m22,m23,m31,m32,m33");
+  const auto ts = io::sample_times(0.3, 2.3, K);
+  int rows = 0;
+  while (std::getline(in, l)) {
+    ASSERT_LT(rows, K);
+    std::vector<double> v;
+    std::stringstream ss(l);
+    for (std::string f; std::getline(ss, f, ',');) {
+      const auto x = io::parse_number(f);
+      ASSERT_TRUE(x.has_value()) << f;
+      EXPECT_EQ(f, io::format_double(*x)) << "17 significant digits";
+      v.push_back(*x);
+    }
+    ASSERT_EQ(v.size(), 10u);
+    EXPECT_EQ(v[0], ts[static_cast<std::size_t>(rows)]);
+    const Mat P = c.evaluate(v[0]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(v[static_cast<std::size_t>(1 + 3 * i + j)], P(i, j)) << "row-major, exact";
+    ++rows;
+  }
+  EXPECT_EQ(rows, K);
+  EXPECT_THROW((void)io::curve_csv(c, 1), InputError);
+}
+
+// ---------------------------------------------------------------- summary --
+
+TEST(IoSummaryJson, HasEveryKeyAndTheMethodResult) {
+  const auto R = sample_rotations(5);
+  const io::DataSet d = io::parse_data_csv(data_text(R, 0.0, 0.5), "d.csv");
+  const InterpolationProblem p = io::make_problem(d);
+  for (const std::string name : {"sa-c1", "sa-c2"}) {
+    const Method& m = MethodRegistry::builtin().get(name);
+    const Solution s = m.solve(p);
+    io::RunSummary rs;
+    rs.method = name;
+    rs.input = "d.csv";
+    rs.data = &d;
+    rs.solution = &s;
+    rs.status = s.status;
+    rs.metrics = io::solution_metrics(s, p);
+    rs.samples = 41;
+    const auto j = nlohmann::json::parse(io::summary_json(rs));
+    for (const char* key : {"version", "method", "manifold", "n", "N", "t0", "dt", "input", "status", "error",
+                            "control_points", "moved_points", "notes", "construct_s", "samples", "metrics"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["method"], name);
+    EXPECT_EQ(j["manifold"], "SO(3)");
+    EXPECT_EQ(j["n"], 3);
+    EXPECT_EQ(j["N"], 4);
+    EXPECT_EQ(j["t0"], 0.0);
+    EXPECT_EQ(j["dt"], 0.5);
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(j["error"].is_null());
+    EXPECT_EQ(j["samples"], 41);
+    ASSERT_EQ(j["control_points"].size(), s.control_points.size());
+    ASSERT_FALSE(s.control_points.empty());
+    EXPECT_EQ(j["control_points"][0]["label"], s.control_points[0].first);
+    const auto& m00 = j["control_points"][0]["matrix"];
+    ASSERT_EQ(m00.size(), 3u);
+    ASSERT_EQ(m00[0].size(), 3u);
+    EXPECT_EQ(m00[0][1].get<double>(), s.control_points[0].second(0, 1)) << "row-major and exact";
+    EXPECT_EQ(m00[1][0].get<double>(), s.control_points[0].second(1, 0));
+    EXPECT_EQ(j["moved_points"].size(), s.moved_points.size());
+    for (std::size_t k = 0; k < s.moved_points.size(); ++k) {
+      EXPECT_EQ(j["moved_points"][k]["index"], s.moved_points[k].index);
+      EXPECT_EQ(j["moved_points"][k]["moved"][2][2].get<double>(), s.moved_points[k].moved(2, 2));
+      EXPECT_EQ(j["moved_points"][k]["original"][2][2].get<double>(), s.moved_points[k].original(2, 2));
+    }
+    ASSERT_TRUE(j["metrics"].contains("interp_err_max"));
+    ASSERT_TRUE(j["metrics"].contains("interp_err_last"));
+    EXPECT_EQ(j["metrics"]["construct_s"].get<double>(), s.construct_s);
+    if (name == "sa-c1") {
+      EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
+      EXPECT_TRUE(j["moved_points"].empty());
+    }
+    if (name == "sa-c2") {
+      EXPECT_FALSE(j["moved_points"].empty()) << "Algorithm 2 moves the last point";
+    }
+  }
+}
+
+TEST(IoSummaryJson, ErrorSummaryAndNonFiniteMetrics) {
+  const io::DataSet d = io::parse_data_csv(data_text(sample_rotations()), "d.csv");
+  io::RunSummary rs;
+  rs.method = "sa-c1";
+  rs.data = &d;
+  rs.status = "error";
+  rs.error = "boom";
+  rs.metrics["x"] = std::nan("");
+  const auto j = nlohmann::json::parse(io::summary_json(rs));
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["error"], "boom");
+  EXPECT_TRUE(j["construct_s"].is_null());
+  EXPECT_TRUE(j["control_points"].empty());
+  EXPECT_TRUE(j["metrics"]["x"].is_null());
+}
+
+// ---------------------------------------------------------------- atomic ---
+
+class IoAtomicFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/riembez_test_io_XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir = tmpl;
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string read(const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }
+  std::vector<std::string> listing() {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  fs::path dir;
+};
+
+TEST_F(IoAtomicFile, CommitCreatesAndReplaces) {
+  const std::string p = (dir / "out.csv").string();
+  io::write_file_atomic(p, "first\n");
+  EXPECT_EQ(read(p), "first\n");
+  io::write_file_atomic(p, "second\n");
+  EXPECT_EQ(read(p), "second\n");
+  EXPECT_EQ(listing(), std::vector<std::string>{"out.csv"});
+}
+
+TEST_F(IoAtomicFile, UncommittedLeavesNothingAndKeepsTheOldFile) {
+  const std::string fresh = (dir / "fresh.csv").string(), old = (dir / "old.csv").string();
+  io::write_file_atomic(old, "keep me\n");
+  {
+    io::AtomicFile a(fresh), b(old);
+    a.write("partial");
+    b.write("partial");
+    EXPECT_TRUE(fs::exists(a.temp_path()));
+    EXPECT_EQ(fs::path(a.temp_path()).parent_path(), dir) << "same directory, so rename is atomic";
+    EXPECT_FALSE(fs::exists(fresh));
+    EXPECT_EQ(read(old), "keep me\n");
+  }  // destroyed uncommitted, as when an exception unwinds
+  EXPECT_FALSE(fs::exists(fresh));
+  EXPECT_EQ(read(old), "keep me\n");
+  EXPECT_EQ(listing(), std::vector<std::string>{"old.csv"});
+}
+
+TEST_F(IoAtomicFile, UnwritableTargetsAreInputErrors) {
+  const std::string p = (dir / "no" / "such" / "dir.csv").string();
+  InputError e = input_error_of([&] { io::AtomicFile f(p); });
+  EXPECT_EQ(e.where(), p);
+  EXPECT_THAT(e.problem(), HasSubstr("No such file"));
+  e = input_error_of([&] { io::AtomicFile f(dir.string()); });
+  EXPECT_THAT(e.problem(), HasSubstr("directory"));
+  EXPECT_TRUE(listing().empty());
+}
+
+}  // namespace
+}  // namespace riembez
