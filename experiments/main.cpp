@@ -26,6 +26,7 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/io.hpp"
+#include "riembez/experiments/sweep.hpp"
 #include "riembez/methods/method.hpp"
 
 #ifndef RIEMBEZ_VERSION
@@ -184,6 +185,32 @@ Command add_interpolate(CLI::App& app) {
 
 }  // namespace
 
+Command add_run(CLI::App& app) {
+  auto args = std::make_shared<riembez::experiments::SweepArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run a sweep config: every method on every cell -> DIR/table.csv, convergence.csv, meta.json");
+  cmd->add_option("config", args->config, "YAML sweep config (configs/README.md)")->required();
+  cmd->add_option("--out,-o", args->out,
+                  "Output folder (default: the config's output, results/<name>; with --smoke a new temp folder)");
+  cmd->add_option("--jobs,-j", args->jobs, "Worker threads (default 0: one per core)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--shard", args->shard, "Run only shard K of M (cells with index % M == K-1), e.g. 2/8");
+  cmd->add_flag("--resume", args->resume, "Finish an interrupted run in the output folder (finished cells are kept)");
+  cmd->add_flag("--smoke", args->smoke, "Run the config's tiny smoke grid");
+  cmd->add_flag("--overwrite", args->overwrite,
+                "Delete the folder's previous riembez results first (only files riembez wrote)");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  return {cmd, [args] { return riembez::experiments::run_sweep_command(*args); }};
+}
+
+Command add_merge(CLI::App& app) {
+  auto args = std::make_shared<riembez::experiments::MergeArgs>();
+  CLI::App* cmd = app.add_subcommand("merge", "Merge the shard folders of one sweep into OUT");
+  cmd->add_option("out", args->out, "Output folder")->required();
+  cmd->add_option("dirs", args->dirs, "Shard folders (riembez run --shard K/M --out DIR)")->required();
+  cmd->add_flag("--quiet,-q", args->quiet, "No summary line");
+  return {cmd, [args] { return riembez::experiments::merge_command(*args); }};
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"riembez: Bezier interpolation on SO(n) (Samir & Adouani, GSI 2019, and the alternatives)",
                "riembez"};
@@ -193,8 +220,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {
       add_methods(app),
       add_interpolate(app),
-      // add_run(app),    sweeps over a YAML config (to come)
-      // add_merge(app),  merging shard tables (to come)
+      add_run(app),
+      add_merge(app),
   };
 
   try {

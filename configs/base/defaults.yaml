@@ -1,0 +1,15 @@
+# Shared by every shipped config (Hydra style: each config names this file
+# as its `base:` and states only what differs). Not a sweep by itself (no
+# generator); configs/README.md documents every key.
+#
+# The methods every shipped sweep compares. A new method is added here once.
+methods:
+  - sa-c1          # paper Algorithm 1: C1 composite Bezier
+  - sa-c2-printed  # paper Algorithm 2 exactly as printed
+  - sa-c2          # paper Algorithm 2 corrected (ERRATA 11)
+manifold: SO
+# eval_ns is the mean of this many timed evaluations. 200 is plenty for a
+# per-evaluation mean and keeps the timing from dominating the sweeps (on
+# SO(n >= 4) one evaluation costs ~0.1-0.4 ms).
+metric_options:
+  eval_samples: 200

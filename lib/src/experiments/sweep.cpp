@@ -1,0 +1,1118 @@
+// The sweep engine: cells in parallel, crash-safe cell files, table
+// assembly, resume, shards, merge, progress. The file layout and the
+// guarantees are documented in sweep.hpp.
+#include "riembez/experiments/sweep.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "riembez/core/error.hpp"
+#include "riembez/experiments/generators.hpp"
+#include "riembez/experiments/io.hpp"
+#include "riembez/metrics/metrics.hpp"
+
+#ifndef RIEMBEZ_VERSION
+#define RIEMBEZ_VERSION "unknown"
+#endif
+
+namespace riembez::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using Rows = std::vector<std::vector<std::string>>;
+
+constexpr int kMetaVersion = 1;
+
+// ------------------------------------------------------------- helpers ----
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot read the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+std::string join_path(const std::string& dir, const std::string& name) {
+  return dir.empty() || dir == "." ? name : (dir.back() == '/' ? dir + name : dir + "/" + name);
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string num(double x) { return io::format_double(x); }
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// First line of a command's stdout, "" if it fails.
+std::string run_capture(const std::string& command) {
+  FILE* p = ::popen(command.c_str(), "r");
+  if (!p) return "";
+  std::string out;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = ::pclose(p);
+  if (rc != 0) return "";
+  return out;
+}
+
+std::string first_line(const std::string& s) {
+  const auto nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+/// The git commit of the source tree, if it is a git checkout: the library's
+/// own source folder when the build says where it is, else the config's.
+Json git_info(const SweepConfig& config) {
+#ifdef RIEMBEZ_SOURCE_DIR
+  const std::string dir = RIEMBEZ_SOURCE_DIR;
+#else
+  const std::string dir = fs::path(config.source).has_parent_path() ? fs::path(config.source).parent_path().string() : ".";
+#endif
+  (void)config;
+  const std::string git = "git -C " + shell_quote(dir);
+  const std::string commit = first_line(run_capture(git + " rev-parse HEAD 2>/dev/null"));
+  Json j = {{"commit", commit.empty() ? "unknown" : commit}};
+  if (!commit.empty())
+    j["dirty"] = !run_capture(git + " status --porcelain --untracked-files=no 2>/dev/null").empty();
+  return j;
+}
+
+Json versions() {
+  Json j;
+  j["riembez"] = RIEMBEZ_VERSION;
+  j["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+               std::to_string(EIGEN_MINOR_VERSION);
+#ifdef RIEMBEZ_YAML_CPP_VERSION
+  j["yaml-cpp"] = RIEMBEZ_YAML_CPP_VERSION;
+#else
+  j["yaml-cpp"] = "unknown";  // yaml-cpp 0.7 has no version macro; the build may pass one
+#endif
+  j["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
+                       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+#if defined(__clang__)
+  j["compiler"] = std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  j["compiler"] = std::string("gcc ") + __VERSION__;
+#else
+  j["compiler"] = "unknown";
+#endif
+  j["cxx_standard"] = static_cast<long>(__cplusplus);
+  return j;
+}
+
+Json machine() {
+  Json j;
+  char host[256] = {0};
+  j["hostname"] = ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string("unknown");
+  j["nproc"] = std::thread::hardware_concurrency();
+  std::string model = "unknown";
+  std::ifstream cpu("/proc/cpuinfo");
+  for (std::string line; std::getline(cpu, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(line.find_first_not_of(" \t", colon + 1));
+      break;
+    }
+  j["cpu_model"] = model;
+  struct utsname u {};
+  j["os"] = ::uname(&u) == 0 ? std::string(u.sysname) + " " + u.release + " " + u.machine : std::string("unknown");
+  return j;
+}
+
+// ----------------------------------------------------------- the lock -----
+
+/// An exclusive flock on DIR/.lock for the run: two runs writing one folder
+/// would corrupt each other's view of which cells are done. The kernel drops
+/// the lock when the process dies (kill -9 included), so it never goes stale.
+class DirLock {
+ public:
+  explicit DirLock(const std::string& dir) : path_(join_path(dir, ".lock")) {
+    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(dir, "cannot create the lock file " + path_ + " (is the folder writable?)");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir, "another riembez run is using this folder (" + path_ + " is locked)");
+    }
+  }
+  ~DirLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// --------------------------------------------------------- the cells ------
+
+struct CellOutput {
+  Rows rows;
+  Rows trace;
+  bool failed = false;
+};
+
+ManifoldPtr manifold_of(const SweepConfig& config, const Cell& cell) {
+  return config.family == "SO" ? make_special_orthogonal(cell.n) : make_euclidean(cell.n);
+}
+
+GeneratedData generate(const SweepConfig& config, const Cell& cell, const Manifold& M) {
+  const GeneratorSpec& g = config.studies[static_cast<std::size_t>(cell.study)].generator;
+  switch (g.kind) {
+    case GeneratorKind::RandomWalk: return generate_random_walk(M, cell.N, *cell.sigma, *cell.seed, g.random_start);
+    case GeneratorKind::Smooth: return generate_smooth(M, cell.N, *cell.h, *cell.seed, g.speed, g.bend);
+    case GeneratorKind::PaperFig1: return generate_paper_fig1();
+    case GeneratorKind::File: {
+      GeneratedData d;
+      d.points = g.data->points;
+      d.t0 = g.data->t0;
+      d.dt = g.data->dt;
+      return d;
+    }
+  }
+  throw Error("unknown generator");
+}
+
+std::vector<std::string> grid_fields(const SweepConfig& config, const Cell& cell) {
+  const StudySpec& s = config.studies[static_cast<std::size_t>(cell.study)];
+  return {config.name,
+          s.name,
+          cell.id,
+          to_string(s.generator.kind),
+          cell.manifold,
+          std::to_string(cell.n),
+          std::to_string(cell.N),
+          cell.sigma ? num(*cell.sigma) : "",
+          cell.h ? num(*cell.h) : "",
+          cell.seed ? std::to_string(*cell.seed) : ""};
+}
+
+/// "CutLocusError: ..." -- the kind of failure, then its message.
+std::string describe(const std::exception& e) {
+  if (dynamic_cast<const CutLocusError*>(&e)) return std::string("CutLocusError: ") + e.what();
+  if (dynamic_cast<const MethodError*>(&e)) return std::string("MethodError: ") + e.what();
+  if (dynamic_cast<const InvalidPointError*>(&e)) return std::string("InvalidPointError: ") + e.what();
+  if (dynamic_cast<const Error*>(&e)) return std::string("Error: ") + e.what();
+  return std::string("exception: ") + e.what();
+}
+
+/// Runs every method of the config on one cell. A method's failure becomes
+/// its row's status/error; an InputError (a malformed method option: wrong
+/// for every cell) is rethrown, naming the method, to stop the sweep.
+CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
+  CellOutput out;
+  const std::vector<std::string> grid = grid_fields(config, cell);
+  const std::vector<std::string>& metrics = metric_columns();
+
+  InterpolationProblem problem;
+  GeneratedData data;
+  std::string data_error;
+  try {
+    problem.manifold = manifold_of(config, cell);
+    data = generate(config, cell, *problem.manifold);
+    problem.points = data.points;
+    problem.t0 = data.t0;
+    problem.dt = data.dt;
+  } catch (const std::exception& e) {
+    data_error = "generator: " + describe(e);
+  }
+  // data_diameter = max_{i<j} d(R_i, R_j): with the path length N sigma it
+  // shows when a walk has wrapped past the cut locus, where Theorem 1's
+  // "sufficiently close" hypothesis (every point mapped into every tangent
+  // space, Algorithm 1) no longer holds.
+  std::string diameter;
+  if (data_error.empty()) {
+    try {
+      double d = 0.0;
+      for (std::size_t i = 0; i < problem.points.size(); ++i)
+        for (std::size_t j = i + 1; j < problem.points.size(); ++j)
+          d = std::max(d, problem.manifold->distance(problem.points[i], problem.points[j]));
+      diameter = num(d);
+    } catch (const std::exception&) {
+      // a pair exactly on the cut locus: the distance is still pi, but
+      // leave the field empty rather than guess
+    }
+  }
+
+  struct Result {
+    std::string status = "ok", error;
+    std::map<std::string, double> values;
+  };
+  std::vector<Result> results;
+  for (const MethodSpec& spec : config.methods) {
+    Result r;
+    const Method& method = MethodRegistry::builtin().get(spec.name);
+    if (!data_error.empty()) {
+      r.status = "error";
+      r.error = data_error;
+      results.push_back(r);
+      continue;
+    }
+    try {
+      problem.options = spec.options;
+      Solution sol = method.solve(problem);
+      if (!sol.curve) throw Error(spec.name + " returned no curve");
+      r.values = compute_metrics(*sol.curve, problem, config.metric_options, data.truth ? &data.truth : nullptr);
+      r.values["construct_s"] = sol.construct_s;
+      if (!sol.moved_points.empty()) {
+        double d = 0.0;
+        for (const MovedPoint& m : sol.moved_points) d = std::max(d, problem.manifold->distance(m.original, m.moved));
+        r.values["moved_dist_max"] = d;
+      }
+      r.status = sol.status;
+      for (const IterationRecord& it : sol.trace)
+        out.trace.push_back({config.name, grid[1], cell.id, spec.label, std::to_string(it.iteration), num(it.cost),
+                             num(it.gradient_norm), num(it.step_norm), num(it.elapsed_s)});
+    } catch (const InputError& e) {
+      throw InputError(config.source, "methods: " + spec.label + ": " + e.what());
+    } catch (const std::exception& e) {
+      r = Result{};
+      r.status = "error";
+      r.error = describe(e);
+    }
+    results.push_back(std::move(r));
+  }
+
+  // msa_ratio (DESIGN.md "Metrics"): msa / msa of riemannian-cubic on the
+  // same data, when that method is in the sweep and succeeded here.
+  std::optional<double> reference_msa;
+  for (std::size_t k = 0; k < config.methods.size(); ++k)
+    if (config.methods[k].name == "riemannian-cubic" && results[k].status == "ok" && results[k].values.count("msa")) {
+      reference_msa = results[k].values.at("msa");
+      break;
+    }
+
+  for (std::size_t k = 0; k < config.methods.size(); ++k) {
+    Result& r = results[k];
+    if (reference_msa && r.values.count("msa") && *reference_msa > 0.0)
+      r.values["msa_ratio"] = r.values.at("msa") / *reference_msa;
+    std::vector<std::string> row = grid;
+    row.push_back(diameter);
+    row.push_back(config.methods[k].label);
+    row.push_back(r.status);
+    for (const std::string& m : metrics) {
+      auto it = r.values.find(m);
+      row.push_back(it != r.values.end() && config.wants(m) ? num(it->second) : "");
+    }
+    row.push_back(r.error);
+    if (r.status != "ok") out.failed = true;
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+std::string cells_dir(const std::string& dir) { return join_path(dir, "cells"); }
+std::string cell_file(const std::string& dir, const std::string& id) { return join_path(cells_dir(dir), id + ".csv"); }
+std::string trace_file(const std::string& dir, const std::string& id) {
+  return join_path(cells_dir(dir), id + ".conv.csv");
+}
+
+std::string csv_text(const std::vector<std::string>& header, const Rows& rows) {
+  std::string s = csv_line(header);
+  for (const auto& r : rows) s += csv_line(r);
+  return s;
+}
+
+/// Writes a finished cell: traces first, then the rows. The rows file is the
+/// cell's "done" mark, so a cell killed between the two is simply rerun (and
+/// its traces rewritten).
+void write_cell(const std::string& dir, const Cell& cell, const CellOutput& out) {
+  const std::string tf = trace_file(dir, cell.id);
+  if (!out.trace.empty()) {
+    io::write_file_atomic(tf, csv_text(convergence_columns(), out.trace));
+  } else if (exists(tf)) {
+    std::error_code ec;
+    fs::remove(tf, ec);
+  }
+  io::write_file_atomic(cell_file(dir, cell.id), csv_text(table_columns(), out.rows));
+}
+
+Rows read_table(const std::string& path, const std::vector<std::string>& header) {
+  Rows rows = parse_csv(read_file(path), path);
+  if (rows.empty() || rows.front() != header)
+    throw InputError(path, "not a table of this riembez version (unexpected header); rerun without it");
+  rows.erase(rows.begin());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].size() != header.size())
+      throw InputError(path, "record " + std::to_string(i + 2) + " has " + std::to_string(rows[i].size()) +
+                                 " fields, expected " + std::to_string(header.size()));
+  return rows;
+}
+
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+}
+
+// ---------------------------------------------------------- the plan ------
+
+const std::vector<std::string>& plan_columns() {
+  static const std::vector<std::string> v = {"index", "cell",  "study", "generator", "manifold",
+                                             "n",     "N",     "sigma", "h",         "seed"};
+  return v;
+}
+
+std::string plan_csv(const SweepConfig& config, const std::vector<Cell>& cells) {
+  Rows rows;
+  for (const Cell& c : cells) {
+    std::vector<std::string> g = grid_fields(config, c);
+    rows.push_back({std::to_string(c.index), c.id, g[1], g[3], g[4], g[5], g[6], g[7], g[8], g[9]});
+  }
+  return csv_text(plan_columns(), rows);
+}
+
+// -------------------------------------------------------------- orders ----
+
+/// orders.csv from the table rows: per (study, manifold, n, N unless N = span
+/// / h, sigma, method), the slope of log(mean over seeds of truth_err_max)
+/// against log(h). Rows that failed, or have no truth error, are left out.
+Rows compute_orders(const Rows& table, const std::set<std::string>& span_studies) {
+  const auto& H = table_columns();
+  const std::size_t c_config = column(H, "config"), c_study = column(H, "study"), c_man = column(H, "manifold"),
+                    c_n = column(H, "n"), c_N = column(H, "N"), c_sigma = column(H, "sigma"), c_h = column(H, "h"),
+                    c_method = column(H, "method"), c_status = column(H, "status"),
+                    c_err = column(H, "truth_err_max");
+  std::vector<std::vector<std::string>> keys;
+  std::map<std::vector<std::string>, std::map<double, std::vector<double>>> groups;
+  for (const auto& r : table) {
+    if (r[c_h].empty()) continue;
+    const bool span = span_studies.count(r[c_study]) > 0;
+    std::vector<std::string> key = {r[c_config], r[c_study], r[c_man], r[c_n], span ? "" : r[c_N], r[c_sigma],
+                                    r[c_method]};
+    if (!groups.count(key)) keys.push_back(key);
+    auto& by_h = groups[key];
+    const double h = *io::parse_number(r[c_h]);
+    by_h[h];  // every h appears, even if all its rows failed
+    if (r[c_status] == "ok" && !r[c_err].empty()) {
+      const std::optional<double> e = io::parse_number(r[c_err]);
+      if (e) by_h[h].push_back(*e);
+    }
+  }
+  Rows out;
+  for (const auto& key : keys) {
+    std::vector<double> hs, errs;
+    for (const auto& [h, es] : groups[key]) {
+      if (es.empty()) continue;
+      double mean = 0.0;
+      for (double e : es) mean += e;
+      hs.push_back(h);
+      errs.push_back(mean / static_cast<double>(es.size()));
+    }
+    int used = 0;
+    const std::optional<double> slope = fit_order(hs, errs, &used);
+    double h_min = 0, h_max = 0, e_min = 0;
+    bool any = false;
+    for (std::size_t i = 0; i < hs.size(); ++i) {
+      if (!(hs[i] > 0.0 && std::isfinite(errs[i]) && errs[i] > 0.0)) continue;
+      if (!any || hs[i] < h_min) h_min = hs[i], e_min = errs[i];
+      if (!any || hs[i] > h_max) h_max = hs[i];
+      any = true;
+    }
+    std::vector<std::string> row = key;
+    row.push_back(slope ? num(*slope) : "");
+    row.push_back(std::to_string(used));
+    row.push_back(any ? num(h_min) : "");
+    row.push_back(any ? num(h_max) : "");
+    row.push_back(any ? num(e_min) : "");
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+std::set<std::string> span_studies_of(const SweepConfig& c) {
+  std::set<std::string> s;
+  for (const StudySpec& st : c.studies)
+    if (st.generator.span) s.insert(st.name);
+  return s;
+}
+
+bool has_h_axis(const Rows& table) {
+  const std::size_t c_h = column(table_columns(), "h");
+  return std::any_of(table.begin(), table.end(), [&](const auto& r) { return !r[c_h].empty(); });
+}
+
+// ------------------------------------------------------------ progress ----
+
+std::string duration_text(double s) {
+  char buf[64];
+  if (!std::isfinite(s)) return "?";
+  if (s < 100) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 3600) std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s) / 3600, (static_cast<int>(s) % 3600) / 60);
+  return buf;
+}
+
+/// Cells done / total, rate and ETA on stderr: a bar redrawn with \r on a
+/// terminal; plain lines at most once a second otherwise (logs, CI, Slurm).
+class Progress {
+ public:
+  Progress(ProgressMode mode, int total, int already_done)
+      : mode_(mode), total_(total), base_(already_done), start_(Clock::now()), last_(start_) {
+    if (mode_ == ProgressMode::Auto) mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::Auto : ProgressMode::Plain;
+  }
+  bool tty() const { return mode_ == ProgressMode::Auto; }
+
+  void update(int done_now) {
+    if (mode_ == ProgressMode::Off) return;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < (tty() ? 0.1 : 1.0)) return;
+    last_ = now;
+    draw(done_now);
+  }
+
+  void finish(int done_now, int failed) {
+    if (mode_ == ProgressMode::Off) return;
+    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (tty()) {
+      draw(done_now);
+      std::cerr << "\n";
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "[run] %d/%d cells done (%d now, in %.1f s), %d with failed methods\n",
+                  base_ + done_now, total_, done_now, el, failed);
+    std::cerr << buf << std::flush;
+  }
+
+ private:
+  void draw(int done_now) {
+    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int done = base_ + done_now;
+    const double rate = el > 0.0 ? done_now / el : 0.0;
+    const double eta = rate > 0.0 ? (total_ - done) / rate : NAN;
+    char stats[160];
+    std::snprintf(stats, sizeof stats, "%d/%d cells, %.2g cells/s, ETA %s", done, total_, rate,
+                  duration_text(eta).c_str());
+    if (tty()) {
+      constexpr int kWidth = 30;
+      const int filled = total_ > 0 ? kWidth * done / total_ : kWidth;
+      std::cerr << "\r[run] [" << std::string(static_cast<std::size_t>(filled), '#')
+                << std::string(static_cast<std::size_t>(kWidth - filled), '.') << "] " << stats << "\033[K"
+                << std::flush;
+    } else {
+      std::cerr << "[run] " << stats << "\n" << std::flush;
+    }
+  }
+
+  ProgressMode mode_;
+  int total_, base_;
+  Clock::time_point start_, last_;
+};
+
+// ------------------------------------------------------ the folder --------
+
+const std::vector<std::string>& owned_files() {
+  static const std::vector<std::string> v = {"table.csv", "convergence.csv", "orders.csv", "meta.json", "cells.csv"};
+  return v;
+}
+
+/// Whether `dir` holds anything but our lock.
+bool has_content(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return false;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename() != ".lock") return true;
+  return false;
+}
+
+Json read_meta(const std::string& dir) {
+  const std::string path = join_path(dir, "meta.json");
+  try {
+    return Json::parse(read_file(path));
+  } catch (const Json::exception& e) {
+    throw InputError(path, std::string("not a valid meta.json: ") + e.what());
+  }
+}
+
+/// Deletes what riembez wrote in `dir` (never anything else).
+void remove_owned(const std::string& dir) {
+  std::error_code ec;
+  for (const std::string& f : owned_files()) fs::remove(join_path(dir, f), ec);
+  const std::string cd = cells_dir(dir);
+  if (fs::exists(cd, ec)) {
+    for (const auto& e : fs::directory_iterator(cd, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0) fs::remove(e.path(), ec);
+      else if (name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    }
+    fs::remove(cd, ec);  // only if now empty
+  }
+}
+
+/// Temporaries of AtomicFile left by a killed run (".NAME.tmp.XXXXXX").
+void remove_stale_temporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const std::string& d : {dir, cells_dir(dir)}) {
+    if (!fs::exists(d, ec)) continue;
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    }
+  }
+}
+
+std::string shard_text(int K, int M) { return std::to_string(K) + "/" + std::to_string(M); }
+
+/// Decides whether the run may use `dir` (DESIGN.md "Sweeps": a finished
+/// cell is never rerun, results of different configs never mix). Returns
+/// the previous meta.json when resuming.
+std::optional<Json> check_folder(const std::string& dir, const std::string& hash, const RunOptions& o) {
+  const bool content = has_content(dir);
+  const bool ours = exists(join_path(dir, "meta.json"));
+  if (!content) return std::nullopt;
+  if (!ours)
+    throw InputError(dir, "the output folder is not empty and holds no riembez results (no meta.json); "
+                          "choose another --out");
+  const Json meta = read_meta(dir);
+  const std::string old_hash = meta.value("config_hash", "");
+  const std::string old_shard = meta.contains("shard") ? meta["shard"].value("text", "1/1") : "1/1";
+  if (o.overwrite) {
+    remove_owned(dir);
+    return std::nullopt;
+  }
+  if (old_hash != hash)
+    throw InputError(dir, "holds results of a different config (hash " + old_hash + " from " +
+                              meta.value("config_file", "?") + "; this config's hash is " + hash +
+                              "); riembez never mixes results: choose another --out, or --overwrite to delete them");
+  if (!o.resume)
+    throw InputError(dir, "already holds results of this config (hash " + hash +
+                              "); use --resume to finish or reassemble them, or --overwrite to start over");
+  if (old_shard != shard_text(o.shard_index, o.shard_count))
+    throw InputError(dir, "holds shard " + old_shard + " of this config, not shard " +
+                              shard_text(o.shard_index, o.shard_count) + "; resume it with --shard " + old_shard);
+  return meta;
+}
+
+Json meta_base(const SweepConfig& config) {
+  Json j;
+  j["riembez_meta"] = kMetaVersion;
+  j["config_name"] = config.name;
+  j["config_file"] = config.source;
+  j["config_files"] = config.files;
+  j["config_hash"] = config_hash(config);
+  j["config"] = Json::parse(resolved_config_json(config));
+  j["smoke"] = config.smoke;
+  return j;
+}
+
+Json count_json(int total, int done, int failed, int rows, int rows_failed) {
+  return {{"total", total}, {"done", done}, {"failed", failed}, {"rows", rows}, {"rows_failed", rows_failed}};
+}
+
+/// Reads every finished cell of `cells` in order and writes table.csv,
+/// convergence.csv, orders.csv. Returns the table rows.
+Rows assemble(const std::string& dir, const std::vector<Cell>& cells, const SweepConfig& config) {
+  Rows table, trace;
+  for (const Cell& c : cells) {
+    Rows rows = read_table(cell_file(dir, c.id), table_columns());
+    if (rows.size() != config.methods.size())
+      throw InputError(cell_file(dir, c.id), "holds " + std::to_string(rows.size()) + " rows, expected " +
+                                                 std::to_string(config.methods.size()) +
+                                                 " (one per method); delete it and --resume");
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (rows[k][column(table_columns(), "cell")] != c.id ||
+          rows[k][column(table_columns(), "method")] != config.methods[k].label)
+        throw InputError(cell_file(dir, c.id), "does not hold the rows of cell " + c.id + " in method order");
+    table.insert(table.end(), rows.begin(), rows.end());
+    if (exists(trace_file(dir, c.id))) {
+      Rows t = read_table(trace_file(dir, c.id), convergence_columns());
+      trace.insert(trace.end(), t.begin(), t.end());
+    }
+  }
+  io::write_file_atomic(join_path(dir, "table.csv"), csv_text(table_columns(), table));
+  io::write_file_atomic(join_path(dir, "convergence.csv"), csv_text(convergence_columns(), trace));
+  if (has_h_axis(table))
+    io::write_file_atomic(join_path(dir, "orders.csv"),
+                          csv_text(orders_columns(), compute_orders(table, span_studies_of(config))));
+  return table;
+}
+
+std::string make_temp_dir(const std::string& name) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/riembez-smoke-" + name + "-XXXXXX";
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  if (!::mkdtemp(buf.data())) throw Error("cannot create a temporary folder " + tmpl);
+  return buf.data();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- CSV -----
+
+std::string csv_field(const std::string& v) {
+  const bool quote = v.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!v.empty() && (v.front() == ' ' || v.back() == ' ' || v.front() == '\t' || v.back() == '\t'));
+  if (!quote) return v;
+  std::string out = "\"";
+  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string s;
+  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + csv_field(fields[i]);
+  return s + "\n";
+}
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& source) {
+  Rows rows;
+  std::vector<std::string> record;
+  std::string field;
+  int line = 1;
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  bool record_open = false;  // something of the current record has been read
+  while (i < n) {
+    const char c = text[i];
+    if (c == '"' && field.empty()) {
+      // A quoted field: runs to the matching quote; "" is a quote.
+      const int start_line = line;
+      ++i;
+      bool closed = false;
+      while (i < n) {
+        if (text[i] == '"') {
+          if (i + 1 < n && text[i + 1] == '"') {
+            field += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          closed = true;
+          break;
+        }
+        if (text[i] == '\n') ++line;
+        field += text[i++];
+      }
+      if (!closed) throw InputError(source + ":" + std::to_string(start_line), "unterminated quoted field");
+      if (i < n && text[i] != ',' && text[i] != '\n' && text[i] != '\r')
+        throw InputError(source + ":" + std::to_string(line), "unexpected character after a closing quote");
+      record_open = true;
+      continue;
+    }
+    if (c == ',') {
+      record.push_back(std::move(field));
+      field.clear();
+      record_open = true;
+      ++i;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
+      ++i;
+      if (record_open || !field.empty()) {
+        record.push_back(std::move(field));
+        rows.push_back(std::move(record));
+      }
+      field.clear();
+      record.clear();
+      record_open = false;
+      ++line;
+    } else {
+      field += c;
+      record_open = true;
+      ++i;
+    }
+  }
+  if (record_open || !field.empty()) {
+    record.push_back(std::move(field));
+    rows.push_back(std::move(record));
+  }
+  return rows;
+}
+
+// -------------------------------------------------------------- formats ---
+
+const std::vector<std::string>& table_columns() {
+  static const std::vector<std::string> v = [] {
+    std::vector<std::string> c = {"config", "study", "cell", "generator",     "manifold", "n",     "N",
+                                  "sigma",  "h",     "seed", "data_diameter", "method",   "status"};
+    for (const std::string& m : metric_columns()) c.push_back(m);
+    c.push_back("error");
+    return c;
+  }();
+  return v;
+}
+
+const std::vector<std::string>& convergence_columns() {
+  static const std::vector<std::string> v = {"config",        "study",     "cell",      "method",   "iteration",
+                                             "cost",          "gradient_norm", "step_norm", "elapsed_s"};
+  return v;
+}
+
+const std::vector<std::string>& orders_columns() {
+  static const std::vector<std::string> v = {"config", "study", "manifold", "n",     "N",     "sigma",
+                                             "method", "order", "points",   "h_min", "h_max", "err_h_min"};
+  return v;
+}
+
+std::optional<double> fit_order(const std::vector<double>& h, const std::vector<double>& err, int* used) {
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < h.size() && i < err.size(); ++i)
+    if (h[i] > 0.0 && std::isfinite(h[i]) && std::isfinite(err[i]) && err[i] > 0.0) {
+      x.push_back(std::log(h[i]));
+      y.push_back(std::log(err[i]));
+    }
+  if (used) *used = static_cast<int>(x.size());
+  if (x.size() < 2) return std::nullopt;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
+  mx /= static_cast<double>(x.size());
+  my /= static_cast<double>(x.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  if (!(sxx > 0.0)) return std::nullopt;
+  return sxy / sxx;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto to_int = [&](const std::string& s) {
+    if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw InputError("--shard", "expected K/M (e.g. 2/8), got '" + text + "'");
+    return std::stoi(s);
+  };
+  if (slash == std::string::npos) throw InputError("--shard", "expected K/M (e.g. 2/8), got '" + text + "'");
+  const int K = to_int(text.substr(0, slash)), M = to_int(text.substr(slash + 1));
+  if (M < 1 || K < 1 || K > M) throw InputError("--shard", "expected K/M with 1 <= K <= M, got '" + text + "'");
+  return {K, M};
+}
+
+// ---------------------------------------------------------------- run -----
+
+SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
+  const auto wall_start = Clock::now();
+  if (o.out_dir.empty()) throw InputError("--out", "no output folder given");
+  const std::vector<Cell> all = expand_grid(config);
+  const std::vector<Cell> cells = shard_cells(all, o.shard_index, o.shard_count);
+  const std::string dir = o.out_dir;
+  const std::string hash = config_hash(config);
+
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError(dir, "cannot create the output folder: " + ec.message());
+  DirLock lock(dir);
+  const std::optional<Json> previous = check_folder(dir, hash, o);
+  fs::create_directories(cells_dir(dir), ec);
+  if (ec) throw InputError(cells_dir(dir), "cannot create the folder: " + ec.message());
+  remove_stale_temporaries(dir);
+
+  std::vector<Cell> pending;
+  int skipped = 0;
+  for (const Cell& c : cells) {
+    if (exists(cell_file(dir, c.id))) ++skipped;
+    else pending.push_back(c);
+  }
+
+  // meta.json first: from now on the folder says which config it belongs to.
+  Json meta = meta_base(config);
+  const Json git = git_info(config);
+  if (previous && previous->contains("git") && (*previous)["git"].value("commit", "") != git.value("commit", ""))
+    std::cerr << "[run] warning: resuming results of commit " << (*previous)["git"].value("commit", "?")
+              << " with commit " << git.value("commit", "?") << "\n";
+  meta["git"] = git;
+  meta["versions"] = versions();
+  meta["machine"] = machine();
+  meta["shard"] = {{"index", o.shard_index}, {"count", o.shard_count}, {"text", shard_text(o.shard_index, o.shard_count)}};
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  meta["jobs"] = jobs;
+  meta["first_start_time"] = previous ? previous->value("first_start_time", previous->value("start_time", utc_now()))
+                                      : utc_now();
+  meta["start_time"] = utc_now();
+  meta["end_time"] = nullptr;
+  meta["invocations"] = previous ? previous->value("invocations", 1) + 1 : 1;
+  meta["status"] = "running";
+  meta["cells"] = count_json(static_cast<int>(cells.size()), skipped, 0, 0, 0);
+  meta["cells_in_config"] = static_cast<int>(all.size());
+  io::write_file_atomic(join_path(dir, "meta.json"), meta.dump(2) + "\n");
+  io::write_file_atomic(join_path(dir, "cells.csv"), plan_csv(config, all));
+
+  const int to_run = o.max_cells >= 0 ? std::min<int>(o.max_cells, static_cast<int>(pending.size()))
+                                      : static_cast<int>(pending.size());
+  Progress progress(o.progress, static_cast<int>(cells.size()), skipped);
+  if (o.progress != ProgressMode::Off)
+    std::cerr << "[run] " << config.name << (config.smoke ? " (smoke)" : "") << ": " << cells.size() << " cells"
+              << (o.shard_count > 1 ? " of shard " + shard_text(o.shard_index, o.shard_count) : std::string())
+              << " x " << config.methods.size() << " methods, " << skipped << " already done, " << jobs
+              << " jobs -> " << dir << "\n";
+
+  std::atomic<int> next{0}, done{0}, failed_now{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::exception_ptr first_error;
+  auto worker = [&] {
+    while (!stop) {
+      const int k = next.fetch_add(1);
+      if (k >= to_run) break;
+      try {
+        const CellOutput out = compute_cell(config, pending[static_cast<std::size_t>(k)]);
+        write_cell(dir, pending[static_cast<std::size_t>(k)], out);
+        if (out.failed) ++failed_now;
+      } catch (...) {
+        std::lock_guard<std::mutex> g(mutex);
+        if (!first_error) first_error = std::current_exception();
+        stop = true;
+      }
+      ++done;
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min(jobs, std::max(1, to_run)); ++t) threads.emplace_back(worker);
+  {
+    std::unique_lock<std::mutex> g(mutex);
+    while (done < to_run && !stop) {
+      cv.wait_for(g, std::chrono::milliseconds(100));
+      g.unlock();
+      progress.update(done);
+      g.lock();
+    }
+  }
+  for (auto& t : threads) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+
+  SweepReport report;
+  report.out_dir = dir;
+  report.cells_total = static_cast<int>(cells.size());
+  report.cells_run = to_run;
+  report.cells_skipped = skipped;
+  report.cells_done = skipped + to_run;
+  if (report.cells_done < report.cells_total) {  // max_cells: stopped as if killed
+    report.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    return report;
+  }
+
+  const Rows table = assemble(dir, cells, config);
+  const std::size_t c_cell = column(table_columns(), "cell"), c_status = column(table_columns(), "status");
+  std::set<std::string> failed_cells;
+  for (const auto& r : table)
+    if (r[c_status] != "ok") {
+      failed_cells.insert(r[c_cell]);
+      ++report.rows_failed;
+    }
+  report.rows = static_cast<int>(table.size());
+  report.cells_failed = static_cast<int>(failed_cells.size());
+  report.complete = true;
+  progress.finish(to_run, report.cells_failed);
+
+  meta["end_time"] = utc_now();
+  meta["status"] = "complete";
+  meta["cells"] = count_json(report.cells_total, report.cells_done, report.cells_failed, report.rows, report.rows_failed);
+  meta["cells"]["run_now"] = to_run;
+  meta["cells"]["skipped"] = skipped;
+  io::write_file_atomic(join_path(dir, "meta.json"), meta.dump(2) + "\n");
+  report.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return report;
+}
+
+int run_sweep_command(const SweepArgs& a) {
+  SweepConfig config = load_config(a.config);
+  if (a.smoke) config = smoke_variant(config);
+  RunOptions o;
+  if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = parse_shard(a.shard);
+  if (a.jobs < 0) throw InputError("--jobs", "must be >= 0 (0: one per core)");
+  if (a.resume && a.overwrite) throw InputError("--resume", "--resume and --overwrite contradict each other");
+  o.jobs = a.jobs;
+  o.resume = a.resume;
+  o.overwrite = a.overwrite;
+  o.progress = a.quiet ? ProgressMode::Off : ProgressMode::Auto;
+  o.out_dir = !a.out.empty() ? a.out : a.smoke ? make_temp_dir(config.name) : config.default_output();
+  const SweepReport r = run_sweep(config, o);
+  if (!a.quiet)
+    std::cerr << "[run] wrote " << join_path(r.out_dir, "table.csv") << " (" << r.rows << " rows, " << r.rows_failed
+              << " with status != ok) in " << duration_text(r.wall_s) << "\n";
+  return 0;
+}
+
+// -------------------------------------------------------------- merge -----
+
+int merge_command(const MergeArgs& a) {
+  if (a.dirs.empty()) throw InputError("merge", "no shard folders given");
+  if (a.out.empty()) throw InputError("merge", "no output folder given");
+  struct Shard {
+    std::string dir;
+    Json meta;
+    Rows table, trace;
+  };
+  std::vector<Shard> shards;
+  std::string plan_text;
+  std::error_code ec;
+  for (const std::string& d : a.dirs) {
+    if (fs::exists(a.out, ec) && fs::exists(d, ec) && fs::equivalent(a.out, d, ec))
+      throw InputError(a.out, "the merge output cannot be one of the shard folders");
+    if (!exists(join_path(d, "meta.json"))) throw InputError(d, "not a riembez results folder (no meta.json)");
+    Shard s;
+    s.dir = d;
+    s.meta = read_meta(d);
+    if (s.meta.value("status", "") != "complete") {
+      const Json cells = s.meta.value("cells", Json::object());
+      throw InputError(d, "shard " + (s.meta.contains("shard") ? s.meta["shard"].value("text", "?") : "?") +
+                              " is not finished (" + std::to_string(cells.value("done", 0)) + "/" +
+                              std::to_string(cells.value("total", 0)) + " cells); finish it with --resume");
+    }
+    if (!shards.empty() && s.meta.value("config_hash", "") != shards.front().meta.value("config_hash", ""))
+      throw InputError(d, "comes from a different config (hash " + s.meta.value("config_hash", "") + ") than " +
+                              shards.front().dir + " (hash " + shards.front().meta.value("config_hash", "") + ")");
+    const std::string p = read_file(join_path(d, "cells.csv"));
+    if (!shards.empty() && p != plan_text)
+      throw InputError(d, "its cell plan (cells.csv) differs from that of " + shards.front().dir);
+    plan_text = p;
+    s.table = read_table(join_path(d, "table.csv"), table_columns());
+    s.trace = read_table(join_path(d, "convergence.csv"), convergence_columns());
+    shards.push_back(std::move(s));
+  }
+
+  // The plan: every cell of the config, in order.
+  Rows plan = parse_csv(plan_text, join_path(shards.front().dir, "cells.csv"));
+  if (plan.empty() || plan.front() != plan_columns())
+    throw InputError(join_path(shards.front().dir, "cells.csv"), "unexpected header");
+  plan.erase(plan.begin());
+  std::map<std::string, std::size_t> order;
+  for (std::size_t i = 0; i < plan.size(); ++i) order[plan[i][1]] = i;
+
+  const std::size_t c_cell = column(table_columns(), "cell");
+  std::vector<int> owner(plan.size(), -1);
+  std::vector<Rows> rows_of(plan.size()), trace_of(plan.size());
+  for (std::size_t si = 0; si < shards.size(); ++si) {
+    std::set<std::size_t> mine;
+    for (const auto& r : shards[si].table) {
+      auto it = order.find(r[c_cell]);
+      if (it == order.end())
+        throw InputError(join_path(shards[si].dir, "table.csv"), "cell " + r[c_cell] + " is not in the plan");
+      const std::size_t i = it->second;
+      if (owner[i] >= 0 && owner[i] != static_cast<int>(si))
+        throw InputError(shards[si].dir, "cell " + r[c_cell] + " (index " + plan[i][0] + ") is also in " +
+                                             shards[static_cast<std::size_t>(owner[i])].dir +
+                                             ": the shards overlap (each cell must come from exactly one)");
+      owner[i] = static_cast<int>(si);
+      rows_of[i].push_back(r);
+    }
+    const std::size_t t_cell = column(convergence_columns(), "cell");
+    for (const auto& r : shards[si].trace) {
+      auto it = order.find(r[t_cell]);
+      if (it != order.end()) trace_of[it->second].push_back(r);
+    }
+  }
+  std::vector<std::string> missing;
+  for (std::size_t i = 0; i < plan.size(); ++i)
+    if (owner[i] < 0) missing.push_back(plan[i][0]);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < missing.size() && k < 10; ++k) list += (k ? ", " : "") + missing[k];
+    throw InputError("merge", std::to_string(missing.size()) + " of " + std::to_string(plan.size()) +
+                                  " cells are in none of the folders (indices " + list +
+                                  (missing.size() > 10 ? ", ..." : "") + "): a shard is missing");
+  }
+
+  Rows table, trace;
+  int rows_failed = 0;
+  std::set<std::string> failed_cells;
+  const std::size_t c_status = column(table_columns(), "status");
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    for (const auto& r : rows_of[i]) {
+      table.push_back(r);
+      if (r[c_status] != "ok") ++rows_failed, failed_cells.insert(r[c_cell]);
+    }
+    trace.insert(trace.end(), trace_of[i].begin(), trace_of[i].end());
+  }
+
+  // OUT: new, or a previous merge of the same config.
+  const std::string hash = shards.front().meta.value("config_hash", "");
+  if (has_content(a.out)) {
+    if (!exists(join_path(a.out, "meta.json")))
+      throw InputError(a.out, "the merge output folder is not empty and holds no riembez results");
+    const Json old = read_meta(a.out);
+    if (old.value("config_hash", "") != hash)
+      throw InputError(a.out, "holds results of a different config (hash " + old.value("config_hash", "") + ")");
+    if (!old.contains("merged_from"))
+      throw InputError(a.out, "holds the results of a run, not of a merge; choose another output folder");
+  }
+  fs::create_directories(a.out, ec);
+  if (!fs::is_directory(a.out)) throw InputError(a.out, "cannot create the folder");
+
+  std::set<std::string> span_studies;
+  for (const auto& st : shards.front().meta["config"].value("studies", Json::array()))
+    if (st.contains("generator") && st["generator"].contains("span") && !st["generator"]["span"].is_null())
+      span_studies.insert(st.value("name", ""));
+
+  const std::string start = utc_now();
+  io::write_file_atomic(join_path(a.out, "table.csv"), csv_text(table_columns(), table));
+  io::write_file_atomic(join_path(a.out, "convergence.csv"), csv_text(convergence_columns(), trace));
+  if (has_h_axis(table))
+    io::write_file_atomic(join_path(a.out, "orders.csv"), csv_text(orders_columns(), compute_orders(table, span_studies)));
+  io::write_file_atomic(join_path(a.out, "cells.csv"), plan_text);
+
+  Json meta = shards.front().meta;
+  for (const char* k : {"jobs", "invocations", "first_start_time", "shard"}) meta.erase(k);
+  Json from = Json::array();
+  std::set<std::string> commits;
+  for (const Shard& s : shards) {
+    from.push_back({{"dir", s.dir},
+                    {"shard", s.meta.contains("shard") ? s.meta["shard"] : Json(nullptr)},
+                    {"git", s.meta.value("git", Json::object())},
+                    {"machine", s.meta.value("machine", Json::object())},
+                    {"start_time", s.meta.value("start_time", "")},
+                    {"end_time", s.meta.value("end_time", "")},
+                    {"cells", s.meta.value("cells", Json::object())}});
+    commits.insert(s.meta.value("git", Json::object()).value("commit", "unknown"));
+  }
+  if (commits.size() > 1)
+    std::cerr << "[merge] warning: the shards were run from different commits (see meta.json merged_from)\n";
+  meta["merged_from"] = from;
+  meta["git"]["commit"] = commits.size() == 1 ? *commits.begin() : "mixed";
+  meta["versions"] = versions();
+  meta["machine"] = machine();
+  meta["start_time"] = start;
+  meta["end_time"] = utc_now();
+  meta["status"] = "complete";
+  meta["cells"] = count_json(static_cast<int>(plan.size()), static_cast<int>(plan.size()),
+                             static_cast<int>(failed_cells.size()), static_cast<int>(table.size()), rows_failed);
+  io::write_file_atomic(join_path(a.out, "meta.json"), meta.dump(2) + "\n");
+  if (!a.quiet)
+    std::cerr << "[merge] " << shards.size() << " folders, " << plan.size() << " cells, " << table.size()
+              << " rows -> " << join_path(a.out, "table.csv") << "\n";
+  return 0;
+}
+
+}  // namespace riembez::experiments

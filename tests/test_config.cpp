@@ -1,0 +1,486 @@
+// Sweep configs (lib/experiments/config): parsing, every error case naming
+// the key and the line, ranges, grid expansion (counts, order, stable ids),
+// shards, smoke grids, `base:` inheritance and the config hash.
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "riembez/core/error.hpp"
+#include "riembez/experiments/config.hpp"
+
+namespace riembez::experiments {
+namespace {
+
+using ::testing::HasSubstr;
+
+/// A fresh folder under $TMPDIR, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    std::string t = (std::getenv("TMPDIR") ? std::string(std::getenv("TMPDIR")) : std::string("/tmp")) +
+                    "/riembez-test-config-XXXXXX";
+    path_ = ::mkdtemp(t.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string p = path_ + "/" + name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  std::string path_;
+};
+
+const char* kMinimal = R"(name: t
+methods: [sa-c1, sa-c2]
+generator: random-walk
+grid:
+  N: [4, 8]
+  sigma: [0.5]
+)";
+
+/// Parses `yaml` as "cfg.yaml" and expects an InputError at cfg.yaml:LINE
+/// whose message contains every `parts`.
+void expect_error(const std::string& yaml, int line, const std::vector<std::string>& parts) {
+  SCOPED_TRACE(yaml);
+  try {
+    parse_config(yaml, "cfg.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "cfg.yaml:" + std::to_string(line)) << e.what();
+    for (const std::string& p : parts) EXPECT_THAT(e.problem(), HasSubstr(p)) << e.what();
+  }
+}
+
+// ------------------------------------------------------------- parsing ----
+
+TEST(Config, MinimalConfigGetsSeededDefaults) {
+  const SweepConfig c = parse_config(kMinimal, "cfg.yaml");
+  EXPECT_EQ(c.name, "t");
+  EXPECT_EQ(c.family, "SO");
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].name, "sa-c1");
+  EXPECT_EQ(c.methods[0].label, "sa-c1");
+  ASSERT_EQ(c.studies.size(), 1u);
+  const StudySpec& s = c.studies[0];
+  EXPECT_EQ(s.name, "main");
+  EXPECT_EQ(s.generator.kind, GeneratorKind::RandomWalk);
+  EXPECT_EQ(s.grid.n, std::vector<int>({3}));
+  EXPECT_EQ(s.grid.N, std::vector<int>({4, 8}));
+  EXPECT_EQ(s.grid.seeds, std::vector<std::uint64_t>({1}));
+  EXPECT_TRUE(s.grid.h.empty());
+  EXPECT_EQ(c.metrics, metric_columns());  // default: all
+  EXPECT_EQ(c.default_output(), "results/t");
+  // default smoke grid: the first value of every axis
+  EXPECT_EQ(s.smoke.N, std::vector<int>({4}));
+  EXPECT_EQ(s.smoke.sigma, std::vector<double>({0.5}));
+}
+
+TEST(Config, NameDefaultsToTheFileStem) {
+  const SweepConfig c = parse_config("methods: sa-c1\ngenerator: paper-fig1\n", "dir/my-sweep.yaml");
+  EXPECT_EQ(c.name, "my-sweep");
+  EXPECT_EQ(c.default_output(), "results/my-sweep");
+}
+
+TEST(Config, MethodLabelsAndOptions) {
+  const SweepConfig c = parse_config(R"(name: t
+methods:
+  - sa-c1
+  - name: sa-c2
+    label: sa-c2-tuned
+    options: {tolerance: 1e-8, iterations: 50}
+generator: paper-fig1
+)",
+                                     "cfg.yaml");
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[1].name, "sa-c2");
+  EXPECT_EQ(c.methods[1].label, "sa-c2-tuned");
+  EXPECT_EQ(c.methods[1].options.get_string("tolerance", ""), "1e-8");
+  EXPECT_EQ(c.methods[1].options.get_int("iterations", 0), 50);
+}
+
+TEST(Config, MetricsSubsetKeepsTheFixedOrderAndTurnsOffTiming) {
+  const SweepConfig c =
+      parse_config("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nmetrics: [msa, interp_err_max]\n", "cfg.yaml");
+  EXPECT_EQ(c.metrics, std::vector<std::string>({"interp_err_max", "msa"}));
+  EXPECT_EQ(c.metric_options.eval_samples, 0);  // eval_ns not wanted: not measured
+}
+
+// ------------------------------------------------- errors: key and line ---
+
+TEST(ConfigErrors, UnknownTopLevelKey) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\ngrids: {}\n", 4, {"grids", "unknown key", "grid"});
+}
+
+TEST(ConfigErrors, UnknownGridKey) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n  sigma: 1\n  M: 3\n", 7,
+               {"grid.M", "unknown key"});
+}
+
+TEST(ConfigErrors, WrongTypes) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: abc\n  sigma: 1\n", 5,
+               {"grid.N", "expected an integer", "abc"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4.5\n  sigma: 1\n", 5,
+               {"grid.N", "expected an integer"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: \"4\"\n  sigma: 1\n", 5,
+               {"grid.N", "expected an integer"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n  sigma: [0.5, big]\n", 6,
+               {"grid.sigma[1]", "expected a number", "big"});
+  expect_error("name: t\nmethods: {sa-c1: 1}\ngenerator: paper-fig1\n", 2, {"methods", "a non-empty list"});
+  expect_error("name: t\nmethods:\n  - label: x\ngenerator: paper-fig1\n", 3, {"methods[0]", "missing key 'name'"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator:\n  kind: random-walk\n  random_start: maybe\ngrid: {N: 4, sigma: 1}\n",
+               5, {"generator.random_start", "true or false"});
+  expect_error("name: t\nmethods:\n  - name: sa-c1\n    options: {x: [1, 2]}\ngenerator: paper-fig1\n", 4,
+               {"methods[0].options.x", "expected a text value"});
+  expect_error("name: [t]\nmethods: sa-c1\ngenerator: paper-fig1\n", 1, {"name", "expected a text value"});
+}
+
+TEST(ConfigErrors, ImpossibleValues) {
+  const std::string head = "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n";
+  expect_error(head + "  N: 0\n  sigma: 1\n", 5, {"grid.N", ">= 1", "got 0"});
+  expect_error(head + "  N:\n    - 3\n    - -2\n  sigma: 1\n", 7, {"grid.N", ">= 1", "got -2"});
+  expect_error(head + "  N: 4\n  sigma: -0.1\n", 6, {"grid.sigma", ">= 0", "-0.1"});
+  expect_error(head + "  n: [3, 1]\n  N: 4\n  sigma: 1\n", 5, {"grid.n", ">= 2", "SO(n)"});
+  expect_error(head + "  N: 4\n  sigma: 1\n  seeds: 0\n", 7, {"grid.seeds", "count"});
+  expect_error(head + "  N: [4, 4]\n  sigma: 1\n", 5, {"grid.N", "appears twice"});
+  expect_error(head + "  N: 4\n  sigma: nan\n", 6, {"grid.sigma", "finite"});
+  // R^1 is fine where SO(1) is not
+  EXPECT_NO_THROW(parse_config("name: t\nmanifold: R\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  n: 1\n  N: 4\n"
+                               "  sigma: 1\n",
+                               "cfg.yaml"));
+  expect_error("name: t\nmanifold: S\nmethods: sa-c1\ngenerator: paper-fig1\n", 2, {"manifold", "SO or R"});
+  expect_error("name: a b\nmethods: sa-c1\ngenerator: paper-fig1\n", 1, {"name", "not a valid name"});
+}
+
+TEST(ConfigErrors, UnknownMethodListsTheKnownOnes) {
+  expect_error("name: t\nmethods:\n  - sa-c1\n  - sa-c3\ngenerator: paper-fig1\n", 4,
+               {"methods[1]", "unknown method 'sa-c3'", "sa-c1", "sa-c2-printed", "sa-c2"});
+  expect_error("name: t\nmethods: []\ngenerator: paper-fig1\n", 2, {"methods", "non-empty"});
+  expect_error("name: t\ngenerator: paper-fig1\n", 1, {"methods", "missing"});
+  expect_error("name: t\nmethods: [sa-c1, sa-c1]\ngenerator: paper-fig1\n", 2, {"methods[1]", "appears twice"});
+}
+
+TEST(ConfigErrors, UnknownGeneratorAndAxesThatDoNotApply) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: brownian\n", 3,
+               {"generator", "unknown generator 'brownian'", "random-walk", "smooth", "file", "paper-fig1"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: {kind: walk}\n", 3, {"generator.kind", "unknown generator"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n  sigma: 1\n  h: 0.1\n", 7,
+               {"grid.h", "does not apply", "random-walk"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\ngrid:\n  N: 4\n", 5,
+               {"grid.N", "does not apply", "one cell"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: {kind: smooth, speed: 1, spin: 2}\ngrid: {N: 4, h: 0.1}\n", 3,
+               {"generator.spin", "unknown key"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: file\n", 3, {"generator", "needs a path"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: {kind: file, path: /nonexistent/x.csv}\n", 3,
+               {"generator.path", "cannot read"});
+  expect_error("name: t\nmanifold: R\nmethods: sa-c1\ngenerator: paper-fig1\n", 4, {"generator", "SO(3)"});
+}
+
+TEST(ConfigErrors, MissingAxes) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n", 5, {"grid.sigma", "missing"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: smooth\ngrid:\n  N: 4\n", 5, {"grid.h", "missing"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\n", 1, {"grid.N", "missing"});
+}
+
+TEST(ConfigErrors, BadRanges) {
+  const std::string head = "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  sigma: 1\n";
+  expect_error(head + "  N: {from: 8, to: 4, step: 2}\n", 6, {"grid.N.step", "point from"});
+  expect_error(head + "  N: {from: 4, to: 8, stride: 2}\n", 6, {"grid.N.stride", "unknown key"});
+  expect_error(head + "  N: {from: 4, step: 2}\n", 6, {"grid.N", "'from' and 'to'"});
+  expect_error(head + "  N: {from: 4, to: 64, factor: 0.5}\n", 6, {"grid.N.factor", "> 1"});
+  expect_error(head + "  N: {from: 4, to: 64, step: 2, factor: 2}\n", 6, {"grid.N", "not both"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n  sigma: {from: 0, to: 1}\n", 6,
+               {"grid.sigma", "needs 'step' or 'factor'"});
+}
+
+TEST(ConfigErrors, YamlStructure) {
+  expect_error("name: t\nmethods: [sa-c1\ngenerator: paper-fig1\n", 3, {"not valid YAML"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nname: u\n", 4, {"duplicate key 'name'"});
+  expect_error("- a\n- b\n", 1, {"a map of keys"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nstudies:\n  - name: a\n    generator: paper-fig1\n", 3,
+               {"generator", "not both"});
+  expect_error("name: t\nmethods: sa-c1\nstudies:\n  - name: a\n    generator: paper-fig1\n  - name: a\n"
+               "    generator: paper-fig1\n",
+               6, {"studies[1]", "appears twice"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nmetrics: [msa, jerk]\n", 4,
+               {"metrics[1]", "unknown metric 'jerk'", "interp_err_max"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nmetric_options: {eval_samples: -1}\n", 4,
+               {"metric_options.eval_samples"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid: {N: 4, sigma: 1}\nsmoke: {N: 0}\n", 5,
+               {"smoke.N", ">= 1"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid: {N: 4, sigma: 1}\nsmoke: {h: 1}\n", 5,
+               {"smoke.h", "does not apply"});
+}
+
+TEST(ConfigErrors, SpanMustGiveAWholeN) {
+  expect_error("name: t\nmethods: sa-c1\ngenerator: {kind: smooth, span: 1}\ngrid:\n  h: [0.5, 0.3]\n", 5,
+               {"grid.h", "whole number"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: {kind: smooth, span: 1}\ngrid:\n  h: 0.5\n  N: 4\n", 6,
+               {"grid.N", "does not apply", "span / h"});
+}
+
+// --------------------------------------------------------------- ranges ---
+
+TEST(ConfigRanges, ArithmeticAndGeometric) {
+  const SweepConfig c = parse_config(R"(name: t
+methods: sa-c1
+generator: random-walk
+grid:
+  n: {from: 2, to: 8}
+  N: {from: 3, to: 12, step: 3}
+  sigma: {from: 0.05, to: 2.5, step: 0.05}
+  seeds: 3
+)",
+                                     "cfg.yaml");
+  const GridSpec& g = c.studies[0].grid;
+  EXPECT_EQ(g.n, std::vector<int>({2, 3, 4, 5, 6, 7, 8}));  // integer step defaults to 1
+  EXPECT_EQ(g.N, std::vector<int>({3, 6, 9, 12}));
+  ASSERT_EQ(g.sigma.size(), 50u);
+  EXPECT_EQ(g.sigma[1], 0.1);  // decimal values, not 0.1 + rounding
+  EXPECT_EQ(g.sigma[2], 0.15);
+  EXPECT_EQ(g.sigma.back(), 2.5);
+  EXPECT_EQ(g.seeds, std::vector<std::uint64_t>({1, 2, 3}));  // a count: 1..k
+
+  const SweepConfig d = parse_config(R"(name: t
+methods: sa-c1
+generator: smooth
+grid:
+  N: {from: 4, to: 64, factor: 2}
+  h: {from: 0.5, to: 0.015625, factor: 0.5}
+  seeds: [7, 3]
+  n: {from: 6, to: 2, step: -2}
+)",
+                                     "cfg.yaml");
+  const GridSpec& h = d.studies[0].grid;
+  EXPECT_EQ(h.N, std::vector<int>({4, 8, 16, 32, 64}));
+  EXPECT_EQ(h.h, std::vector<double>({0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625}));
+  EXPECT_EQ(h.seeds, std::vector<std::uint64_t>({7, 3}));  // a list: as given
+  EXPECT_EQ(h.n, std::vector<int>({6, 4, 2}));
+
+  // integer geometric ranges round and drop repeats
+  const SweepConfig e = parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: {from: 3, to: 20, factor: 1.5}\n  sigma: 1\n",
+      "cfg.yaml");
+  EXPECT_EQ(e.studies[0].grid.N, std::vector<int>({3, 5, 7, 10, 15}));
+}
+
+// ------------------------------------------------------ grid expansion ----
+
+TEST(GridExpansion, CountOrderAndIndices) {
+  const SweepConfig c = parse_config(R"(name: t
+methods: [sa-c1]
+generator: random-walk
+grid:
+  n: [3, 4]
+  N: [4, 8, 16]
+  sigma: [0.1, 0.5]
+  seeds: 2
+)",
+                                     "cfg.yaml");
+  const std::vector<Cell> cells = expand_grid(c);
+  ASSERT_EQ(cells.size(), 2u * 3u * 2u * 2u);
+  for (std::size_t i = 0; i < cells.size(); ++i) EXPECT_EQ(cells[i].index, static_cast<int>(i));
+  // n outermost, then N, sigma, seed fastest
+  EXPECT_EQ(cells[0].n, 3);
+  EXPECT_EQ(cells[0].N, 4);
+  EXPECT_EQ(*cells[0].sigma, 0.1);
+  EXPECT_EQ(*cells[0].seed, 1u);
+  EXPECT_EQ(*cells[1].seed, 2u);
+  EXPECT_EQ(*cells[2].sigma, 0.5);
+  EXPECT_EQ(cells[4].N, 8);
+  EXPECT_EQ(cells[12].n, 4);
+  EXPECT_EQ(cells[12].manifold, "SO(4)");
+  EXPECT_FALSE(cells[0].h.has_value());
+  std::set<std::string> ids;
+  for (const Cell& cell : cells) {
+    EXPECT_EQ(cell.id.size(), 16u);
+    ids.insert(cell.id);
+  }
+  EXPECT_EQ(ids.size(), cells.size());
+}
+
+TEST(GridExpansion, IdsSurviveAddingAMethodOrAGridValue) {
+  const std::vector<Cell> a = expand_grid(parse_config(kMinimal, "cfg.yaml"));
+  const std::vector<Cell> b = expand_grid(parse_config(R"(name: other-name
+methods: [sa-c2-printed, sa-c1, sa-c2]
+generator: random-walk
+grid:
+  N: [2, 4, 8]
+  sigma: [0.5]
+)",
+                                                       "cfg.yaml"));
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(a[0].id, b[1].id);  // N = 4, at another index now
+  EXPECT_EQ(a[1].id, b[2].id);
+  EXPECT_NE(b[0].id, b[1].id);
+  // and ids depend on the data: another generator parameter, another id
+  const std::vector<Cell> c = expand_grid(parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: {kind: random-walk, random_start: true}\ngrid: {N: [4, 8], sigma: 0.5}\n",
+      "cfg.yaml"));
+  EXPECT_NE(a[0].id, c[0].id);
+}
+
+TEST(GridExpansion, StudiesFileAndPaperFig1) {
+  const std::string data = std::string(RIEMBEZ_SOURCE_DIR) + "/configs/data/paper-fig1.csv";
+  const SweepConfig c = parse_config(R"(name: t
+methods: sa-c1
+studies:
+  - name: fig1
+    generator: paper-fig1
+  - name: user
+    generator: {kind: file, path: )" + data + R"(}
+  - name: walk
+    generator: random-walk
+    grid: {N: [4, 5], sigma: 1}
+    smoke: {N: 5}
+  - name: conv
+    generator: {kind: smooth, span: 2}
+    grid: {h: [0.5, 0.25], n: [2, 3]}
+)",
+                                     "cfg.yaml");
+  const std::vector<Cell> cells = expand_grid(c);
+  ASSERT_EQ(cells.size(), 1u + 1u + 2u + 4u);
+  EXPECT_EQ(cells[0].study, 0);
+  EXPECT_EQ(cells[0].manifold, "SO(3)");
+  EXPECT_EQ(cells[0].N, 3);
+  EXPECT_EQ(cells[1].study, 1);
+  EXPECT_EQ(cells[1].N, 3);  // four rotations in the file
+  EXPECT_EQ(cells[2].study, 2);
+  EXPECT_EQ(cells[4].N, 4);  // span 2 / h 0.5
+  EXPECT_EQ(cells[5].N, 8);
+  EXPECT_EQ(cells[6].manifold, "SO(3)");
+  // the Fig. 1 study and the same data from the file are different cells
+  EXPECT_NE(cells[0].id, cells[1].id);
+
+  const std::vector<Cell> smoke = expand_grid(smoke_variant(c));
+  ASSERT_EQ(smoke.size(), 1u + 1u + 1u + 1u);
+  EXPECT_EQ(smoke[2].N, 5);
+  EXPECT_EQ(*smoke[3].h, 0.5);
+  EXPECT_EQ(smoke[3].n, 2);
+}
+
+TEST(GridExpansion, ShardsPartitionTheCells) {
+  const SweepConfig c = parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid: {N: [4, 5, 6, 7], sigma: [0.1, 0.2], seeds: 3}\n",
+      "cfg.yaml");
+  const std::vector<Cell> cells = expand_grid(c);
+  ASSERT_EQ(cells.size(), 24u);
+  std::multiset<int> seen;
+  for (int K = 1; K <= 5; ++K)
+    for (const Cell& cell : shard_cells(cells, K, 5)) {
+      EXPECT_EQ(cell.index % 5, K - 1);
+      seen.insert(cell.index);
+    }
+  ASSERT_EQ(seen.size(), cells.size());
+  for (int i = 0; i < 24; ++i) EXPECT_EQ(seen.count(i), 1u);
+  EXPECT_THROW(shard_cells(cells, 0, 3), InputError);
+  EXPECT_THROW(shard_cells(cells, 4, 3), InputError);
+}
+
+// ----------------------------------------------------------------- hash ---
+
+TEST(ConfigHash, StableUnderFormattingAndSensitiveToTheSweep) {
+  const std::string h = config_hash(parse_config(kMinimal, "cfg.yaml"));
+  EXPECT_THAT(h, ::testing::StartsWith("fnv1a64:"));
+  EXPECT_EQ(h.size(), 8u + 16u);
+  // comments, flow vs block style, key order, ranges vs lists, description,
+  // output and the smoke grid do not change the results, nor the hash
+  const SweepConfig same = parse_config(R"(# a comment
+grid: {sigma: 0.5, N: {from: 4, to: 8, step: 4}}
+generator:
+  kind: random-walk
+description: the same sweep
+methods:
+  - sa-c1
+  - sa-c2
+name: t
+output: elsewhere/
+smoke: {N: 8}
+)",
+                                        "other.yaml");
+  EXPECT_EQ(config_hash(same), h);
+  EXPECT_NE(resolved_config_json(same), resolved_config_json(parse_config(kMinimal, "cfg.yaml")));
+  // anything that changes a row changes the hash
+  std::string text = kMinimal;
+  EXPECT_NE(config_hash(parse_config(text.replace(text.find("[4, 8]"), 6, "[4, 9]"), "cfg.yaml")), h);
+  EXPECT_NE(config_hash(parse_config(std::string(kMinimal) + "  seeds: 2\n", "cfg.yaml")), h);
+  EXPECT_NE(config_hash(parse_config(std::string(kMinimal) + "metrics: [msa]\n", "cfg.yaml")), h);
+  EXPECT_NE(config_hash(smoke_variant(parse_config(kMinimal, "cfg.yaml"))), h);
+  EXPECT_EQ(fnv1a64_hex(""), "cbf29ce484222325");  // the FNV-1a 64 offset basis
+  EXPECT_EQ(fnv1a64_hex("a"), "af63dc4c8601ec8c");  // published test vector
+}
+
+// ----------------------------------------------------------------- base ---
+
+TEST(ConfigBase, DerivedConfigStatesOnlyWhatDiffers) {
+  TempDir dir;
+  dir.write("base.yaml", R"(name: base-name
+description: shared
+methods: [sa-c1, sa-c2-printed, sa-c2]
+generator: random-walk
+grid:
+  n: [3]
+  N: [4]
+  sigma: [0.5]
+  seeds: 2
+metric_options: {eval_samples: 10}
+)");
+  const std::string derived = dir.write("derived.yaml", R"(base: base.yaml
+grid:
+  N: [8, 16]
+metric_options: null
+)");
+  const SweepConfig c = load_config(derived);
+  EXPECT_EQ(c.name, "derived");  // never inherited: another sweep, another folder
+  EXPECT_EQ(c.description, "shared");
+  EXPECT_EQ(c.methods.size(), 3u);
+  EXPECT_EQ(c.studies[0].grid.N, std::vector<int>({8, 16}));   // overridden
+  EXPECT_EQ(c.studies[0].grid.seeds, std::vector<std::uint64_t>({1, 2}));  // inherited
+  EXPECT_EQ(c.metric_options.eval_samples, MetricOptions{}.eval_samples);  // null deleted the base's key
+  ASSERT_EQ(c.files.size(), 2u);
+}
+
+TEST(ConfigBase, ErrorsNameTheFileTheValueWasWrittenIn) {
+  TempDir dir;
+  dir.write("base.yaml", "methods: [sa-c1]\ngenerator: random-walk\ngrid:\n  sigma: -1\n");
+  const std::string derived = dir.write("derived.yaml", "base: base.yaml\ngrid:\n  N: 4\n");
+  try {
+    load_config(derived);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), dir.path() + "/base.yaml:4");
+    EXPECT_THAT(e.problem(), HasSubstr("grid.sigma"));
+  }
+  const std::string bad = dir.write("bad.yaml", "name: x\nbase: missing.yaml\n");
+  try {
+    load_config(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), dir.path() + "/bad.yaml:2");
+    EXPECT_THAT(e.problem(), HasSubstr("missing.yaml"));
+  }
+  dir.write("a.yaml", "base: b.yaml\n");
+  dir.write("b.yaml", "base: ./a.yaml\n");
+  try {
+    load_config(dir.path() + "/a.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.problem(), HasSubstr("cycle"));
+  }
+}
+
+}  // namespace
+}  // namespace riembez::experiments
