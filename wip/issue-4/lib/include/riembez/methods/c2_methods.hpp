@@ -1,0 +1,179 @@
+#pragma once
+/// @file
+/// Three C2 constructions on the data of Samir & Adouani (GSI 2019) and the
+/// pieces they share:
+///
+///  - `sa-c2-exact` (ours, sa_c2_exact.cpp): the paper's segment structure
+///    (quadratic first and last segment, cubics inside, the C1 ties of
+///    ERRATA 9) with C2 imposed at EVERY interior knot and EVERY data point
+///    kept: N-1 unknown control points Z_i^- and N-1 C2 conditions in so(n),
+///    one square nonlinear system solved globally by Newton's method with an
+///    analytic block-tridiagonal Jacobian (or, as an option, by the
+///    fixed-point iteration of Bogfjellmo, Modin & Verdier 2018). It is the
+///    manifold version of ERRATA 7 and reduces to flat::c2_exact_controls on
+///    SO(2) and R^m.
+///  - `sa-c2-shoot` (sa_c2_shoot.cpp): the paper's forward recursion
+///    (Algorithm 2 as corrected, paper::algorithm2_forward) with Z_1^- chosen
+///    by NLopt so that the moved end point lands on R_N.
+///  - `popiel-noakes` (popiel_noakes.cpp): the all-cubic forward C2 recursion
+///    of Popiel & Noakes (J. Approx. Theory 148, 2007) with the exact
+///    differential of the geodesic symmetry.
+///
+/// The key formula (derived in sa_c2_exact.cpp, checked against the exact
+/// Taylor2 jets of BezierSpline in tests/test_c2_methods.cpp): on a Lie group
+/// with a bi-invariant metric, the geodesic de Casteljau Bezier curve of
+/// degree k with control points b_0, b_1, b_2, ... has, at u = 0, in normal
+/// coordinates centred at b_0 and left-trivialised there, the acceleration
+///     k (k-1) dexpinv(A)[B - A],   A = log(b_0^T b_1),  B = log(b_1^T b_2),
+/// where dexpinv(A) = ad_A / (1 - exp(-ad_A)) = I + ad_A/2 + ad_A^2/12 - ...
+/// (the inverse of the right-trivialised differential of exp). On flat spaces
+/// it is k (k-1) (b_0 - 2 b_1 + b_2). The C2 condition at a cubic-cubic knot
+/// written with it is exactly the one of Bogfjellmo, Modin & Verdier (their
+/// V_i = -Log_{R_i} Z_i^-).
+///
+/// Algebra coordinates used by every Jacobian below: SO(3) the usual
+/// w = vee(W) (so |W|_F = sqrt(2) |w|, ERRATA 8); SO(2) the angle; SO(n),
+/// n >= 4, W(k, j) for the pairs j < k in lexicographic order (again
+/// |W|_F = sqrt(2) |x|); R^m the vector itself.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "riembez/methods/method.hpp"
+
+namespace riembez {
+
+std::unique_ptr<Method> make_sa_c2_exact();   // sa_c2_exact.cpp
+std::unique_ptr<Method> make_sa_c2_shoot();   // sa_c2_shoot.cpp
+std::unique_ptr<Method> make_popiel_noakes();  // popiel_noakes.cpp
+
+namespace c2 {
+
+// ---------------------------------------------------------------------------
+// Lie-algebra helpers (sa_c2_exact.cpp). Arguments and results are algebra
+// elements in the manifold's matrix shape (skew n x n for SO(n), m x 1 for
+// R^m), i.e. left-trivialised tangent vectors.
+// ---------------------------------------------------------------------------
+
+/// dexpinv(A)[W] = ad_A / (1 - exp(-ad_A)) W: if exp(X) = exp(A) exp(s W)
+/// then X = A + s dexpinv(A)[W] + O(s^2). Identity on flat manifolds.
+/// SO(3) in closed form; SO(n), n >= 4, through the complex Schur form of A.
+Mat dexpinv(const Manifold& M, const Mat& A, const Mat& W);
+/// Its inverse dexp(A)[W] = (1 - exp(-ad_A)) / ad_A W: exp(A + s W) =
+/// exp(A) exp(s dexp(A)[W]) + O(s^2).
+Mat dexp(const Manifold& M, const Mat& A, const Mat& W);
+
+/// Coordinates of an algebra element (see the file comment) and back.
+Eigen::VectorXd algebra_coordinates(const Manifold& M, const Mat& xi);
+Mat algebra_from_coordinates(const Manifold& M, const Eigen::VectorXd& x);
+
+/// The acceleration at u = 0 of the degree-`degree` geodesic Bezier curve
+/// whose first three control points are b0, b1, b2, as an ambient vector at
+/// b0 (the CurveJet convention): b0 k(k-1) dexpinv(A)[B - A] (file comment).
+/// The acceleration at u = 1 is the same function of the reversed points.
+Mat bezier_start_acceleration(const Manifold& M, const Mat& b0, const Mat& b1, const Mat& b2, int degree);
+
+// ---------------------------------------------------------------------------
+// The square C2 system of the paper's segment structure (sa-c2-exact)
+// ---------------------------------------------------------------------------
+
+/// r_i = acceleration(t_i+) - acceleration(t_i-), i = 1..N-1 (index i-1), in
+/// the algebra at R_i, for the composite curve of paper_composite.hpp with
+/// the given Z^- and Z^+ from the C1 ties. Zero iff the curve is C2.
+std::vector<Mat> paper_c2_residuals(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus);
+
+/// Which implementation of the Lie-group operations to use: Auto picks the
+/// closed-form fixed-size SO(3) path on SO(3); Generic forces the runtime
+/// path (complex Schur for SO(n)) everywhere, e.g. to cross-check the two.
+enum class LieBackend { Auto, Generic };
+
+/// The residuals stacked ((N-1) d, algebra coordinates) and their Jacobian
+/// with respect to x_j, where Z_j^- = R_j exp(x_j) (dense, for tests; the
+/// solver keeps the block-tridiagonal blocks). Analytic, except for one term
+/// on SO(n), n >= 4 (the derivative of dexpinv(A) in A), which is a central
+/// difference.
+struct C2Linearisation {
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd jacobian;
+};
+C2Linearisation paper_c2_linearisation(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                       LieBackend backend = LieBackend::Auto);
+
+enum class C2Start {
+  Auto,        ///< sa-c1 if N <= sa_c1_max_N and it succeeds (no cut locus, solver converges), else Window, else Zero
+  SaC1,        ///< the paper's Algorithm 1 (C1 MSA, O(N^2) logs)
+  Window,      ///< flat exact C2 (ERRATA 7) in each T_{R_i} on a window of neighbours, O(N window) logs
+  CatmullRom,  ///< velocity (Log_{R_i} R_{i+1} - Log_{R_i} R_{i-1}) / 2 at each knot, 2 logs per knot
+  Zero,        ///< Z_i^- = R_i (zero velocities), the initial guess of Bogfjellmo, Modin & Verdier's code
+};
+enum class C2Solver {
+  Newton,      ///< Newton with backtracking on |r|^2, block-tridiagonal solve
+  FixedPoint,  ///< Bogfjellmo, Modin & Verdier's x <- x - r / (flat diagonal), i.e. V <- V + residual/4
+};
+
+struct ExactC2Options {
+  C2Start start = C2Start::Auto;
+  C2Solver solver = C2Solver::Newton;
+  LieBackend backend = LieBackend::Auto;
+  int window = 4;          ///< neighbours on each side for C2Start::Window
+  int sa_c1_max_N = 100;   ///< C2Start::Auto uses sa-c1 only up to this N
+  int max_iterations = 0;  ///< 0: 50 for Newton, 2000 for the fixed point
+  /// Converged when max_i |r_i|_F <= tolerance * max(1, mean one-sided
+  /// acceleration norm).
+  double tolerance = 1e-13;
+};
+
+struct ExactC2Result {
+  std::vector<Mat> Zminus, Zplus;  ///< indexed j - 1
+  bool converged = false;
+  int iterations = 0;            ///< Newton steps (or fixed-point sweeps) taken
+  int residual_evaluations = 0;  ///< including line-search trials
+  double residual_max = 0.0;     ///< final max_i |r_i|_F
+  double start_residual_max = 0.0;
+  double tolerance_abs = 0.0;  ///< the absolute threshold used
+  std::string start_used;      ///< "sa-c1", "window", "catmull-rom", "zero"
+  std::vector<IterationRecord> trace;
+  std::vector<std::string> notes;
+};
+
+/// Solves the square C2 system. Throws MethodError for N < 3, CutLocusError
+/// if the START cannot be formed (consecutive data points a distance pi
+/// apart). A solver that stalls returns converged = false with the best
+/// iterate (still a C1 interpolant).
+ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const ExactC2Options& options = {});
+
+/// The two O(N) starts, as Z^- (indexed j - 1).
+std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window);
+std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R);
+
+// ---------------------------------------------------------------------------
+// Popiel & Noakes 2007 (popiel_noakes.cpp)
+// ---------------------------------------------------------------------------
+
+/// One step of the recursion at the junction P, from the previous cubic's
+/// last two inner control points a (= its b_1) and b (= its b_2):
+///   next_0 = s_P(b),
+///   next_1 = Exp_{next_0}( -ds_P(b)[Log_b a] - 2 Log_{next_0} P ),
+/// returned as (next_0, next_1). Throws CutLocusError if a log is not unique
+/// or the step vector is longer than the injectivity radius (the geodesic
+/// from next_0 to next_1 would then not be the one the step assumed).
+std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Mat& a, const Mat& b);
+
+/// All-cubic controls: segment i (i = 0..N-1) is (R_i, plus[i], minus[i+1], R_{i+1});
+/// plus has N entries, minus has N + 1 (minus[0] unused, empty).
+struct PopielNoakesControls {
+  std::vector<Mat> plus, minus;
+};
+/// The recursion from a given first segment (R_0, a0, b1, R_1).
+PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1);
+
+enum class PnStart {
+  ThreePoint,    ///< velocity and acceleration at t_0 of the parabola through R_0, R_1, R_2 in T_{R_0}
+  NaturalChord,  ///< velocity Log_{R_0} R_1, zero acceleration at t_0
+};
+/// The first segment's inner control points (a0, b1) for an end condition.
+std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start);
+
+}  // namespace c2
+}  // namespace riembez

@@ -1,0 +1,135 @@
+#pragma once
+// The SO(3)-only methods of DESIGN.md's table, and their cores for direct
+// use (non-uniform times, quaternion control points):
+//
+//   shoemake         Shoemake 1985 slerp-Bezier, Bisect/Double control
+//                    points a third of the way along (shoemake.cpp). C1.
+//   squad            Shoemake 1987 spherical quadrangle interpolation
+//                    (squad.cpp). C1.
+//   rotation-spline  the cubic-in-rotation-vector spline with solved angular
+//                    rates of scipy.spatial.transform.RotationSpline
+//                    (rotation_spline.cpp). C2 once its fixed point has
+//                    converged.
+//
+// All three take rotation matrices and give rotation matrices; n != 3 is a
+// MethodError ("shoemake works on SO(3) only, got SO(4)"). The lead
+// registers the factories in lib/src/methods/registry.cpp.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "riembez/curves/curve.hpp"
+#include "riembez/methods/method.hpp"
+#include "riembez/methods/quaternion.hpp"
+
+namespace riembez {
+
+std::unique_ptr<Method> make_shoemake();          // shoemake.cpp
+std::unique_ptr<Method> make_squad();             // squad.cpp
+std::unique_ptr<Method> make_rotation_spline();   // rotation_spline.cpp
+
+namespace so3 {
+
+/// Throws MethodError "<method> works on SO(3) only, got <manifold>" unless
+/// M is SO(3).
+void require_so3(const Manifold& M, const std::string& method);
+
+/// Piece lookup on strictly increasing knots t_0 < ... < t_S: the piece i
+/// with t in [t_i, t_{i+1}] and the offset tau = t - t_i (not clamped, so
+/// that a t a rounding error outside the piece stays exact). At a knot (to
+/// 1e-12 of the span) `side` picks the piece; Left at t_0 and Right at t_S
+/// give the only piece there. t outside [t_0, t_S] by more than that is a
+/// MethodError (no extrapolation).
+std::pair<int, double> locate_piece(const std::vector<double>& knots, double t, Side side);
+
+// ------------------------------------------------------------- shoemake ---
+
+/// Shoemake's (1985) cubic control quaternions, segment i = {q_i, a_i', b_{i+1}', q_{i+1}}
+/// for i = 0..N-1, with q the sign-aligned keys, a_n = Bisect(Double(q_{n-1}, q_n), q_{n+1}),
+/// b_n = Double(a_n, q_n), a_n' = slerp(q_n, a_n, 1/3), b_n' = slerp(q_n, b_n, 1/3),
+/// and the phantom keys q_{-1} = Double(q_1, q_0), q_{N+1} = Double(q_{N-1}, q_N)
+/// (so a_0 = q_1 and b_N = q_{N-1}: the end tangents are the end chords).
+std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(const std::vector<Mat>& rotations);
+
+// ---------------------------------------------------------------- squad ---
+
+/// Shoemake's (1987) inner quaternions s_i = q_i exp(-(log(q_i* q_{i+1}) + log(q_i* q_{i-1}))/4)
+/// of the sign-aligned keys; s_0 = q_0 and s_N = q_N (see squad.cpp).
+std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<quat::Quaternion<double>>& q);
+
+// ------------------------------------------------------ rotation-spline ---
+
+/// scipy's solver parameters (RotationSpline.MAX_ITER and .TOL): at most 10
+/// re-solves of the linear system, stop when every component of the change
+/// of the interior rates satisfies |delta| < tol (1 + |new rate|).
+struct RotationSplineSettings {
+  int max_iterations = 10;
+  double tolerance = 1e-9;
+};
+
+/// The C2 rotation spline of scipy.spatial.transform.RotationSpline on
+/// arbitrary strictly increasing times (rotation_spline.cpp explains the
+/// algorithm). On [t_i, t_{i+1}], R(t) = R_i exp(hat(theta_i(t - t_i))) with
+/// theta_i a cubic vector polynomial, theta_i(0) = 0, theta_i(h_i) = r_i =
+/// log(R_i^T R_{i+1}), theta_i'(0) = w_i and theta_i'(h_i) = A(r_i) w_{i+1},
+/// w_i the body angular rate at t_i.
+class RotationSplineCurve : public Taylor2Curve {
+ public:
+  /// times: t_0 < ... < t_N (N >= 1); rotations: N + 1 rotation matrices.
+  /// Throws MethodError on bad sizes or times, CutLocusError if consecutive
+  /// rotations are a rotation by pi apart.
+  RotationSplineCurve(std::vector<double> times, std::vector<Mat> rotations,
+                      const RotationSplineSettings& settings = {});
+
+  const Manifold& manifold() const override { return *manifold_; }
+  double t_begin() const override { return times_.front(); }
+  double t_end() const override { return times_.back(); }
+  Mat evaluate(double t) const override;
+  std::vector<double> breakpoints() const override { return times_; }
+
+  /// Body angular rate w(t) (R^T R' = hat(w)) and its derivative, rad per
+  /// unit time: scipy's spline(t, 1) and spline(t, 2). From the exact jets.
+  Eigen::Vector3d angular_rate(double t, Side side = Side::Right) const;
+  Eigen::Vector3d angular_acceleration(double t, Side side = Side::Right) const;
+
+  /// The solved body rates w_0..w_N at the knots (w_0 = r_0/h_0 and
+  /// w_N = r_{N-1}/h_{N-1}, the clamped ends).
+  const std::vector<Eigen::Vector3d>& knot_rates() const { return rates_; }
+  /// Linear solves done (0 for N = 1), whether the stopping rule was met,
+  /// and the last max over components of |delta| / (1 + |w|).
+  int iterations() const { return iterations_; }
+  bool converged() const { return converged_; }
+  double last_relative_change() const { return last_change_; }
+
+ protected:
+  MatT2 evaluate_t2(const Taylor2& t, Side side) const override;
+
+ private:
+  ManifoldPtr manifold_;
+  std::vector<double> times_;
+  std::vector<Mat> rotations_;
+  std::vector<Eigen::Vector3d> rates_;
+  // theta_i(tau) = ((c3 tau + c2) tau + c1) tau.
+  std::vector<Eigen::Vector3d> c1_, c2_, c3_;
+  int iterations_ = 0;
+  bool converged_ = true;
+  double last_change_ = 0.0;
+};
+
+/// A(theta) = I + 1/2 hat(theta) + k hat(theta)^2, k = (1 - (t/2) cot(t/2))/t^2,
+/// t = |theta|: maps the body angular rate to the derivative of the rotation
+/// vector (the inverse of the right Jacobian of exp).
+Eigen::Matrix3d rate_to_rotvec_dot(const Eigen::Vector3d& theta);
+/// J_r(theta) = I - (1 - cos t)/t^2 hat(theta) + (t - sin t)/t^3 hat(theta)^2:
+/// the derivative of the rotation vector to the body angular rate.
+Eigen::Matrix3d rotvec_dot_to_rate(const Eigen::Vector3d& theta);
+/// The part of d/dt (J_r(theta) theta') that is quadratic in theta'
+/// ((d/dt J_r(theta)) theta'), so that the angular acceleration is
+/// J_r(theta) theta'' + this.
+Eigen::Vector3d angular_acceleration_quadratic_term(const Eigen::Vector3d& theta, const Eigen::Vector3d& theta_dot);
+
+}  // namespace so3
+}  // namespace riembez

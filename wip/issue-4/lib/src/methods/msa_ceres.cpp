@@ -1,0 +1,852 @@
+// msa-ceres: the full Riemannian minimum-MSA C1 composite Bezier, and every
+// piece of Ceres automatic differentiation in riembez (the residuals of
+// msa-ceres and of riemannian-cubic), so that only this file instantiates
+// the geometry on ceres::Jet (it is the slow one to compile).
+//
+// The unknowns are the free control points Z_1^-, ..., Z_{N-1}^- of the
+// paper's composite (the ties of ERRATA 9 give the Z^+). The energy is
+// int |D_t gamma'|_F^2 dt, discretised PER SEGMENT (each residual block
+// depends on one segment's control points: block-tridiagonal normal
+// equations, cost linear in N). Two discretisations (option
+// `discretisation`):
+//
+//  - "gauss" (default): the EXACT covariant acceleration at the K
+//    Gauss-Legendre nodes of each segment, weighted by the Gauss weights.
+//    The curve point gamma(u) and its first two u-derivatives come from the
+//    templated geodesic de Casteljau evaluated on T2<T>, a second-order
+//    forward-mode scalar in u over T = double or ceres::Jet (the parameter
+//    derivatives); with omega = gamma^T gamma' (left-trivialised velocity)
+//    and a bi-invariant metric, D_t gamma' = gamma omega' and
+//        omega' = gamma'^T gamma' + gamma^T gamma''
+//    (= xi''(0) of the normal coordinates the metrics use; no log needed).
+//    The integrand is smooth on a segment, so the quadrature converges
+//    spectrally; on R^m (and SO(2)) it is a polynomial of degree 2 and K >= 2
+//    nodes integrate it exactly: the discrete optimum IS the paper's flat
+//    C1 MSA optimum.
+//  - "fd": the geodesic finite differences of Boumal & Absil (2011) on K+1
+//    equally spaced samples of each segment, a_l = [log(g_l^T g_{l+1}) +
+//    log(g_l^T g_{l-1})] / h^2 at the K-1 interior samples, with the
+//    trapezoid rule whose knot values are replaced by their neighbours
+//    (weights 3/2 there). Not across knots: the C1 composite's acceleration
+//    jumps at every knot, and the central stencil at a knot sample measures
+//    |(a_- + a_+)/2|^2 instead of (|a_-|^2 + |a_+|^2)/2, an O(h) error per
+//    knot. Per segment the energy error is O(h^2).
+//
+// Why "gauss" is the default: the gain of the full Riemannian optimum over
+// sa-c1 is small (on SO(3) random walks ~1e-6 relative at sigma = 0.3 and
+// ~2e-4 at sigma = 1), far below the O(h^2) bias of "fd" at any affordable
+// K (1e-2 at K = 16). The "fd" optimum then has a HIGHER true msa than
+// sa-c1 and the method returns its start; with "gauss" at K = 8 the
+// discrete energy equals the msa metric to ~1e-10.
+//
+// Jacobians: each cost function evaluates its functor on ceres::Jet with the
+// Jet lanes seeded along the TANGENT directions R E_k of the blocks (first
+// order exact for R exp(hat(delta))), i.e. it differentiates in the
+// manifold's local coordinates directly (d lanes per block instead of n^2),
+// and returns the ambient Jacobian J_local P(R)^T, P the manifold's
+// PlusJacobian; Ceres multiplies by P again and, as P^T P = I, recovers
+// J_local exactly. Directions are processed kLanes at a time.
+#include "riembez/geometry/jet_support.hpp"  // first: value_of for ceres::Jet
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <ceres/cost_function.h>
+#include <ceres/problem.h>
+
+#include "riembez/core/error.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
+#include "riembez/methods/ceres_methods.hpp"
+#include "riembez/methods/paper_composite.hpp"
+#include "riembez/metrics/metrics.hpp"
+
+namespace riembez {
+namespace {
+
+// ------------------------------------------------- T2: d/du to 2nd order ----
+
+/// Second-order forward-mode differentiation in one variable u over a
+/// scalar S (double or ceres::Jet): (f, f', f''). The same arithmetic as
+/// riembez::Taylor2 (core/taylor2.hpp), which is double-only; comparisons
+/// look at the value only.
+template <typename S>
+struct T2 {
+  S v, d, dd;
+  T2() : v(0.0), d(0.0), dd(0.0) {}
+  T2(double x) : v(x), d(0.0), dd(0.0) {}  // NOLINT: implicit from constants, as Taylor2
+  T2(const S& a, const S& b, const S& c) : v(a), d(b), dd(c) {}
+  static T2 lift(const S& x) { return T2(x, S(0.0), S(0.0)); }
+
+  T2& operator+=(const T2& o) { v += o.v; d += o.d; dd += o.dd; return *this; }
+  T2& operator-=(const T2& o) { v -= o.v; d -= o.d; dd -= o.dd; return *this; }
+  T2& operator*=(const T2& o) { return *this = *this * o; }
+  T2& operator/=(const T2& o) { return *this = *this / o; }
+  friend T2 operator+(const T2& a, const T2& b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+  friend T2 operator-(const T2& a, const T2& b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
+  friend T2 operator-(const T2& a) { return {-a.v, -a.d, -a.dd}; }
+  friend T2 operator+(const T2& a) { return a; }
+  friend T2 operator*(const T2& a, const T2& b) {
+    return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
+  }
+  friend T2 operator/(const T2& a, const T2& b) {
+    const S w = a.v / b.v;
+    const S w1 = (a.d - w * b.d) / b.v;
+    const S w2 = (a.dd - 2.0 * (w1 * b.d) - w * b.dd) / b.v;
+    return {w, w1, w2};
+  }
+  friend bool operator<(const T2& a, const T2& b) { return a.v < b.v; }
+  friend bool operator>(const T2& a, const T2& b) { return a.v > b.v; }
+  friend bool operator<=(const T2& a, const T2& b) { return a.v <= b.v; }
+  friend bool operator>=(const T2& a, const T2& b) { return a.v >= b.v; }
+  friend bool operator==(const T2& a, const T2& b) { return a.v == b.v; }
+  friend bool operator!=(const T2& a, const T2& b) { return a.v != b.v; }
+};
+
+/// f(a) from f, f', f'' at a.v (chain rule to second order).
+template <typename S>
+T2<S> t2_chain(const T2<S>& a, const S& f0, const S& f1, const S& f2) {
+  return {f0, f1 * a.d, f2 * (a.d * a.d) + f1 * a.dd};
+}
+template <typename S>
+T2<S> sqrt(const T2<S>& a) {
+  using std::sqrt;
+  const S s = sqrt(a.v);
+  return t2_chain(a, s, S(0.5) / s, S(-0.25) / (s * a.v));
+}
+template <typename S>
+T2<S> sin(const T2<S>& a) {
+  using std::cos;
+  using std::sin;
+  const S s = sin(a.v), c = cos(a.v);
+  return t2_chain(a, s, c, S(-s));
+}
+template <typename S>
+T2<S> cos(const T2<S>& a) {
+  using std::cos;
+  using std::sin;
+  const S s = sin(a.v), c = cos(a.v);
+  return t2_chain(a, c, S(-s), S(-c));
+}
+template <typename S>
+T2<S> exp(const T2<S>& a) {
+  using std::exp;
+  const S e = exp(a.v);
+  return t2_chain(a, e, e, e);
+}
+template <typename S>
+T2<S> log(const T2<S>& a) {
+  using std::log;
+  return t2_chain(a, S(log(a.v)), S(1.0 / a.v), S(-1.0 / (a.v * a.v)));
+}
+template <typename S>
+T2<S> abs(const T2<S>& a) {
+  return a.v < 0.0 ? -a : a;
+}
+template <typename S>
+T2<S> asin(const T2<S>& a) {
+  using std::asin;
+  using std::sqrt;
+  const S q = 1.0 - a.v * a.v;
+  const S f1 = 1.0 / sqrt(q);
+  return t2_chain(a, S(asin(a.v)), f1, S(a.v * f1 / q));
+}
+template <typename S>
+T2<S> atan2(const T2<S>& y, const T2<S>& x) {
+  using std::atan2;
+  const S r2 = x.v * x.v + y.v * y.v;
+  const S t1 = (x.v * y.d - y.v * x.d) / r2;
+  const S num2 = x.v * y.dd - y.v * x.dd;
+  const S r2d = 2.0 * (x.v * x.d + y.v * y.d);
+  return {S(atan2(y.v, x.v)), t1, S((num2 - t1 * r2d) / r2)};
+}
+template <typename S>
+bool isfinite(const T2<S>& a) {
+  using std::isfinite;
+  return isfinite(a.v) && isfinite(a.d) && isfinite(a.dd);
+}
+
+}  // namespace
+
+template <typename S>
+struct ScalarValue<T2<S>> {
+  static double get(const T2<S>& x) { return ScalarValue<S>::get(x.v); }
+};
+
+}  // namespace riembez
+
+namespace Eigen {
+template <typename S>
+struct NumTraits<riembez::T2<S>> : NumTraits<double> {
+  using Real = riembez::T2<S>;
+  using NonInteger = riembez::T2<S>;
+  using Nested = riembez::T2<S>;
+  using Literal = riembez::T2<S>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 3 * NumTraits<S>::ReadCost,
+    AddCost = 3 * NumTraits<S>::AddCost,
+    MulCost = 9 * NumTraits<S>::MulCost
+  };
+  static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static inline Real dummy_precision() { return Real(1e-12); }
+  static inline Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static inline Real lowest() { return Real(-std::numeric_limits<double>::max()); }
+  static inline int digits10() { return std::numeric_limits<double>::digits10; }
+};
+}  // namespace Eigen
+
+namespace riembez {
+namespace {
+
+// ------------------------------------------------------------ geometry ----
+
+constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
+
+/// Shape of the point blocks of one problem.
+struct BlockGeom {
+  bool so = true;   ///< SO(n) (else R^m)
+  int rows = 0;     ///< n (or m)
+  int cols = 0;     ///< n (or 1)
+  int dim = 0;      ///< tangent dimension
+  int ambient() const { return rows * cols; }
+};
+
+BlockGeom block_geom(const Manifold& M) {
+  BlockGeom g;
+  if (M.is_special_orthogonal()) {
+    g.so = true;
+  } else if (M.is_flat() && M.cols() == 1) {
+    g.so = false;
+  } else {
+    throw MethodError("the Ceres methods support SO(n) and R^m, not " + M.name());
+  }
+  g.rows = M.rows();
+  g.cols = M.cols();
+  g.dim = M.dim();
+  return g;
+}
+
+/// A exp(W) / A + W: the point at algebra offset W from A.
+template <typename T>
+MatX<T> exp_alg(const SpecialOrthogonal<T>&, const MatX<T>& A, const MatX<T>& W) {
+  return A * so::exp_skew(W);
+}
+template <typename T>
+MatX<T> exp_alg(const Euclidean<T>&, const MatX<T>& A, const MatX<T>& W) {
+  return A + W;
+}
+
+/// out[k] = scale * vee(W)_k in the orthonormal basis of ceres_methods.hpp.
+template <typename T>
+void vee_into(const SpecialOrthogonal<T>& G, const MatX<T>& W, double scale, T* out) {
+  const int n = G.n();
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j, ++k) out[k] = (W(j, i) - W(i, j)) * (scale * kInvSqrt2);
+}
+template <typename T>
+void vee_into(const Euclidean<T>& G, const MatX<T>& W, double scale, T* out) {
+  for (int k = 0; k < G.n(); ++k) out[k] = W(k, 0) * scale;
+}
+
+/// Calls body(geometry) with SpecialOrthogonal<T> or Euclidean<T>.
+template <typename T, typename Body>
+bool with_geometry(const BlockGeom& g, Body&& body) {
+  if (g.so) return body(SpecialOrthogonal<T>(g.rows));
+  return body(Euclidean<T>(g.rows));
+}
+
+/// The C1 tie Z^+ = Exp_R(c Log_R Z^-), the geodesic symmetry for c = -1:
+/// the same operations as paper::c1_plus on the runtime manifold.
+template <class Geo>
+typename Geo::Point c1_plus_t(const Geo& G, const typename Geo::Point& R, const typename Geo::Point& Zminus,
+                              double c) {
+  using T = typename Geo::Scalar;
+  if (c == -1.0) return G.symmetry(R, Zminus);
+  return G.exp(R, G.log(R, Zminus) * T(c));
+}
+
+/// Geodesic de Casteljau on a scalar-generic geometry (SpecialOrthogonal<S>
+/// or Euclidean<S>): beta(u; b_0..b_k) = geodesic from beta(u; b_0..b_{k-1})
+/// to beta(u; b_1..b_k) at u. The same recursion as riembez::de_casteljau.
+template <class Geo>
+typename Geo::Point de_casteljau_t(const Geo& G, std::vector<typename Geo::Point> level,
+                                   const typename Geo::Scalar& u) {
+  for (std::size_t k = level.size() - 1; k >= 1; --k)
+    for (std::size_t j = 0; j < k; ++j) level[j] = G.geodesic(level[j], level[j + 1], u);
+  return level[0];
+}
+
+/// The same curve evaluated at many u: the first level's increments L0_j =
+/// log(b_j^T b_{j+1}) (b_{j+1} - b_j on R^m) do not depend on u and are
+/// computed once (or given, e.g. computed over a simpler scalar and lifted).
+template <class Geo>
+class BezierSampler {
+ public:
+  using Point = typename Geo::Point;
+  using T = typename Geo::Scalar;
+  BezierSampler(const Geo& G, std::vector<Point> control) : G_(G), c_(std::move(control)) {
+    for (std::size_t j = 0; j + 1 < c_.size(); ++j) L0_.push_back(G_.log_algebra(c_[j], c_[j + 1]));
+  }
+  BezierSampler(const Geo& G, std::vector<Point> control, std::vector<MatX<T>> increments)
+      : G_(G), c_(std::move(control)), L0_(std::move(increments)) {}
+  Point operator()(const T& u) const {
+    std::vector<Point> level(c_.size() - 1);
+    for (std::size_t j = 0; j < level.size(); ++j) level[j] = exp_alg(G_, c_[j], MatX<T>(L0_[j] * u));
+    if (level.size() == 1) return level[0];
+    return de_casteljau_t(G_, std::move(level), u);
+  }
+
+ private:
+  const Geo& G_;
+  std::vector<Point> c_;
+  std::vector<MatX<T>> L0_;
+};
+
+// ---------------------------------------------------------- residuals -----
+
+/// One segment of the composite (ceres_methods.hpp, make_segment_cost).
+struct SegmentSpec {
+  enum Kind { kFirst, kCubic, kLast } kind = kCubic;
+  ceres_detail::MsaDiscretisation mode = ceres_detail::MsaDiscretisation::Gauss;
+  Mat Ra, Rb;          ///< R_s, R_{s+1}
+  double tie = -1.0;   ///< tie coefficient of the Z^+ at knot s (kCubic, kLast)
+  int K = 8;           ///< Gauss nodes, or finite-difference intervals, per segment
+  double dt = 1.0;     ///< knot spacing
+  std::vector<double> nodes, weights;  ///< Gauss-Legendre on [0, 1] (mode Gauss)
+  int samples() const { return mode == ceres_detail::MsaDiscretisation::Gauss ? K : K - 1; }
+  int num_residuals(const BlockGeom& g) const { return samples() * g.dim; }
+};
+
+/// Weight of interior sample l (1..K-1) of a segment in mode "fd": the
+/// trapezoid rule with the knot values replaced by their neighbours.
+double segment_weight(int l, int K) { return 1.0 + (l == 1 ? 0.5 : 0.0) + (l == K - 1 ? 0.5 : 0.0); }
+
+/// Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre
+/// recurrence; nodes and weights to rounding).
+void gauss_legendre(int Q, std::vector<double>& x, std::vector<double>& w) {
+  x.assign(Q, 0.0);
+  w.assign(Q, 0.0);
+  for (int i = 0; i < Q; ++i) {
+    double z = std::cos(so::kPi * (i + 0.75) / (Q + 0.5)), dp = 1.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = z;  // P_0, P_1
+      for (int k = 2; k <= Q; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = Q * (z * p1 - p0) / (z * z - 1.0);  // P_Q'(z) from P_Q = p1, P_{Q-1} = p0
+      const double dz = p1 / dp;
+      z -= dz;
+      if (std::abs(dz) < 1e-16) break;
+    }
+    x[Q - 1 - i] = 0.5 * (1.0 + z);
+    w[Q - 1 - i] = 1.0 / ((1.0 - z * z) * dp * dp);  // 2 / ((1 - z^2) P'^2) on [-1,1], halved
+  }
+}
+
+/// The same geometry over another scalar.
+template <class Geo, typename U>
+struct Rebind;
+template <typename T, typename U>
+struct Rebind<SpecialOrthogonal<T>, U> {
+  using type = SpecialOrthogonal<U>;
+};
+template <typename T, typename U>
+struct Rebind<Euclidean<T>, U> {
+  using type = Euclidean<U>;
+};
+
+/// The left-trivialised covariant acceleration from gamma, gamma', gamma''
+/// (see the file comment): gamma'^T gamma' + gamma^T gamma'' on SO(n), the
+/// plain second derivative on R^m.
+template <typename T>
+MatX<T> acceleration_alg(const SpecialOrthogonal<T>&, const MatX<T>& g, const MatX<T>& g1, const MatX<T>& g2) {
+  return g1.transpose() * g1 + g.transpose() * g2;
+}
+template <typename T>
+MatX<T> acceleration_alg(const Euclidean<T>&, const MatX<T>&, const MatX<T>&, const MatX<T>& g2) {
+  return g2;
+}
+
+template <typename T>
+MatX<T2<T>> lift(const MatX<T>& m) {
+  MatX<T2<T>> out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.size(); ++i) out(i) = T2<T>::lift(m(i));
+  return out;
+}
+/// Part k (0: value, 1: first, 2: second derivative) of a T2 matrix.
+template <typename T>
+MatX<T> t2_part(const MatX<T2<T>>& m, int k) {
+  MatX<T> out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.size(); ++i) out(i) = k == 0 ? m(i).v : k == 1 ? m(i).d : m(i).dd;
+  return out;
+}
+
+struct SegmentFunctor {
+  BlockGeom geom;
+  SegmentSpec spec;
+
+  template <typename T>
+  bool operator()(const std::vector<MatX<T>>& Z, T* r) const {
+    return with_geometry<T>(geom, [&](const auto& G) {
+      using Geo = std::decay_t<decltype(G)>;
+      const MatX<T> Ra = spec.Ra.cast<T>(), Rb = spec.Rb.cast<T>();
+      std::vector<MatX<T>> ctrl;
+      switch (spec.kind) {
+        case SegmentSpec::kFirst: ctrl = {Ra, Z[0], Rb}; break;
+        case SegmentSpec::kCubic: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Z[1], Rb}; break;
+        case SegmentSpec::kLast: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Rb}; break;
+      }
+      const int K = spec.K;
+      const double dt = spec.dt;
+      if (spec.mode == ceres_detail::MsaDiscretisation::Gauss) {
+        // Exact acceleration at the Gauss nodes: de Casteljau on T2<T>.
+        using G2 = typename Rebind<Geo, T2<T>>::type;
+        const G2 geo2(G.n());
+        std::vector<MatX<T2<T>>> c2, L0;  // the first logs on T (they do not depend on u), lifted
+        for (std::size_t j = 0; j < ctrl.size(); ++j) c2.push_back(lift(ctrl[j]));
+        for (std::size_t j = 0; j + 1 < ctrl.size(); ++j)
+          L0.push_back(lift(MatX<T>(G.log_algebra(ctrl[j], ctrl[j + 1]))));
+        const BezierSampler<G2> curve(geo2, std::move(c2), std::move(L0));
+        for (int q = 0; q < K; ++q) {
+          const MatX<T2<T>> g = curve(T2<T>(T(spec.nodes[q]), T(1.0), T(0.0)));
+          // Per unit u; d/dt = (1/dt) d/du.
+          const MatX<T> a = acceleration_alg(G, t2_part(g, 0), t2_part(g, 1), t2_part(g, 2));
+          const double scale = std::sqrt(spec.weights[q] * dt) / (dt * dt);
+          vee_into(G, a, scale, r + q * geom.dim);
+        }
+        return true;
+      }
+      // Geodesic finite differences on K + 1 equally spaced samples.
+      const BezierSampler<Geo> curve(G, std::move(ctrl));
+      std::vector<MatX<T>> g(K + 1);
+      g[0] = Ra;
+      g[K] = Rb;
+      for (int l = 1; l < K; ++l) g[l] = curve(T(static_cast<double>(l) / K));
+      // Edge increments e_l = log(g_l^T g_{l+1}); a_l = (e_l - e_{l-1}) / h^2.
+      std::vector<MatX<T>> e(K);
+      for (int l = 0; l < K; ++l) e[l] = G.log_algebra(g[l], g[l + 1]);
+      const double h = dt / K;
+      for (int l = 1; l < K; ++l) {
+        const double scale = std::sqrt(segment_weight(l, K) * h) / (h * h);
+        vee_into(G, MatX<T>(e[l] - e[l - 1]), scale, r + (l - 1) * geom.dim);
+      }
+      return true;
+    });
+  }
+};
+
+/// vee(log(A^T B)) (the edge increment of a grid), tangent_dim residuals.
+struct EdgeFunctor {
+  BlockGeom geom;
+  template <typename T>
+  bool operator()(const std::vector<MatX<T>>& X, T* r) const {
+    return with_geometry<T>(geom, [&](const auto& G) {
+      vee_into(G, G.log_algebra(X[0], X[1]), 1.0, r);
+      return true;
+    });
+  }
+};
+
+// ------------------------------------------- local-coordinate autodiff -----
+
+constexpr int kLanes = 6;
+using JetL = ceres::Jet<double, kLanes>;
+
+/// Tangent direction k at X in the ambient shape: X E_k for SO(n), e_k for R^m.
+Mat tangent_direction(const BlockGeom& g, const Mat& X, int k) {
+  Mat D = Mat::Zero(g.rows, g.cols);
+  if (!g.so) {
+    D(k, 0) = 1.0;
+    return D;
+  }
+  const auto [i, j] = SpecialOrthogonalManifold::pair_of(g.rows, k);
+  D.col(i) = X.col(j) * kInvSqrt2;
+  D.col(j) = -X.col(i) * kInvSqrt2;
+  return D;
+}
+
+/// Residuals of f at the points X and, for every block b with want[b], the
+/// Jacobian in the local coordinates of that block (num_residuals x dim).
+template <class F>
+bool evaluate_local(const F& f, const BlockGeom& g, const std::vector<Mat>& X, const std::vector<bool>& want,
+                    int num_residuals, double* residuals, std::vector<Mat>* jac_local) {
+  std::vector<std::pair<int, int>> dirs;  // (block, k)
+  for (std::size_t b = 0; b < X.size(); ++b)
+    if (want[b])
+      for (int k = 0; k < g.dim; ++k) dirs.emplace_back(static_cast<int>(b), k);
+  if (dirs.empty()) {
+    if (!f(X, residuals)) return false;
+    for (int i = 0; i < num_residuals; ++i)
+      if (!std::isfinite(residuals[i])) return false;
+    return true;
+  }
+  jac_local->assign(X.size(), Mat());
+  for (std::size_t b = 0; b < X.size(); ++b)
+    if (want[b]) (*jac_local)[b] = Mat::Zero(num_residuals, g.dim);
+  std::vector<JetL> r(num_residuals);
+  for (std::size_t start = 0; start < dirs.size(); start += kLanes) {
+    std::vector<MatX<JetL>> XJ(X.size());
+    for (std::size_t b = 0; b < X.size(); ++b) XJ[b] = X[b].cast<JetL>();
+    const std::size_t lanes = std::min<std::size_t>(kLanes, dirs.size() - start);
+    for (std::size_t lane = 0; lane < lanes; ++lane) {
+      const auto [b, k] = dirs[start + lane];
+      const Mat D = tangent_direction(g, X[b], k);
+      for (Eigen::Index i = 0; i < D.size(); ++i) XJ[b](i).v[lane] = D(i);
+    }
+    if (!f(XJ, r.data())) return false;
+    for (int i = 0; i < num_residuals; ++i) {
+      if (!ceres::isfinite(r[i])) return false;
+      if (start == 0) residuals[i] = r[i].a;
+      for (std::size_t lane = 0; lane < lanes; ++lane) {
+        const auto [b, k] = dirs[start + lane];
+        (*jac_local)[b](i, k) = r[i].v[lane];
+      }
+    }
+  }
+  return true;
+}
+
+/// Writes the ambient Jacobian J_local P(X)^T (row-major) that Ceres expects.
+void write_ambient_jacobian(const BlockGeom& g, const Mat& X, const Mat& J_local, double* out) {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<RowMajor> J(out, J_local.rows(), g.ambient());
+  if (g.so)
+    J = J_local * SpecialOrthogonalManifold::tangent_basis(X).transpose();
+  else
+    J = J_local;
+}
+
+std::vector<Mat> map_blocks(const BlockGeom& g, double const* const* parameters, int count) {
+  std::vector<Mat> X;
+  X.reserve(count);
+  for (int b = 0; b < count; ++b) X.emplace_back(Eigen::Map<const Mat>(parameters[b], g.rows, g.cols));
+  return X;
+}
+
+/// A cost function whose residuals are f of its point blocks, with exact
+/// Jacobians by evaluate_local.
+template <class F>
+class LocalJetCost final : public ceres::CostFunction {
+ public:
+  LocalJetCost(F f, const BlockGeom& g, int num_blocks, int num_residuals) : f_(std::move(f)), g_(g) {
+    for (int b = 0; b < num_blocks; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
+    set_num_residuals(num_residuals);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    try {
+      const int nb = static_cast<int>(parameter_block_sizes().size());
+      const std::vector<Mat> X = map_blocks(g_, parameters, nb);
+      std::vector<bool> want(nb, false);
+      for (int b = 0; b < nb; ++b) want[b] = jacobians != nullptr && jacobians[b] != nullptr;
+      std::vector<Mat> J;
+      if (!evaluate_local(f_, g_, X, want, num_residuals(), residuals, &J)) return false;
+      for (int b = 0; b < nb; ++b)
+        if (want[b]) write_ambient_jacobian(g_, X[b], J[b], jacobians[b]);
+      return true;
+    } catch (const std::exception&) {
+      return false;  // e.g. a cut locus inside a trial step: Ceres shrinks the step
+    }
+  }
+
+ private:
+  F f_;
+  BlockGeom g_;
+};
+
+/// riemannian-cubic's residual at g_j from g_{j-1}, g_j, g_{j+1}:
+/// sqrt(w h) vee(e_j - e_{j-1}) / h^2 with the two edge increments each
+/// differentiated once (2 blocks each) instead of the whole stencil (3).
+class GridAccelerationCost final : public ceres::CostFunction {
+ public:
+  GridAccelerationCost(const BlockGeom& g, double h, double weight)
+      : g_(g), scale_(std::sqrt(weight * h) / (h * h)) {
+    for (int b = 0; b < 3; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
+    set_num_residuals(g.dim);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    try {
+      const std::vector<Mat> X = map_blocks(g_, parameters, 3);
+      auto want = [&](int b) { return jacobians != nullptr && jacobians[b] != nullptr; };
+      const EdgeFunctor f{g_};
+      std::vector<double> ea(g_.dim), eb(g_.dim);
+      std::vector<Mat> Ja, Jb;
+      if (!evaluate_local(f, g_, {X[0], X[1]}, {want(0), want(1)}, g_.dim, ea.data(), &Ja)) return false;
+      if (!evaluate_local(f, g_, {X[1], X[2]}, {want(1), want(2)}, g_.dim, eb.data(), &Jb)) return false;
+      for (int i = 0; i < g_.dim; ++i) residuals[i] = scale_ * (eb[i] - ea[i]);
+      if (want(0)) write_ambient_jacobian(g_, X[0], Mat(-scale_ * Ja[0]), jacobians[0]);
+      if (want(1)) write_ambient_jacobian(g_, X[1], Mat(scale_ * (Jb[0] - Ja[1])), jacobians[1]);
+      if (want(2)) write_ambient_jacobian(g_, X[2], Mat(scale_ * Jb[1]), jacobians[2]);
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+ private:
+  BlockGeom g_;
+  double scale_;
+};
+
+SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, double dt, ceres_detail::MsaDiscretisation mode) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < 3) throw MethodError("msa-ceres: the composite needs N >= 3");
+  if (s < 0 || s > N - 1) throw MethodError("msa-ceres: segment index out of range");
+  if (K < 2) throw MethodError("msa-ceres: need at least 2 samples per segment");
+  SegmentSpec spec;
+  spec.kind = s == 0 ? SegmentSpec::kFirst : s == N - 1 ? SegmentSpec::kLast : SegmentSpec::kCubic;
+  spec.mode = mode;
+  spec.Ra = R[s];
+  spec.Rb = R[s + 1];
+  spec.tie = s == 0 ? 0.0 : paper::c1_tie_coefficient(s, N);
+  spec.K = K;
+  spec.dt = dt;
+  if (mode == ceres_detail::MsaDiscretisation::Gauss) gauss_legendre(K, spec.nodes, spec.weights);
+  return spec;
+}
+
+}  // namespace
+
+// ------------------------------------------------------ ceres_detail -----
+
+namespace ceres_detail {
+
+std::vector<int> segment_blocks(int s, int N) {
+  if (s == 0) return {0};
+  if (s == N - 1) return {N - 2};
+  return {s - 1, s};
+}
+
+ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K, double dt,
+                                       MsaDiscretisation mode) {
+  const BlockGeom g = block_geom(M);
+  const SegmentSpec spec = segment_spec(R, s, K, dt, mode);
+  const int N = static_cast<int>(R.size()) - 1;
+  return new LocalJetCost<SegmentFunctor>(SegmentFunctor{g, spec}, g, static_cast<int>(segment_blocks(s, N).size()),
+                                          spec.num_residuals(g));
+}
+
+ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, double weight) {
+  return new GridAccelerationCost(block_geom(M), h, weight);
+}
+
+double composite_discrete_energy(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                 int K, double dt, MsaDiscretisation mode) {
+  const BlockGeom g = block_geom(M);
+  const int N = static_cast<int>(R.size()) - 1;
+  if (static_cast<int>(Zminus.size()) != N - 1) throw MethodError("composite_discrete_energy: need N-1 controls");
+  double E = 0.0;
+  for (int s = 0; s < N; ++s) {
+    const SegmentFunctor f{g, segment_spec(R, s, K, dt, mode)};
+    std::vector<Mat> Z;
+    for (int b : segment_blocks(s, N)) Z.push_back(Zminus[b]);
+    std::vector<double> r(f.spec.num_residuals(g));
+    f(Z, r.data());
+    for (double x : r) E += x * x;
+  }
+  return E;
+}
+
+double composite_discrete_energy_gradient(const Manifold& M, const std::vector<Mat>& R,
+                                          const std::vector<Mat>& Zminus, int K, double dt, MsaDiscretisation mode,
+                                          Eigen::VectorXd* gradient) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<Mat> Z = Zminus;
+  auto manifold = make_ceres_manifold(M);
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (Mat& z : Z) problem.AddParameterBlock(z.data(), static_cast<int>(z.size()), manifold.get());
+  for (int s = 0; s < N; ++s) {
+    std::vector<double*> blocks;
+    for (int b : segment_blocks(s, N)) blocks.push_back(Z[b].data());
+    problem.AddResidualBlock(make_segment_cost(M, R, s, K, dt, mode), nullptr, blocks);
+  }
+  ceres::Problem::EvaluateOptions eo;
+  for (Mat& z : Z) eo.parameter_blocks.push_back(z.data());
+  double cost = 0.0;
+  std::vector<double> grad;
+  if (!problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr))
+    throw MethodError("composite_discrete_energy_gradient: evaluation failed");
+  if (gradient)
+    *gradient = 2.0 * Eigen::Map<const Eigen::VectorXd>(grad.data(), static_cast<Eigen::Index>(grad.size()));
+  return 2.0 * cost;
+}
+
+std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zstart,
+                                    int K, double dt, MsaDiscretisation mode, const SolverSettings& settings,
+                                    std::vector<IterationRecord>* trace, SolveReport* report) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (static_cast<int>(Zstart.size()) != N - 1) throw MethodError("optimise_composite: need N-1 controls");
+  // One SO(n) (or R^m) block per Z_i^-, one residual block per segment.
+  std::vector<Mat> Z = Zstart;
+  auto manifold = make_ceres_manifold(M);
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (Mat& z : Z) problem.AddParameterBlock(z.data(), static_cast<int>(z.size()), manifold.get());
+  for (int s = 0; s < N; ++s) {
+    std::vector<double*> blocks;
+    for (int b : segment_blocks(s, N)) blocks.push_back(Z[b].data());
+    problem.AddResidualBlock(make_segment_cost(M, R, s, K, dt, mode), nullptr, blocks);
+  }
+  const SolveReport rep = solve_least_squares(problem, settings, trace);
+  if (report) *report = rep;
+  for (Mat& z : Z) z = M.project_point(z);  // remove the rounding drift of the many Plus steps
+  return Z;
+}
+
+double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, double h, Eigen::VectorXd* gradient) {
+  const int Mg = static_cast<int>(grid.size()) - 1;
+  if (Mg < 2) return 0.0;
+  std::vector<Mat> G = grid;
+  auto manifold = make_ceres_manifold(M);
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (Mat& x : G) problem.AddParameterBlock(x.data(), static_cast<int>(x.size()), manifold.get());
+  for (int j = 1; j < Mg; ++j)
+    problem.AddResidualBlock(make_grid_acceleration_cost(M, h, 1.0), nullptr, G[j - 1].data(), G[j].data(),
+                             G[j + 1].data());
+  ceres::Problem::EvaluateOptions eo;
+  for (Mat& x : G) eo.parameter_blocks.push_back(x.data());
+  double cost = 0.0;
+  std::vector<double> grad;
+  if (!problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr))
+    throw MethodError("grid_discrete_energy: evaluation failed (cut locus between neighbouring grid points?)");
+  if (gradient)
+    *gradient = 2.0 * Eigen::Map<const Eigen::VectorXd>(grad.data(), static_cast<Eigen::Index>(grad.size()));
+  return 2.0 * cost;
+}
+
+}  // namespace ceres_detail
+
+// ------------------------------------------------------------ method -----
+
+namespace {
+
+/// Local C1 start (used only when sa-c1 fails on the cut locus): the
+/// Catmull-Rom velocity v_i = (Log_{R_i} R_{i+1} - Log_{R_i} R_{i-1}) / 2 per
+/// knot spacing, and Z_i^- on the segment ending at R_i (quadratic for i = 1,
+/// cubic otherwise) with that end velocity.
+std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<Mat> Z;
+  for (int i = 1; i <= N - 1; ++i) {
+    const Mat v = (paper::data_log_algebra(M, R, i, i + 1, "msa-ceres local start") -
+                   paper::data_log_algebra(M, R, i, i - 1, "msa-ceres local start")) *
+                  0.5;
+    const double degree = i == 1 ? 2.0 : 3.0;
+    Z.push_back(M.exp(R[i], M.from_algebra(R[i], Mat(-v / degree))));
+  }
+  return Z;
+}
+
+class MsaCeres : public Method {
+ public:
+  std::string name() const override { return "msa-ceres"; }
+  std::string description() const override {
+    return "full Riemannian MSA: the free control points Z_i^- of the C1 composite Bezier optimised with Ceres "
+           "(Levenberg-Marquardt, sparse Cholesky) on SO(n)^(N-1), discretised covariant acceleration, started from "
+           "sa-c1";
+  }
+  int min_N() const override { return 3; }
+  void check_manifold(const Manifold& M) const override { (void)block_geom(M); }
+
+ protected:
+  Solution build(const InterpolationProblem& p) const override {
+    const Manifold& M = *p.manifold;
+    const int N = p.N();
+    const std::string disc = p.options.get_string("discretisation", "gauss");
+    if (disc != "gauss" && disc != "fd")
+      throw InputError("option 'discretisation'", "expected 'gauss' or 'fd', got '" + disc + "'");
+    const ceres_detail::MsaDiscretisation mode =
+        disc == "gauss" ? ceres_detail::MsaDiscretisation::Gauss : ceres_detail::MsaDiscretisation::FiniteDifference;
+    const int K = p.options.get_int("samples_per_segment", disc == "gauss" ? 8 : 16);
+    if (K < 2) throw InputError("option 'samples_per_segment'", "must be >= 2, got " + std::to_string(K));
+    ceres_detail::SolverSettings defaults;  // 200 iterations, 1e-12, 1e-12, 1e-10, 1 thread
+    const ceres_detail::SolverSettings settings = ceres_detail::read_solver_settings(p.options, defaults);
+    const std::string start_kind = p.options.get_string("start", "sa-c1");
+    if (start_kind != "sa-c1" && start_kind != "local")
+      throw InputError("option 'start'", "expected 'sa-c1' or 'local', got '" + start_kind + "'");
+
+    Solution sol;
+    // The start: paper Algorithm 1 (sa-c1); the local start if it fails.
+    std::vector<Mat> Z0;
+    bool from_sa_c1 = start_kind == "sa-c1";
+    if (from_sa_c1) {
+      try {
+        for (int i = 1; i <= N - 1; ++i) Z0.push_back(paper::algorithm1_control(M, p.points, i));
+      } catch (const CutLocusError& e) {
+        from_sa_c1 = false;
+        Z0.clear();
+        sol.notes.push_back(std::string("sa-c1 failed (") + e.what() +
+                            "); started from the local Catmull-Rom controls");
+      }
+    }
+    if (!from_sa_c1) Z0 = local_start(M, p.points);
+    Solution start;
+    paper::fill_solution(start, p, p.points, Z0, paper::c1_plus_from_minus(M, p.points, Z0));
+
+    ceres_detail::SolveReport rep;
+    std::vector<Mat> Z = ceres_detail::optimise_composite(M, p.points, Z0, K, p.dt, mode, settings, &sol.trace, &rep);
+
+    const double msa_start = mean_square_acceleration(*start.curve).value;
+    double msa_final = msa_start;
+    bool use_result = rep.usable;
+    if (use_result) {
+      try {
+        paper::fill_solution(sol, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z));
+        msa_final = mean_square_acceleration(*sol.curve).value;
+        sol.extra["msa_optimised"] = msa_final;
+      } catch (const Error& e) {
+        use_result = false;
+        sol.notes.push_back(std::string("the optimised curve could not be measured: ") + e.what());
+      }
+    } else {
+      sol.notes.push_back("Ceres failed: " + rep.message);
+    }
+    if (use_result && !(msa_final <= msa_start)) {
+      use_result = false;
+      std::ostringstream os;
+      os.precision(17);
+      os << "the optimised curve has a higher msa (" << msa_final << ") than its start (" << msa_start
+         << "; the discrete energy fell from " << rep.initial_energy << " to " << rep.final_energy
+         << "): returned the start (the discretisation error exceeds the gain; raise samples_per_segment)";
+      sol.notes.push_back(os.str());
+    }
+    if (!use_result) {
+      Z = Z0;
+      sol.curve = start.curve;
+      sol.control_points = start.control_points;
+      msa_final = msa_start;
+    }
+    if (!rep.converged && rep.usable) sol.notes.push_back("Ceres did not converge: " + rep.message);
+    sol.notes.push_back("linear solver: " + rep.linear_solver);
+
+    sol.extra["msa_discrete"] = ceres_detail::composite_discrete_energy(M, p.points, Z, K, p.dt, mode);
+    sol.extra["msa_discrete_start"] = rep.initial_energy;
+    sol.extra["msa_start"] = msa_start;
+    sol.extra["msa_final"] = msa_final;
+    sol.extra["msa_ratio_to_start"] = msa_start > 0.0 ? msa_final / msa_start : 1.0;
+    sol.extra["iterations"] = rep.iterations;
+    sol.extra["converged"] = rep.converged ? 1.0 : 0.0;
+    sol.extra["returned_start"] = use_result ? 0.0 : 1.0;
+    sol.extra["start_is_sa_c1"] = from_sa_c1 ? 1.0 : 0.0;
+    sol.extra["samples_per_segment"] = K;
+    return sol;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_msa_ceres() { return std::make_unique<MsaCeres>(); }
+
+}  // namespace riembez

@@ -1,0 +1,201 @@
+// popiel-noakes: C2 interpolation by a forward recursion of geodesic cubic
+// Bezier segments, after T. Popiel and L. Noakes, "Bezier curves and C2
+// interpolation in Riemannian manifolds", J. Approx. Theory 148(2), 111-127
+// (2007). The paper's reference [10]; the step in the form recorded in
+// ../shared/REFERENCES.md (as in the history of bsplinelab).
+//
+// Structure: all-cubic, segment i = (R_i, Z_i^+, Z_{i+1}^-, R_{i+1}),
+// i = 0..N-1. At each interior knot P = R_i, from the previous segment's
+// inner points a = Z_{i-1}^+, b = Z_i^-:
+//   Z_i^+     = s_P(b)                                         (C1)
+//   Z_{i+1}^- = Exp_{Z_i^+}( -ds_P(b)[Log_b a] - 2 Log_{Z_i^+} P )  (C2)
+// with s_P the geodesic symmetry and ds_P its exact differential (on SO(n),
+// s_P(Q) = P Q^T P, ds_P(Q)[H] = P H^T P). On flat space the second line is
+// (15b): b_{i+1}^- = b_{i-1}^+ + 4 p_i - 4 b_i^-.
+//
+// Why it is exactly C2 on SO(n) (bi-invariant metric), using the end
+// acceleration formula of sa_c2_exact.cpp (acc = 6 dexpinv(A)[B - A]):
+// put P = I, b = exp(A'), B' = log(b^T a); then Z_i^+ = exp(-A') and the C2
+// condition reads B = log((Z_i^+)^T Z_{i+1}^-) = Ad_{exp A'} B' - 2 A'
+// (because dexp(-A') dexpinv(A') = e^{ad_A'}); the step above gives, left-
+// trivialised at Z_i^+, exactly exp(A') B' exp(-A') - 2 A'. The same
+// algebra shows that the CORRECTED Algorithm 2 line 9 of the paper, read by
+// left trivialisation (sa_c2.cpp, ERRATA 11-12), is this very step: v1 =
+// Ad_{exp A'} B', v2 = -A', v1 + 2 v2 = the same vector. The two differ only
+// where the paper changes degree (line 6 at knot 1 and the lifted (15c) at
+// knot N-1), and those steps are C2 only to first order (tests compare the
+// steps knot by knot).
+//
+// End conditions (the free data of a forward recursion is the first
+// segment; nothing is imposed at t_N):
+//   three-point (default): Z_0^+, Z_1^- give the velocity v and acceleration
+//       alpha at t_0 of the parabola through Log_{R_0} R_0 = 0, Log_{R_0} R_1,
+//       Log_{R_0} R_2 (u = 0, 1, 2): v = 2 Q_1 - Q_2 / 2, alpha = Q_2 - 2 Q_1;
+//       Z_0^+ = R_0 exp(v/3), Z_1^- = Z_0^+ exp(v/3 + dexp(v/3)[alpha/6]),
+//       which makes the cubic's velocity v and acceleration alpha exactly.
+//   natural-chord: velocity Log_{R_0} R_1, zero acceleration at t_0 (the
+//       first two control points a third and two thirds along the geodesic
+//       from R_0 in that direction).
+// Every data point is interpolated: the recursion never moves a data point
+// (contrast the paper's construction, which moves R_N). What it cannot
+// control is the control polygon: a perturbation of the first segment grows
+// by 2 + sqrt(3) per knot (the root of the flat three-term recursion), so
+// the curve's control points and accelerations blow up with N until a step
+// leaves the injectivity radius; that is reported as a CutLocusError naming
+// the knot, never as a silently wrong curve. Solution.extra records the
+// measured growth ("growth_per_knot", from a run with the first segment
+// perturbed by 1e-9) and the largest control leg |Log_{R_i} Z_i^+-|_F.
+#include <cmath>
+#include <sstream>
+#include <tuple>
+
+#include "riembez/core/error.hpp"
+#include "riembez/curves/bezier.hpp"
+#include "riembez/methods/c2_methods.hpp"
+#include "riembez/methods/paper_composite.hpp"
+
+namespace riembez {
+namespace c2 {
+namespace {
+
+PnStart parse_start(const std::string& s) {
+  if (s == "three-point") return PnStart::ThreePoint;
+  if (s == "natural-chord") return PnStart::NaturalChord;
+  throw InputError("option 'start'", "expected three-point or natural-chord, got '" + s + "'");
+}
+
+class PopielNoakes : public Method {
+ public:
+  std::string name() const override { return "popiel-noakes"; }
+  std::string description() const override {
+    return "Popiel & Noakes 2007: all-cubic forward C2 recursion with the exact geodesic-symmetry differential; first "
+           "segment from the data, every point interpolated, unstable (2+sqrt(3) per knot)";
+  }
+  int min_N() const override { return 2; }
+
+ protected:
+  Solution build(const InterpolationProblem& p) const override {
+    const Manifold& M = *p.manifold;
+    const std::vector<Mat>& R = p.points;
+    const int N = p.N();
+    const PnStart start = parse_start(p.options.get_string("start", "three-point"));
+    const auto [a0, b1] = popiel_noakes_first_segment(M, R, start);
+    const PopielNoakesControls c = popiel_noakes_forward(M, R, a0, b1);
+
+    std::vector<std::vector<Mat>> segments;
+    for (int i = 0; i < N; ++i) segments.push_back({R[i], c.plus[i], c.minus[i + 1], R[i + 1]});
+    Solution s;
+    s.curve = std::make_shared<BezierSpline>(p.manifold, p.t0, p.dt, std::move(segments));
+    for (int i = 0; i <= N; ++i) {
+      if (i > 0) s.control_points.emplace_back("Z" + std::to_string(i) + "-", c.minus[i]);
+      if (i < N) s.control_points.emplace_back("Z" + std::to_string(i) + "+", c.plus[i]);
+    }
+
+    double leg = 0.0;
+    for (int i = 0; i <= N; ++i) {
+      if (i > 0) leg = std::max(leg, M.distance(R[i], c.minus[i]));
+      if (i < N) leg = std::max(leg, M.distance(R[i], c.plus[i]));
+    }
+    s.extra["max_control_leg"] = leg;
+
+    // The instability, measured: rerun with Z_1^- moved by eps and fit the
+    // growth of d(Z_k^-, Z_k^-') while it stays in the linear regime.
+    if (N >= 3) {
+      const double eps = 1e-9;
+      Rng rng(12345);
+      const Mat dir = M.random_unit_tangent(b1, rng);
+      try {
+        const PopielNoakesControls q = popiel_noakes_forward(M, R, a0, M.exp(b1, dir * eps));
+        int last = 1;
+        double dlast = eps;
+        for (int k = 2; k <= N; ++k) {
+          const double dk = M.distance(c.minus[k], q.minus[k]);
+          if (!(dk < 1e-4)) break;
+          last = k;
+          dlast = dk;
+        }
+        if (last >= 2) s.extra["growth_per_knot"] = std::pow(dlast / eps, 1.0 / (last - 1));
+      } catch (const CutLocusError&) {
+        // The perturbed run broke down where the main one did not: no estimate.
+      }
+    }
+    s.notes.push_back(start == PnStart::ThreePoint
+                          ? "end condition: first segment with the velocity and acceleration at t_0 of the parabola "
+                            "through R_0, R_1, R_2 in T_{R_0}; nothing imposed at t_N"
+                          : "end condition: first segment along the geodesic R_0 -> R_1 (velocity Log_{R_0} R_1, zero "
+                            "acceleration at t_0); nothing imposed at t_N");
+    s.notes.push_back("interpolates every data point (no point is moved); forward recursion: perturbations grow by "
+                      "about 2+sqrt(3) = 3.73 per knot, see extra growth_per_knot and max_control_leg");
+    return s;
+  }
+};
+
+}  // namespace
+
+std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Mat& a, const Mat& b) {
+  const Mat next0 = M.symmetry(P, b);
+  const Mat V = -M.dsymmetry(P, b, M.log(b, a)) - 2.0 * M.log(next0, P);
+  const double angle = paper::algebra_angle(M, M.to_algebra(next0, V));
+  if (!(angle < so::kPi - so::kCutLocusAngleTol)) {
+    std::ostringstream os;
+    os << "the Popiel-Noakes step vector has rotation angle " << angle
+       << " >= pi: beyond the injectivity radius, the geodesic between the new control points is not the one the "
+          "step assumes";
+    throw CutLocusError(os.str(), next0, M.exp(next0, V));
+  }
+  return {next0, M.exp(next0, V)};
+}
+
+PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < 1) throw MethodError("popiel_noakes_forward: need at least 2 data points");
+  PopielNoakesControls c;
+  c.plus.resize(N);
+  c.minus.resize(N + 1);
+  c.plus[0] = a0;
+  c.minus[1] = b1;
+  for (int i = 1; i <= N - 1; ++i) {
+    try {
+      std::tie(c.plus[i], c.minus[i + 1]) = popiel_noakes_step(M, R[i], c.plus[i - 1], c.minus[i]);
+    } catch (const CutLocusError& e) {
+      std::ostringstream os;
+      os << "popiel-noakes: the forward recursion reached the cut locus at knot " << i << " of " << N
+         << " (control points grow by about 2+sqrt(3) per knot): " << e.what();
+      throw CutLocusError(os.str(), e.a(), e.b());
+    }
+  }
+  return c;
+}
+
+std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < 2) throw MethodError("popiel_noakes_first_segment: need at least 3 data points");
+  auto log_alg = [&](int k) {
+    try {
+      return Mat(M.to_algebra(R[0], M.log(R[0], R[k])));
+    } catch (const CutLocusError& e) {
+      throw CutLocusError("popiel-noakes: data points 0 and " + std::to_string(k) +
+                              " are on each other's cut locus, so the first segment is undefined: " + e.what(),
+                          e.a(), e.b());
+    }
+  };
+  const Mat Q1 = log_alg(1);
+  Mat v = Q1, alpha = Mat::Zero(Q1.rows(), Q1.cols());
+  if (start == PnStart::ThreePoint) {
+    const Mat Q2 = log_alg(2);
+    alpha = Q2 - 2.0 * Q1;
+    v = 2.0 * Q1 - 0.5 * Q2;
+  }
+  const Mat A = v / 3.0;
+  const Mat a0 = M.exp(R[0], M.from_algebra(R[0], A));
+  // Acceleration 6 dexpinv(A)[B - A] = alpha  <=>  B = A + dexp(A)[alpha / 6].
+  const Mat B = A + dexp(M, A, Mat(alpha / 6.0));
+  const Mat b1 = M.exp(a0, M.from_algebra(a0, B));
+  return {a0, b1};
+}
+
+}  // namespace c2
+
+std::unique_ptr<Method> make_popiel_noakes() { return std::make_unique<c2::PopielNoakes>(); }
+
+}  // namespace riembez

@@ -1,0 +1,104 @@
+// sa-c2 and sa-c2-printed: the paper's Algorithm 2, a forward C2
+// recursion on SO(n) started from Algorithm 1's Z_1^-.
+//
+// Interpretations (each cites the ERRATA item that forces it):
+//  - Z_1^- = Exp_{R_1}(row 1 of X_1), Algorithm 1 in T_{R_1} (lines 1-2;
+//    ERRATA 10). Only knot 1 of Algorithm 1 is needed, so only Log_{R_1}(R_k)
+//    is computed.
+//  - C1 ties: lines 4 and 8 as printed; line 12 uses -3/2 as eq. (4) gives,
+//    not the printed -2/3 (ERRATA 9). This is the only fix in the "printed"
+//    variant.
+//  - Vectors living at different points (ERRATA 12): each tangent vector H
+//    at X is moved to so(n) by left trivialisation X^T H, the vectors are
+//    combined there, and the sum xi is applied at the new base point,
+//    Exp_{Z^+}(Z^+ xi) = Z^+ exp(xi). With
+//        v1 = W^T (d phi_{R_i})_{Z_i^-}[ alpha'(1, Z_{i-1}^+, Z_i^-) ],
+//             W = phi_{R_i}(Z_i^-)  (= Z_i^+ at cubic-cubic knots),
+//        v2 = (Z_i^-)^T alpha'(0, Z_i^-, R_i) = log((Z_i^-)^T R_i),
+//    (alpha'(1, A, B) = B log(A^T B), alpha'(0, A, B) = A log(A^T B),
+//    ERRATA 13; Z_0^+ := R_0 at knot 1):
+//      printed (lines 6, 9):   Z_2^-     = Z_1^+ exp( (v1 - 4 v2)/3 )
+//                              Z_{i+1}^- = Z_i^+ exp( v1 - 2 v2 )
+//      corrected (ERRATA 11):  Z_2^-     = Z_1^+ exp( v1/3 + v2 )
+//                              Z_{i+1}^- = Z_i^+ exp( v1 + 2 v2 )
+//    On flat space (SO(2), R^m) the corrected forms are exactly (15a) as
+//    corrected in ERRATA 5 and (15b); the printed ones are
+//    b_2^- = (p_0 + b_1^- + p_1)/3 and b_{i+1}^- = b_{i-1}^+.
+//  - The moved end point (ERRATA 6): the paper defines the new R_N only
+//    through eq. (18), "for i = 1..N-1", without saying which i (ERRATA 10).
+//      printed:   R~_N = Exp_{R_1}(q~_N), q~_N the end point moved by the
+//                 section-2 C2 construction (corrected (15a), ERRATA 5) on
+//                 the data mapped to T_{R_1} (Theorem 2 works in T_{R_1}).
+//                 It ignores the manifold recursion, so knot N-1 is not C2
+//                 even on curved data that the recursion would otherwise fit.
+//      corrected: R~_N from (15c) lifted exactly as lines 6 and 9 are: flat
+//                 (15c) reads p_N = b^+_{N-1} + 3 (b^+_{N-2} - b^-_{N-1})
+//                 + 9/2 (p_{N-1} - b^-_{N-1}), so
+//                 R~_N = Z_{N-1}^+ exp( 3 v1 + 9/2 v2 ) at knot N-1.
+//    Either way R~_N is reported as a moved data point; no other point moves.
+// Whether the result is C2 on curved SO(n) is measured, not assumed
+// (tests/test_sa_methods.cpp prints the defects knot by knot).
+#include "riembez/core/error.hpp"
+#include "riembez/methods/builtin.hpp"
+#include "riembez/methods/flat_paper.hpp"
+#include "riembez/methods/paper_composite.hpp"
+
+namespace riembez {
+namespace {
+
+class SaC2 : public Method {
+ public:
+  explicit SaC2(bool printed) : printed_(printed) {}
+  std::string name() const override { return printed_ ? "sa-c2-printed" : "sa-c2"; }
+  std::string description() const override {
+    return printed_ ? "paper Algorithm 2 as printed (only the line-12 tie fixed): forward recursion, end point from "
+                      "eq. (18) in T_{R_1}"
+                    : "paper Algorithm 2 corrected (ERRATA 11): forward C2 recursion, last data point moved by the "
+                      "lifted (15c)";
+  }
+  int min_N() const override { return 3; }
+
+ protected:
+  Solution build(const InterpolationProblem& p) const override {
+    const Manifold& M = *p.manifold;
+    const std::vector<Mat>& R = p.points;
+    const int N = p.N();
+    // Lines 3-12 (the recursion itself lives in paper_composite, shared with
+    // sa-c2-shoot, which chooses Z_1^- instead of taking Algorithm 1's).
+    paper::Algorithm2Controls z =
+        paper::algorithm2_forward(M, R, paper::algorithm1_control(M, R, 1), printed_, !printed_, name());
+    const std::vector<Mat>& Zminus = z.Zminus;
+    const std::vector<Mat>& Zplus = z.Zplus;
+
+    std::vector<Mat> Rt = R;
+    if (printed_) {
+      // Eq. (18) at i = 1: the section-2 construction in T_{R_1}.
+      const int rows = R[0].rows(), cols = R[0].cols();
+      Eigen::MatrixXd Q(N + 1, rows * cols);
+      for (int k = 0; k <= N; ++k)
+        Q.row(k) = k == 1 ? Eigen::RowVectorXd::Zero(rows * cols)
+                          : paper::flatten(paper::data_log_algebra(M, R, 1, k, name()));
+      const flat::PaperC2 c2 = flat::c2_paper(Q);
+      // Re-project the moved point (it is a product of exps; keep it exactly
+      // on the manifold).
+      Rt[N] = M.project_point(M.exp(R[1], M.from_algebra(R[1], paper::unflatten(c2.moved_pN, rows, cols))));
+    } else {
+      Rt[N] = z.moved_end;  // the lifted (15c), already re-projected
+    }
+
+    Solution s;
+    paper::fill_solution(s, p, Rt, Zminus, Zplus);
+    s.moved_points.push_back({N, R[N], Rt[N]});
+    return s;
+  }
+
+ private:
+  bool printed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_sa_c2_printed() { return std::make_unique<SaC2>(true); }
+std::unique_ptr<Method> make_sa_c2() { return std::make_unique<SaC2>(false); }
+
+}  // namespace riembez

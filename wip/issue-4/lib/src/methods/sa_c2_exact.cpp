@@ -1,0 +1,991 @@
+// sa-c2-exact (ours): the paper's segment structure, C2 at EVERY interior
+// knot, EVERY data point interpolated. The manifold version of ERRATA 7.
+//
+// Unknowns. x_j in so(n) (coordinates, see c2_methods.hpp) with
+//   Z_j^- = R_j exp(x_j),  Z_j^+ = R_j exp(c_j x_j),  j = 1..N-1,
+// c_j the C1 tie coefficients of ERRATA 9 (-2/3 at knot 1, -3/2 at knot N-1,
+// -1 between: the geodesic symmetry R Z^T R = R exp(-x)). In these unknowns
+// the ties are linear, and every C1 composite curve of the paper's structure
+// whose control points stay inside the injectivity radius is reached.
+//
+// Accelerations. For a geodesic de Casteljau Bezier curve of degree k on a
+// Lie group with bi-invariant metric, with b_0 = I after left translation,
+// A = log b_1, B = log(b_1^T b_2): the level-1 curves are exp(uA) and
+// b_1 exp(uB); writing each de Casteljau level h = P exp(u L(u)) and using
+// h'' = P'' + 2 P' L + P (2 L' + L^2) at u = 0, with
+//   L'(0) = dexpinv(A)[B - A]   (d/du log(exp((1-u)A) exp(uB)) at u = 0),
+// the quadratic has gamma' = 2A, gamma'' = 4A^2 + 2 L', and the cubic
+// gamma' = 3A, gamma'' = 9A^2 + 6 L'. The acceleration in normal coordinates
+// at b_0 is xi'' = gamma'' - gamma'^2 (gamma = exp(xi)), hence
+//   acc = k (k-1) dexpinv(A)[B - A],   dexpinv(A) = ad_A / (1 - e^{-ad_A}),
+// depending on b_0, b_1, b_2 only (the flat value is k(k-1)(b_0 - 2b_1 + b_2)).
+// The end acceleration is the same function of the reversed points. Tests
+// check it against the exact Taylor2 jets of BezierSpline.
+//
+// The C2 condition at knot i (r_i = 0, in so(n) at R_i):
+//   r_i = f_R G(c_i x_i, B_i^R) - f_L G(x_i, B_i^L),   G(a, B) = dexpinv(a)[B] - a,
+//   B_i^R = log( (Z_i^+)^T b ), b = Z_{i+1}^- (i < N-1) or R_N (i = N-1),
+//   B_i^L = log( (Z_i^-)^T b' ), b' = Z_{i-1}^+ (i > 1) or R_0 (i = 1),
+// f = k(k-1) = 6 for a cubic side and 2 for a quadratic one. r_i depends on
+// x_{i-1}, x_i, x_{i+1} only: the Jacobian is block tridiagonal. At a
+// cubic-cubic knot r_i/6 = dexpinv(V)[Log_{q+} q_{i+1}^-] -
+// dexpinv(-V)[Log_{q-} q_{i-1}^+] - 2V with V = -x_i: exactly the C2
+// equation of Bogfjellmo, Modin & Verdier, "A numerical algorithm for
+// C2-splines on symmetric spaces", SIAM J. Numer. Anal. 56(4), 2018 (their
+// code: bsplinelab, interpolation/riemann.py). Only the end segments differ
+// (theirs are cubic with natural or clamped conditions).
+//
+// Jacobian blocks (right-trivialised Jacobians Jr(v) = (1 - e^{-ad_v})/ad_v,
+// Jl(v) = Jr(-v): exp(v + d) = exp(v) exp(Jr(v) d) = exp(Jl(v) d) exp(v)):
+//   B = log(exp(-a) E exp(y)):  dB/dy = Jr^{-1}(B) Jr(y),  dB/da = -Jl^{-1}(B) Jr(a),
+//   dG/dy = Jr^{-1}(a) Jr^{-1}(B) Jr(y),
+//   dG/da = D(a, B) - Jr^{-1}(a) Jl^{-1}(B) Jr(a) - I,  D(a, B) = d/da [Jr^{-1}(a) B].
+// SO(3): everything in closed form (Jr^{-1}(a) = I + [a]/2 + c(|a|)[a]^2,
+// c = 1/t^2 - (1 + cos t)/(2 t sin t)) on fixed-size 3x3 matrices. SO(n),
+// n >= 4: f(ad_A) through the complex Schur form A = U diag(i theta) U^H
+// (f acts entrywise on U^H Y U by f(i(theta_j - theta_k))), and D by a central
+// difference (the only non-analytic piece; error ~1e-10, which leaves
+// Newton's convergence quadratic down to that level and linear with rate
+// ~1e-10 below it). SO(2), R^m: flat, all operators the identity, D = 0, the
+// system is linear and Newton ends after one step (flat reduction: equal to
+// flat::c2_exact_controls to rounding).
+//
+// Solver. Newton with backtracking on |r|^2 (Armijo 1e-4), the linear system
+// by block Thomas elimination (the flat matrix is block diagonally dominant
+// with ratio >= 2 at every row: 12 vs 6, 24 vs 10, 24 vs 12, 18 vs 6), with a
+// sparse-LU fallback. A trial step is rejected if any log hits the cut locus
+// or any |c_j x_j| reaches pi (the curve's geodesics would then not be the
+// ones the equations assume). Option: BMV's fixed point
+// x_i <- x_i - r_i / diag_i with diag_i the flat diagonal (24 at cubic-cubic
+// knots, i.e. their V <- V + residual/4; 12 and 18 at the two end knots), a
+// Jacobi iteration with contraction ~1/2 per sweep on flat data.
+//
+// Starts (ExactC2Options): sa-c1 (Algorithm 1, O(N^2) logs; Theorem 1 needs
+// every pair of data points inside the injectivity radius, so it fails on
+// long walks), or O(N) local starts: "window" (the flat exact C2 solve of
+// ERRATA 7 in T_{R_i} on the data R_{i-w}..R_{i+w} mapped by Log_{R_i}, cut
+// short where a point is more than 2.5 rad away; the influence of the
+// artificial window ends decays like (2 - sqrt 3)^w) and "catmull-rom";
+// and "zero" (Z_i^- = R_i, BMV's initial guess, for the comparison).
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include "riembez/core/error.hpp"
+#include "riembez/methods/c2_methods.hpp"
+#include "riembez/methods/flat_paper.hpp"
+#include "riembez/methods/paper_composite.hpp"
+
+namespace riembez {
+namespace c2 {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kSqrt2 = 1.41421356237309504880;
+/// A control vector c_j x_j this close to angle pi is rejected (the geodesic
+/// from R_j to Z_j^+ would be the other one, or not unique).
+constexpr double kAngleMargin = 1e-8;
+/// The window start maps no point further than this from R_i (rad).
+constexpr double kWindowMaxAngle = 2.5;
+
+// ---------------------------------------------------------------------------
+// SO(3) in closed form on fixed-size matrices (the fast path).
+// ---------------------------------------------------------------------------
+namespace so3f {
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+
+inline M3 hat(const V3& w) {
+  M3 W;
+  W << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
+  return W;
+}
+inline V3 vee(const M3& W) {
+  return V3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+}
+
+/// sin(t)/t and (1 - cos t)/t^2 from t2 = t^2: series below t = 0.01
+/// (truncation t^8/9! < 1e-21), half-angle closed form above (no cancellation).
+inline void exp_coefficients(double t2, double& s, double& c) {
+  if (t2 < 1e-4) {
+    s = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    c = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0));
+    return;
+  }
+  const double t = std::sqrt(t2), h = std::sin(0.5 * t);
+  s = std::sin(t) / t;
+  c = 2.0 * h * h / t2;
+}
+
+inline M3 exp(const V3& w) {
+  double s, c;
+  exp_coefficients(w.squaredNorm(), s, c);
+  const M3 W = hat(w);
+  return M3::Identity() + s * W + c * (W * W);
+}
+
+/// The principal log, the same branches and cut-locus threshold as
+/// so::log_so3_closed: below pi/2 the axis from the skew part, with
+/// theta / sin(theta) = atan2(s, c) / s (relatively accurate down to s = 0,
+/// where it is 1); above, the axis from the symmetric part, which stays
+/// accurate up to the cut locus. Double only, so atan2 needs no smooth
+/// series (the library's version is also run on Jets).
+inline V3 log(const M3& R) {
+  const V3 v = vee(R);  // sin(theta) * axis
+  const double s = v.norm();
+  const double c = 0.5 * (R.trace() - 1.0);
+  if (c > 0.0) return s == 0.0 ? v : V3(v * (std::atan2(s, c) / s));
+  const double theta = std::atan2(s, c);
+  if (so::kPi - theta < so::kCutLocusAngleTol) so::throw_cut_locus(theta, R);
+  M3 B = 0.5 * (R + R.transpose());
+  B.diagonal().array() -= c;
+  int j = 0;
+  for (int i = 1; i < 3; ++i)
+    if (B(i, i) > B(j, j)) j = i;
+  V3 a = B.col(j) / std::sqrt(B(j, j) * (1.0 - c));
+  if (a.dot(v) < 0.0) a = -a;
+  return a * theta;
+}
+
+/// (t - sin t)/t^3 from t2 = t^2: series sum (-1)^k t^{2k} / (2k+3)! below
+/// t = 0.5 (8 terms, truncation < 1e-20), closed form above (cancellation at
+/// most 6 eps / t^2 = 24 eps).
+inline double theta_minus_sin_over_cube(double t2) {
+  if (t2 < 0.25) {
+    static const double k[8] = {1.0 / 6.0,        -1.0 / 120.0,        1.0 / 5040.0,          -1.0 / 362880.0,
+                                1.0 / 39916800.0, -1.0 / 6227020800.0, 1.0 / 1307674368000.0, -1.0 / 355687428096000.0};
+    double acc = k[7];
+    for (int i = 6; i >= 0; --i) acc = acc * t2 + k[i];
+    return acc;
+  }
+  const double t = std::sqrt(t2);
+  return (t - std::sin(t)) / (t2 * t);
+}
+
+/// Jr(w) = I - (1 - cos t)/t^2 [w] + (t - sin t)/t^3 [w]^2.
+inline M3 jr(const V3& w) {
+  const double t2 = w.squaredNorm();
+  double s, c;
+  exp_coefficients(t2, s, c);
+  const double d = theta_minus_sin_over_cube(t2);
+  const M3 W = hat(w);
+  return M3::Identity() - c * W + d * (W * W);
+}
+
+/// c(t) = 1/t^2 - (1 + cos t)/(2 t sin t) and dc/d(t^2), from t2 = t^2.
+/// Series c = sum_{k>=1} -(-1)^k B_{2k} t^{2k-2} / (2k)! (all terms positive,
+/// ratio ~ t^2 / (2 pi)^2) below t = 0.5 with 8 terms (truncation < 1e-17);
+/// closed form above (cancellation at most 48 eps at t = 0.5).
+inline void jrinv_coefficient(double t2, double& c, double& dc) {
+  if (t2 < 0.25) {
+    static const double k[8] = {1.0 / 12.0,
+                                1.0 / 720.0,
+                                1.0 / 30240.0,
+                                1.0 / 1209600.0,
+                                1.0 / 47900160.0,
+                                691.0 / 1307674368000.0,
+                                7.0 / (6.0 * 87178291200.0),
+                                3617.0 / (510.0 * 20922789888000.0)};
+    c = k[7];
+    dc = 7.0 * k[7];
+    for (int i = 6; i >= 0; --i) c = c * t2 + k[i];
+    for (int i = 6; i >= 1; --i) dc = dc * t2 + i * k[i];
+    return;
+  }
+  const double t = std::sqrt(t2), h = 0.5 * t;
+  const double sh = std::sin(h), cot = std::cos(h) / sh;
+  c = 1.0 / t2 - cot / (2.0 * t);
+  const double dc_dt = -2.0 / (t2 * t) + (t / (sh * sh) + 2.0 * cot) / (4.0 * t2);
+  dc = dc_dt / (2.0 * t);
+}
+
+/// Jr^{-1}(a) = I + [a]/2 + c [a]^2.
+inline M3 jrinv(const V3& a) {
+  double c, dc;
+  jrinv_coefficient(a.squaredNorm(), c, dc);
+  const M3 A = hat(a);
+  return M3::Identity() + 0.5 * A + c * (A * A);
+}
+inline V3 jrinv_apply(const V3& a, const V3& b) {
+  double c, dc;
+  jrinv_coefficient(a.squaredNorm(), c, dc);
+  const V3 ab = a.cross(b);
+  return b + 0.5 * ab + c * a.cross(ab);
+}
+/// D(a, b) = d/da [Jr^{-1}(a) b]:
+///   -[b]/2 + 2 c'(|a|^2) (a x (a x b)) a^T + c ((a.b) I + a b^T - 2 b a^T).
+inline M3 djrinv(const V3& a, const V3& b) {
+  double c, dc;
+  jrinv_coefficient(a.squaredNorm(), c, dc);
+  const V3 aab = a.cross(a.cross(b));
+  return -0.5 * hat(b) + (2.0 * dc) * aab * a.transpose() +
+         c * (a.dot(b) * M3::Identity() + a * b.transpose() - 2.0 * b * a.transpose());
+}
+}  // namespace so3f
+
+// ---------------------------------------------------------------------------
+// Lie backends: the operations the C2 system needs, on coordinates.
+// ---------------------------------------------------------------------------
+
+/// SO(3), fixed size, closed forms.
+struct So3Lie {
+  using Vec = Eigen::Vector3d;
+  using Blk = Eigen::Matrix3d;
+  using Pt = Eigen::Matrix3d;
+
+  int dim() const { return 3; }
+  Vec zero() const { return Vec::Zero(); }
+  Blk identity() const { return Blk::Identity(); }
+  Blk zero_block() const { return Blk::Zero(); }
+  Pt point(const Mat& m) const { return m; }
+  Mat to_mat(const Pt& p) const { return p; }
+  Vec vee(const Mat& xi) const { return so3f::vee(xi); }
+  Mat hat(const Vec& x) const { return so3f::hat(x); }
+  Pt exp_at(const Pt& P, const Vec& x) const { return P * so3f::exp(x); }
+  Vec log_between(const Pt& P, const Pt& Q) const {
+    try {
+      return so3f::log(P.transpose() * Q);
+    } catch (const CutLocusError& e) {
+      throw CutLocusError(e.what(), Mat(P), Mat(Q));
+    }
+  }
+  double frob(const Vec& x) const { return kSqrt2 * x.norm(); }
+  double angle(const Vec& x) const { return x.norm(); }
+  Vec jrinv_apply(const Vec& a, const Vec& w) const { return so3f::jrinv_apply(a, w); }
+  Vec jr_apply(const Vec& a, const Vec& w) const { return so3f::jr(a) * w; }
+  Blk jr(const Vec& v) const { return so3f::jr(v); }
+  Blk jrinv(const Vec& v) const { return so3f::jrinv(v); }
+  Blk jlinv(const Vec& v) const { return so3f::jrinv(-v); }
+  Blk djrinv(const Vec& a, const Vec& b) const { return so3f::djrinv(a, b); }
+};
+
+/// Any Manifold through the runtime interface: R^m and SO(2) (flat), SO(n)
+/// with f(ad) through the complex Schur form.
+class GenericLie {
+ public:
+  using Vec = Eigen::VectorXd;
+  using Blk = Eigen::MatrixXd;
+  using Pt = Mat;
+
+  explicit GenericLie(const Manifold& M) : M_(M) {
+    if (!M.is_special_orthogonal()) {
+      kind_ = Kind::Rm;
+      n_ = M.rows();
+      d_ = n_;
+    } else {
+      n_ = M.size_parameter();
+      d_ = n_ * (n_ - 1) / 2;
+      kind_ = n_ == 2 ? Kind::So2 : Kind::SOn;
+    }
+  }
+
+  int dim() const { return d_; }
+  Vec zero() const { return Vec::Zero(d_); }
+  Blk identity() const { return Blk::Identity(d_, d_); }
+  Blk zero_block() const { return Blk::Zero(d_, d_); }
+  Pt point(const Mat& m) const { return m; }
+  Mat to_mat(const Pt& p) const { return p; }
+
+  Vec vee(const Mat& xi) const {
+    if (kind_ == Kind::Rm) return xi.col(0);
+    if (n_ == 3) return so::vee3(xi);
+    Vec x(d_);
+    int p = 0;
+    for (int j = 0; j < n_; ++j)
+      for (int k = j + 1; k < n_; ++k) x(p++) = 0.5 * (xi(k, j) - xi(j, k));
+    return x;
+  }
+  Mat hat(const Vec& x) const {
+    if (kind_ == Kind::Rm) return x;
+    if (n_ == 3) return so::hat3(x(0), x(1), x(2));
+    Mat X = Mat::Zero(n_, n_);
+    int p = 0;
+    for (int j = 0; j < n_; ++j)
+      for (int k = j + 1; k < n_; ++k) {
+        X(k, j) = x(p);
+        X(j, k) = -x(p);
+        ++p;
+      }
+    return X;
+  }
+
+  Pt exp_at(const Pt& P, const Vec& x) const { return M_.exp(P, M_.from_algebra(P, hat(x))); }
+  Vec log_between(const Pt& P, const Pt& Q) const { return vee(M_.to_algebra(P, M_.log(P, Q))); }
+  double frob(const Vec& x) const { return kind_ == Kind::Rm ? x.norm() : kSqrt2 * x.norm(); }
+  /// Largest rotation angle of exp(hat(x)) (0 on R^m: no injectivity limit).
+  double angle(const Vec& x) const {
+    if (kind_ == Kind::Rm) return 0.0;
+    if (kind_ == Kind::So2) return std::abs(x(0));
+    const Mat X = hat(x);
+    Eigen::SelfAdjointEigenSolver<Mat> es(Mat(X.transpose() * X), Eigen::EigenvaluesOnly);
+    return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+  }
+
+  Vec jrinv_apply(const Vec& a, const Vec& w) const {
+    if (flat()) return w;
+    const Spectrum s(hat(a));
+    return vee(s.apply(hat(w), f_jrinv));
+  }
+  Vec jr_apply(const Vec& a, const Vec& w) const {
+    if (flat()) return w;
+    const Spectrum s(hat(a));
+    return vee(s.apply(hat(w), f_jr));
+  }
+  Blk jr(const Vec& v) const { return op_matrix(v, f_jr); }
+  Blk jrinv(const Vec& v) const { return op_matrix(v, f_jrinv); }
+  Blk jlinv(const Vec& v) const { return op_matrix(v, f_jlinv); }
+  /// d/da [Jr^{-1}(a) b] by central differences (step 1e-5 (1 + |a|):
+  /// truncation and rounding both ~1e-10).
+  Blk djrinv(const Vec& a, const Vec& b) const {
+    if (flat()) return zero_block();
+    Blk D(d_, d_);
+    const double h = 1e-5 * (1.0 + a.norm());
+    for (int p = 0; p < d_; ++p) {
+      Vec ap = a, am = a;
+      ap(p) += h;
+      am(p) -= h;
+      D.col(p) = (jrinv_apply(ap, b) - jrinv_apply(am, b)) / (2.0 * h);
+    }
+    return D;
+  }
+
+ private:
+  enum class Kind { Rm, So2, SOn };
+  using C = std::complex<double>;
+
+  bool flat() const { return kind_ != Kind::SOn; }
+
+  /// e^z - 1 without cancellation.
+  static C em1(C z) {
+    const double x = z.real(), y = z.imag(), h = std::sin(0.5 * y);
+    return C(std::expm1(x) * std::cos(y) - 2.0 * h * h, std::exp(x) * std::sin(y));
+  }
+  static C f_jr(C z) { return z == C(0.0) ? C(1.0) : -em1(-z) / z; }
+  static C f_jrinv(C z) { return z == C(0.0) ? C(1.0) : -z / em1(-z); }
+  static C f_jlinv(C z) { return z == C(0.0) ? C(1.0) : z / em1(z); }
+
+  /// A skew matrix as U diag(lambda) U^H (complex Schur of a normal matrix).
+  struct Spectrum {
+    explicit Spectrum(const Mat& X) {
+      Eigen::ComplexSchur<Mat> cs(X);
+      U = cs.matrixU();
+      lambda = cs.matrixT().diagonal();
+    }
+    template <class F>
+    Mat apply(const Mat& Y, F f) const {
+      Eigen::MatrixXcd T = U.adjoint() * Y.cast<C>() * U;
+      for (Eigen::Index k = 0; k < T.cols(); ++k)
+        for (Eigen::Index j = 0; j < T.rows(); ++j) T(j, k) *= f(lambda(j) - lambda(k));
+      return so::skew_part(Mat((U * T * U.adjoint()).real()));
+    }
+    Eigen::MatrixXcd U;
+    Eigen::VectorXcd lambda;
+  };
+
+  template <class F>
+  Blk op_matrix(const Vec& v, F f) const {
+    if (flat()) return identity();
+    const Spectrum s(hat(v));
+    Blk out(d_, d_);
+    for (int p = 0; p < d_; ++p) out.col(p) = vee(s.apply(hat(Vec::Unit(d_, p)), f));
+    return out;
+  }
+
+  const Manifold& M_;
+  Kind kind_ = Kind::Rm;
+  int n_ = 0, d_ = 0;
+};
+
+template <class F>
+auto with_lie(const Manifold& M, LieBackend backend, F&& f) {
+  if (backend == LieBackend::Auto && M.is_special_orthogonal() && M.size_parameter() == 3) return f(So3Lie{});
+  return f(GenericLie(M));
+}
+
+// ---------------------------------------------------------------------------
+// The square C2 system.
+// ---------------------------------------------------------------------------
+
+template <class L>
+class PaperC2System {
+ public:
+  using Vec = typename L::Vec;
+  using Blk = typename L::Blk;
+  using Pt = typename L::Pt;
+
+  struct Eval {
+    std::vector<Vec> r;
+    std::vector<Blk> lower, diag, upper;  ///< dr_i/dx_{i-1}, dr_i/dx_i, dr_i/dx_{i+1}
+    double rmax = 0.0;                    ///< max_i |r_i|_F
+    double sumsq = 0.0;                   ///< sum_i |r_i|^2 (coordinates)
+    double acc_scale = 0.0;               ///< mean one-sided acceleration norm (Frobenius)
+    // Scratch reused between evaluations (no per-evaluation allocation: at
+    // N = 10^4 the allocations and page faults cost more than the algebra).
+    std::vector<Pt> zm, zp;
+    std::vector<Blk> jr_m, jr_p;  // Jr(x_j), Jr(c_j x_j), each used by two knots
+  };
+
+  PaperC2System(const L& lie, const std::vector<Mat>& R) : lie_(lie), N_(static_cast<int>(R.size()) - 1) {
+    for (const Mat& m : R) R_.push_back(lie.point(m));
+    for (int j = 1; j <= N_ - 1; ++j) c_.push_back(paper::c1_tie_coefficient(j, N_));
+  }
+
+  int N() const { return N_; }
+  int unknowns() const { return N_ - 1; }
+  const Pt& R(int k) const { return R_[k]; }
+  double tie(int j) const { return c_[j - 1]; }
+  /// k(k-1) of the segment on the right of knot i, and on its left.
+  double f_right(int i) const { return i == N_ - 1 ? 2.0 : 6.0; }
+  double f_left(int i) const { return i == 1 ? 2.0 : 6.0; }
+  /// The flat diagonal of dr_i/dx_i (BMV's fixed-point scaling).
+  double flat_diagonal(int i) const { return -2.0 * tie(i) * f_right(i) + 2.0 * f_left(i); }
+
+  /// False if some |c_j x_j| is within kAngleMargin of pi; CutLocusError if a
+  /// log between consecutive control points is not unique.
+  bool evaluate(const std::vector<Vec>& x, bool jacobian, Eval& out) const {
+    const int n = unknowns();
+    for (int j = 1; j <= n; ++j) {
+      const double ang = lie_.angle(x[j - 1]) * std::max(1.0, std::abs(tie(j)));
+      if (!(ang < so::kPi - kAngleMargin)) return false;
+    }
+    std::vector<Pt>& zm = out.zm;
+    std::vector<Pt>& zp = out.zp;
+    std::vector<Blk>& jr_m = out.jr_m;
+    std::vector<Blk>& jr_p = out.jr_p;
+    zm.resize(n);
+    zp.resize(n);
+    out.r.resize(n);
+    if (jacobian) {
+      jr_m.resize(n);
+      jr_p.resize(n);
+      out.lower.resize(n);
+      out.diag.resize(n);
+      out.upper.resize(n);
+      out.lower[0] = lie_.zero_block();
+      out.upper[n - 1] = lie_.zero_block();
+    }
+    for (int j = 1; j <= n; ++j) {
+      const Vec xp = tie(j) * x[j - 1];
+      zm[j - 1] = lie_.exp_at(R_[j], x[j - 1]);
+      zp[j - 1] = lie_.exp_at(R_[j], xp);
+      if (jacobian) {
+        jr_m[j - 1] = lie_.jr(x[j - 1]);
+        jr_p[j - 1] = lie_.jr(xp);
+      }
+    }
+    out.rmax = out.sumsq = out.acc_scale = 0.0;
+    const Blk I = lie_.identity();
+    for (int i = 1; i <= n; ++i) {
+      const Vec& xi = x[i - 1];
+      // Right side: (R_i, Z_i^+, Z_{i+1}^- or R_N).
+      const Vec aR = tie(i) * xi;
+      const bool right_cubic = i + 1 <= n;
+      const Vec BR = lie_.log_between(zp[i - 1], right_cubic ? zm[i] : R_[N_]);
+      const Vec GR = lie_.jrinv_apply(aR, BR) - aR;
+      // Left side: (R_i, Z_i^-, Z_{i-1}^+ or R_0), reversed.
+      const bool left_cubic = i >= 2;
+      const Vec BL = lie_.log_between(zm[i - 1], left_cubic ? zp[i - 2] : R_[0]);
+      const Vec GL = lie_.jrinv_apply(xi, BL) - xi;
+      const double fR = f_right(i), fL = f_left(i);
+      out.r[i - 1] = fR * GR - fL * GL;
+      const double rn = lie_.frob(out.r[i - 1]);
+      out.rmax = std::max(out.rmax, rn);
+      out.sumsq += out.r[i - 1].squaredNorm();
+      out.acc_scale += 0.5 * (fR * lie_.frob(GR) + fL * lie_.frob(GL));
+      if (!jacobian) continue;
+      const Blk JiaR = lie_.jrinv(aR), JiaL = lie_.jrinv(xi);
+      const Blk dGR = lie_.djrinv(aR, BR) - JiaR * lie_.jlinv(BR) * jr_p[i - 1] - I;
+      const Blk dGL = lie_.djrinv(xi, BL) - JiaL * lie_.jlinv(BL) * jr_m[i - 1] - I;
+      out.diag[i - 1] = (fR * tie(i)) * dGR - fL * dGL;
+      if (right_cubic) out.upper[i - 1] = fR * (JiaR * lie_.jrinv(BR) * jr_m[i]);
+      if (left_cubic) out.lower[i - 1] = (-fL * tie(i - 1)) * (JiaL * lie_.jrinv(BL) * jr_p[i - 2]);
+    }
+    out.acc_scale /= n;
+    return true;
+  }
+
+ private:
+  const L& lie_;
+  int N_;
+  std::vector<Pt> R_;
+  std::vector<double> c_;
+};
+
+/// Solves the block-tridiagonal J delta = rhs by block Thomas elimination;
+/// falls back to a sparse LU if a pivot block is singular or the result is
+/// not finite. Returns false if both fail.
+template <class L>
+bool block_tridiagonal_solve(const L& lie, const typename PaperC2System<L>::Eval& e,
+                             const std::vector<typename L::Vec>& rhs, std::vector<typename L::Vec>& delta) {
+  using Vec = typename L::Vec;
+  using Blk = typename L::Blk;
+  const int n = static_cast<int>(rhs.size());
+  std::vector<Eigen::PartialPivLU<Blk>> piv;
+  piv.reserve(n);
+  std::vector<Blk> upper_scaled(n);  // D'_i^{-1} U_i
+  std::vector<Vec> g(n);
+  bool ok = true;
+  for (int i = 0; i < n && ok; ++i) {
+    Blk Dp = e.diag[i];
+    Vec gi = rhs[i];
+    if (i > 0) {
+      Dp -= e.lower[i] * upper_scaled[i - 1];
+      gi -= e.lower[i] * g[i - 1];
+    }
+    piv.emplace_back(Dp);
+    const double det = piv.back().determinant();
+    if (!std::isfinite(det) || std::abs(det) < 1e-300) ok = false;
+    if (!ok) break;
+    if (i + 1 < n) upper_scaled[i] = piv.back().solve(e.upper[i]);
+    g[i] = piv.back().solve(gi);
+  }
+  if (ok) {
+    delta.assign(n, lie.zero());
+    delta[n - 1] = g[n - 1];
+    for (int i = n - 2; i >= 0; --i) delta[i] = g[i] - upper_scaled[i] * delta[i + 1];
+    for (const Vec& v : delta)
+      if (!v.allFinite()) ok = false;
+    if (ok) return true;
+  }
+  // Fallback: assemble and factorise.
+  const int d = lie.dim();
+  std::vector<Eigen::Triplet<double>> trip;
+  auto put = [&](int bi, int bj, const Blk& B) {
+    for (int c = 0; c < d; ++c)
+      for (int r = 0; r < d; ++r)
+        if (B(r, c) != 0.0) trip.emplace_back(bi * d + r, bj * d + c, B(r, c));
+  };
+  for (int i = 0; i < n; ++i) {
+    put(i, i, e.diag[i]);
+    if (i > 0) put(i, i - 1, e.lower[i]);
+    if (i + 1 < n) put(i, i + 1, e.upper[i]);
+  }
+  Eigen::SparseMatrix<double> J(n * d, n * d);
+  J.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(J);
+  if (lu.info() != Eigen::Success) return false;
+  Eigen::VectorXd b(n * d);
+  for (int i = 0; i < n; ++i) b.segment(i * d, d) = rhs[i];
+  const Eigen::VectorXd s = lu.solve(b);
+  if (lu.info() != Eigen::Success || !s.allFinite()) return false;
+  delta.assign(n, lie.zero());
+  for (int i = 0; i < n; ++i) delta[i] = s.segment(i * d, d);
+  return true;
+}
+
+template <class L>
+std::vector<typename L::Vec> coordinates_of(const L& lie, const std::vector<Mat>& R, const std::vector<Mat>& Zminus) {
+  std::vector<typename L::Vec> x;
+  for (std::size_t j = 1; j + 1 < R.size(); ++j) x.push_back(lie.log_between(lie.point(R[j]), lie.point(Zminus[j - 1])));
+  return x;
+}
+
+template <class L>
+std::vector<Mat> zminus_of(const L& lie, const std::vector<Mat>& R, const std::vector<typename L::Vec>& x) {
+  std::vector<Mat> Z;
+  for (std::size_t j = 1; j + 1 < R.size(); ++j) Z.push_back(lie.to_mat(lie.exp_at(lie.point(R[j]), x[j - 1])));
+  return Z;
+}
+
+struct SolverOutcome {
+  bool converged = false;
+  int iterations = 0;
+  int evaluations = 0;
+  double rmax = 0.0, start_rmax = 0.0, tol = 0.0;
+  std::string message;
+};
+
+template <class L>
+SolverOutcome run_solver(const L& lie, const PaperC2System<L>& sys, std::vector<typename L::Vec>& x,
+                         const ExactC2Options& opt, std::vector<IterationRecord>& trace, Clock::time_point t_start) {
+  using Vec = typename L::Vec;
+  using Eval = typename PaperC2System<L>::Eval;
+  const bool newton = opt.solver == C2Solver::Newton;
+  const int max_it = opt.max_iterations > 0 ? opt.max_iterations : (newton ? 50 : 2000);
+  const int n = sys.unknowns();
+  SolverOutcome out;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
+  auto try_eval = [&](const std::vector<Vec>& xx, bool jac, Eval& e) {
+    ++out.evaluations;
+    try {
+      return sys.evaluate(xx, jac, e);
+    } catch (const CutLocusError&) {
+      return false;
+    }
+  };
+  Eval cur, trial;
+  std::vector<Vec> xn = x, rhs(n), delta;
+  if (!try_eval(x, newton, cur)) {
+    out.message = "the start is outside the injectivity radius (a control point is a distance pi from its knot or "
+                  "from its neighbour)";
+    return out;
+  }
+  out.start_rmax = cur.rmax;
+  double step_norm = 0.0;
+  for (int it = 0;; ++it) {
+    out.tol = opt.tolerance * std::max(1.0, cur.acc_scale);
+    out.rmax = cur.rmax;
+    trace.push_back({it, cur.rmax, 0.0, step_norm, elapsed()});
+    if (cur.rmax <= out.tol) {
+      out.converged = true;
+      break;
+    }
+    if (it >= max_it) {
+      std::ostringstream os;
+      os << "no convergence in " << max_it << (newton ? " Newton steps" : " fixed-point sweeps")
+         << ": max |r_i|_F = " << cur.rmax << " > " << out.tol;
+      out.message = os.str();
+      break;
+    }
+    if (newton) {
+      for (int i = 0; i < n; ++i) rhs[i] = -cur.r[i];
+      if (!block_tridiagonal_solve(lie, cur, rhs, delta)) {
+        out.message = "the Newton system is singular";
+        break;
+      }
+      bool accepted = false;
+      double t = 1.0;
+      for (int ls = 0; ls < 40; ++ls, t *= 0.5) {
+        for (int i = 0; i < n; ++i) xn[i] = x[i] + t * delta[i];
+        if (try_eval(xn, true, trial) &&
+            (trial.sumsq <= (1.0 - 1e-4 * t) * cur.sumsq || trial.rmax <= out.tol)) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        // At the rounding floor no step decreases |r|: accept convergence
+        // within a factor 1e3 of the tolerance, else report the stall.
+        if (cur.rmax <= 1e3 * out.tol) {
+          out.converged = true;
+        } else {
+          std::ostringstream os;
+          os << "the line search failed at max |r_i|_F = " << cur.rmax;
+          out.message = os.str();
+        }
+        break;
+      }
+      step_norm = 0.0;
+      for (int i = 0; i < n; ++i) step_norm = std::max(step_norm, lie.frob(Vec(t * delta[i])));
+      std::swap(x, xn);
+      std::swap(cur, trial);
+    } else {
+      step_norm = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const Vec dx = cur.r[i] / sys.flat_diagonal(i + 1);
+        xn[i] = x[i] - dx;
+        step_norm = std::max(step_norm, lie.frob(dx));
+      }
+      Eval& next = trial;
+      if (!try_eval(xn, false, next) || !std::isfinite(next.rmax)) {
+        std::ostringstream os;
+        os << "the fixed point left the injectivity radius at sweep " << it + 1 << " (max |r_i|_F was " << cur.rmax
+           << ")";
+        out.message = os.str();
+        break;
+      }
+      if (!(next.rmax < 1e6 * std::max(1.0, out.start_rmax))) {
+        std::ostringstream os;
+        os << "the fixed point diverges (max |r_i|_F = " << next.rmax << " at sweep " << it + 1 << ")";
+        out.message = os.str();
+        break;
+      }
+      std::swap(x, xn);
+      std::swap(cur, next);
+    }
+    ++out.iterations;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Starts
+// ---------------------------------------------------------------------------
+
+template <class L>
+std::vector<typename L::Vec> catmull_rom_coordinates(const L& lie, const std::vector<Mat>& R) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<typename L::Vec> x;
+  for (int i = 1; i <= N - 1; ++i) {
+    const auto Ri = lie.point(R[i]);
+    const typename L::Vec v = 0.5 * (lie.log_between(Ri, lie.point(R[i + 1])) - lie.log_between(Ri, lie.point(R[i - 1])));
+    // The left segment ends with velocity -k_L x_i (ERRATA 9).
+    x.push_back(-v / (i == 1 ? 2.0 : 3.0));
+  }
+  return x;
+}
+
+template <class L>
+std::vector<typename L::Vec> window_coordinates(const L& lie, const std::vector<Mat>& R, int w) {
+  using Vec = typename L::Vec;
+  const int N = static_cast<int>(R.size()) - 1;
+  const int d = lie.dim();
+  std::vector<Vec> x;
+  for (int i = 1; i <= N - 1; ++i) {
+    const auto Ri = lie.point(R[i]);
+    std::vector<Vec> left, right;  // Log_{R_i} R_{i-1}, R_{i-2}, ... and R_{i+1}, ...
+    auto grow = [&](std::vector<Vec>& side, int step) {
+      for (int k = i + step; std::abs(k - i) <= w && k >= 0 && k <= N; k += step) {
+        try {
+          const Vec q = lie.log_between(Ri, lie.point(R[k]));
+          if (lie.angle(q) > kWindowMaxAngle) break;
+          side.push_back(q);
+        } catch (const CutLocusError&) {
+          break;
+        }
+      }
+    };
+    grow(left, -1);
+    grow(right, +1);
+    const int lo = i - static_cast<int>(left.size()), hi = i + static_cast<int>(right.size());
+    if (left.empty() || right.empty() || hi - lo < flat::kMinSegments) {
+      const Vec v = 0.5 * (lie.log_between(Ri, lie.point(R[i + 1])) - lie.log_between(Ri, lie.point(R[i - 1])));
+      x.push_back(-v / (i == 1 ? 2.0 : 3.0));
+      continue;
+    }
+    Eigen::MatrixXd P(hi - lo + 1, d);
+    for (int k = lo; k <= hi; ++k) {
+      if (k < i) P.row(k - lo) = left[i - k - 1].transpose();
+      else if (k > i) P.row(k - lo) = right[k - i - 1].transpose();
+      else P.row(k - lo).setZero();
+    }
+    const Eigen::MatrixXd B = flat::c2_exact_controls(P);
+    x.push_back(Vec(B.row(i - lo - 1).transpose()));
+  }
+  return x;
+}
+
+template <class L>
+ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>& R, const ExactC2Options& opt) {
+  using Vec = typename L::Vec;
+  const auto t_start = Clock::now();
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < flat::kMinSegments)
+    throw MethodError("sa-c2-exact: need N >= 3 (at least 4 data points), got N = " + std::to_string(N));
+  const PaperC2System<L> sys(lie, R);
+
+  auto attempt = [&](const std::string& start_name, std::vector<Vec> x) {
+    ExactC2Result r;
+    r.start_used = start_name;
+    const SolverOutcome o = run_solver(lie, sys, x, opt, r.trace, t_start);
+    r.converged = o.converged;
+    r.iterations = o.iterations;
+    r.residual_evaluations = o.evaluations;
+    r.residual_max = o.rmax;
+    r.start_residual_max = o.start_rmax;
+    r.tolerance_abs = o.tol;
+    if (!o.message.empty()) r.notes.push_back("start " + start_name + ": " + o.message);
+    r.Zminus = zminus_of(lie, R, x);
+    return r;
+  };
+
+  std::vector<std::string> earlier;
+  if (opt.start == C2Start::SaC1 || (opt.start == C2Start::Auto && N <= opt.sa_c1_max_N)) {
+    std::vector<Vec> x;
+    bool have = false;
+    try {
+      std::vector<Mat> z;
+      for (int i = 1; i <= N - 1; ++i) z.push_back(paper::algorithm1_control(M, R, i));
+      x = coordinates_of(lie, R, z);
+      have = true;
+    } catch (const CutLocusError& e) {
+      if (opt.start == C2Start::SaC1) throw;
+      earlier.push_back(std::string("start sa-c1 impossible, using window: ") + e.what());
+    }
+    if (have) {
+      ExactC2Result r = attempt("sa-c1", std::move(x));
+      if (r.converged || opt.start == C2Start::SaC1) {
+        r.Zplus = paper::c1_plus_from_minus(M, R, r.Zminus);
+        return r;
+      }
+      std::ostringstream os;
+      os << "start sa-c1 did not converge (" << r.iterations << " iterations, max |r_i|_F = " << r.residual_max
+         << "); restarted from window";
+      earlier.push_back(os.str());
+      for (const std::string& note : r.notes) earlier.push_back(note);
+    }
+  }
+  const std::vector<Vec> zero(static_cast<std::size_t>(N - 1), lie.zero());
+  ExactC2Result res = opt.start == C2Start::CatmullRom ? attempt("catmull-rom", catmull_rom_coordinates(lie, R))
+                      : opt.start == C2Start::Zero     ? attempt("zero", zero)
+                                                       : attempt("window", window_coordinates(lie, R, opt.window));
+  if (opt.start == C2Start::Auto && !res.converged) {
+    // Last resort: near-antipodal consecutive data (steps close to pi) can
+    // leave the window start (which then degrades to Catmull-Rom) in the
+    // basin of a non-zero local minimum of |r|^2 where Newton stalls; the
+    // zero start (BMV's) has been seen to escape it (tests: steady spin).
+    std::ostringstream os;
+    os << "start window did not converge (" << res.iterations << " iterations, max |r_i|_F = " << res.residual_max
+       << "); restarted from zero";
+    earlier.push_back(os.str());
+    for (const std::string& note : res.notes) earlier.push_back(note);
+    ExactC2Result second = attempt("zero", zero);
+    if (second.converged || second.residual_max < res.residual_max) res = std::move(second);
+  }
+  res.notes.insert(res.notes.begin(), earlier.begin(), earlier.end());
+  res.Zplus = paper::c1_plus_from_minus(M, R, res.Zminus);
+  return res;
+}
+
+C2Start parse_start(const std::string& s) {
+  if (s == "auto") return C2Start::Auto;
+  if (s == "sa-c1") return C2Start::SaC1;
+  if (s == "window") return C2Start::Window;
+  if (s == "catmull-rom") return C2Start::CatmullRom;
+  if (s == "zero") return C2Start::Zero;
+  throw InputError("option 'start'", "expected auto, sa-c1, window, catmull-rom or zero, got '" + s + "'");
+}
+C2Solver parse_solver(const std::string& s) {
+  if (s == "newton") return C2Solver::Newton;
+  if (s == "fixed-point" || s == "bmv") return C2Solver::FixedPoint;
+  throw InputError("option 'solver'", "expected newton or fixed-point (bmv), got '" + s + "'");
+}
+LieBackend parse_backend(const std::string& s) {
+  if (s == "auto") return LieBackend::Auto;
+  if (s == "generic") return LieBackend::Generic;
+  throw InputError("option 'backend'", "expected auto or generic, got '" + s + "'");
+}
+
+class SaC2Exact : public Method {
+ public:
+  std::string name() const override { return "sa-c2-exact"; }
+  std::string description() const override {
+    return "ours: the paper's segments (quadratic ends, cubics), C2 at every interior knot and every data point "
+           "kept, one square nonlinear system solved by Newton (block-tridiagonal analytic Jacobian)";
+  }
+  int min_N() const override { return flat::kMinSegments; }
+
+ protected:
+  Solution build(const InterpolationProblem& p) const override {
+    ExactC2Options opt;
+    const Options& o = p.options;
+    opt.start = parse_start(o.get_string("start", "auto"));
+    opt.solver = parse_solver(o.get_string("solver", "newton"));
+    opt.backend = parse_backend(o.get_string("backend", "auto"));
+    opt.window = o.get_int("window", opt.window);
+    opt.sa_c1_max_N = o.get_int("sa_c1_max_N", opt.sa_c1_max_N);
+    opt.max_iterations = o.get_int("max_iterations", opt.max_iterations);
+    opt.tolerance = o.get_double("tolerance", opt.tolerance);
+    if (opt.window < 2) throw InputError("option 'window'", "must be >= 2, got " + std::to_string(opt.window));
+    if (opt.max_iterations < 0) throw InputError("option 'max_iterations'", "must be >= 0");
+    if (!(opt.tolerance > 0.0)) throw InputError("option 'tolerance'", "must be > 0");
+
+    const ExactC2Result r = solve_paper_c2(*p.manifold, p.points, opt);
+    Solution s;
+    paper::fill_solution(s, p, p.points, r.Zminus, r.Zplus);
+    s.status = r.converged ? "ok" : "not converged";
+    s.notes = r.notes;
+    {
+      std::ostringstream os;
+      os << "start " << r.start_used << ", " << (opt.solver == C2Solver::Newton ? "Newton" : "fixed point (BMV)")
+         << ": " << r.iterations << " iterations, max |r_i|_F " << r.start_residual_max << " -> " << r.residual_max
+         << " (tolerance " << r.tolerance_abs << ")";
+      s.notes.push_back(os.str());
+    }
+    s.trace = r.trace;
+    s.extra["iterations"] = r.iterations;
+    s.extra["residual_evaluations"] = r.residual_evaluations;
+    s.extra["c2_residual_max"] = r.residual_max;
+    s.extra["start_residual_max"] = r.start_residual_max;
+    return s;
+  }
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public pieces
+// ---------------------------------------------------------------------------
+
+Eigen::VectorXd algebra_coordinates(const Manifold& M, const Mat& xi) {
+  return with_lie(M, LieBackend::Generic, [&](const auto& lie) { return Eigen::VectorXd(lie.vee(xi)); });
+}
+
+Mat algebra_from_coordinates(const Manifold& M, const Eigen::VectorXd& x) {
+  return with_lie(M, LieBackend::Generic, [&](const auto& lie) { return lie.hat(x); });
+}
+
+Mat dexpinv(const Manifold& M, const Mat& A, const Mat& W) {
+  return with_lie(M, LieBackend::Auto, [&](const auto& lie) {
+    using Vec = typename std::decay_t<decltype(lie)>::Vec;
+    return lie.hat(lie.jrinv_apply(Vec(lie.vee(A)), Vec(lie.vee(W))));
+  });
+}
+
+Mat dexp(const Manifold& M, const Mat& A, const Mat& W) {
+  return with_lie(M, LieBackend::Auto, [&](const auto& lie) {
+    using Vec = typename std::decay_t<decltype(lie)>::Vec;
+    return lie.hat(lie.jr_apply(Vec(lie.vee(A)), Vec(lie.vee(W))));
+  });
+}
+
+Mat bezier_start_acceleration(const Manifold& M, const Mat& b0, const Mat& b1, const Mat& b2, int degree) {
+  if (degree < 2) throw MethodError("bezier_start_acceleration: degree must be >= 2");
+  const Mat A = M.to_algebra(b0, M.log(b0, b1));
+  const Mat B = M.to_algebra(b1, M.log(b1, b2));
+  return M.from_algebra(b0, dexpinv(M, A, Mat(B - A)) * static_cast<double>(degree * (degree - 1)));
+}
+
+std::vector<Mat> paper_c2_residuals(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus) {
+  return with_lie(M, LieBackend::Auto, [&](const auto& lie) {
+    using L = std::decay_t<decltype(lie)>;
+    const PaperC2System<L> sys(lie, R);
+    typename PaperC2System<L>::Eval e;
+    if (!sys.evaluate(coordinates_of(lie, R, Zminus), false, e))
+      throw MethodError("paper_c2_residuals: a control point is a distance pi from its knot");
+    std::vector<Mat> out;
+    for (const auto& r : e.r) out.push_back(lie.hat(r));
+    return out;
+  });
+}
+
+C2Linearisation paper_c2_linearisation(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                       LieBackend backend) {
+  if (static_cast<int>(R.size()) - 1 < flat::kMinSegments || Zminus.size() + 2 != R.size())
+    throw MethodError("paper_c2_linearisation: need N >= 3 and N - 1 control points");
+  return with_lie(M, backend, [&](const auto& lie) {
+    using L = std::decay_t<decltype(lie)>;
+    const PaperC2System<L> sys(lie, R);
+    typename PaperC2System<L>::Eval e;
+    if (!sys.evaluate(coordinates_of(lie, R, Zminus), true, e))
+      throw MethodError("paper_c2_linearisation: a control point is a distance pi from its knot");
+    const int n = sys.unknowns(), d = lie.dim();
+    C2Linearisation out{Eigen::VectorXd(n * d), Eigen::MatrixXd::Zero(n * d, n * d)};
+    for (int i = 0; i < n; ++i) {
+      out.residual.segment(i * d, d) = e.r[i];
+      out.jacobian.block(i * d, i * d, d, d) = e.diag[i];
+      if (i > 0) out.jacobian.block(i * d, (i - 1) * d, d, d) = e.lower[i];
+      if (i + 1 < n) out.jacobian.block(i * d, (i + 1) * d, d, d) = e.upper[i];
+    }
+    return out;
+  });
+}
+
+ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const ExactC2Options& options) {
+  return with_lie(M, options.backend, [&](const auto& lie) { return solve_with(M, lie, R, options); });
+}
+
+std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window) {
+  return with_lie(M, LieBackend::Auto,
+                  [&](const auto& lie) { return zminus_of(lie, R, window_coordinates(lie, R, window)); });
+}
+
+std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R) {
+  return with_lie(M, LieBackend::Auto,
+                  [&](const auto& lie) { return zminus_of(lie, R, catmull_rom_coordinates(lie, R)); });
+}
+
+}  // namespace c2
+
+std::unique_ptr<Method> make_sa_c2_exact() { return std::make_unique<c2::SaC2Exact>(); }
+
+}  // namespace riembez

@@ -1,0 +1,121 @@
+// squad: spherical quadrangle interpolation of Shoemake, "Quaternion calculus
+// and fast animation", SIGGRAPH 1987 course notes; SO(3) only.
+//
+// On [t_i, t_{i+1}], u = (t - t_i)/dt,
+//   Squad(u) = Slerp( Slerp(q_i, q_{i+1}, u), Slerp(s_i, s_{i+1}, u), 2u(1-u) ),
+//   s_i = q_i exp( -( log(q_i* q_{i+1}) + log(q_i* q_{i-1}) ) / 4 ).
+// (quaternion log = half the rotation vector.) This is Boehm's quadrangle
+// blend of lerps made spherical; in flat space it is
+// lerp(lerp(x_i, x_{i+1}, u), lerp(s_i, s_{i+1}, u), 2u(1-u)) with
+// s_i = x_i - (x_{i+1} - 2 x_i + x_{i-1})/4 (tests: flat-case reduction).
+//
+// Continuity: C1 at the keys. At u = 0 the outer weight 2u(1-u) vanishes with
+// slope 2, so the body velocity is log(q_i* q_{i+1}) + 2 log(q_i* s_i)
+// = (L+ - L-)/2 with L+- = log(q_i* q_{i+-1}); at u = 1 of the previous
+// segment it is -L- - 2 log(q_i* s_i) = the same. (Shoemake's own argument
+// is known to be incomplete; Kim, Kim & Shin 1995 and Dam, Koch & Lillholm
+// 1998 give correct derivations; the exact statement needs uniform knots.)
+// Not C2: the second derivatives at the keys differ (tests assert it).
+//
+// Choices made here:
+//  - Signs: keys aligned so that q_{k-1}.q_k > 0 (align_signs); the logs
+//    log(q_i* q_{i+-1}) are then principal (w > 0), i.e. s_i is built from
+//    the principal SO(3) logs, s_i = R_i exp(-(log(R_i^T R_{i+1}) +
+//    log(R_i^T R_{i-1}))/4) as a rotation. Slerps are Shoemake's, unflipped.
+//  - Ends: s_0 = q_0 and s_N = q_N. This is what the phantom keys by
+//    geodesic reflection (q_{-1} = q_0 (q_0* q_1)*) give: their logs cancel.
+//    The end velocities are then the end chords log(q_0* q_1)/dt.
+#include <memory>
+
+#include "riembez/core/error.hpp"
+#include "riembez/methods/so3_methods.hpp"
+
+namespace riembez {
+namespace {
+
+using quat::Quaternion;
+
+class SquadCurve : public Taylor2Curve {
+ public:
+  SquadCurve(double t0, double dt, std::vector<Quaternion<double>> q, std::vector<Quaternion<double>> s)
+      : manifold_(make_special_orthogonal(3)), dt_(dt), q_(std::move(q)), s_(std::move(s)) {
+    for (std::size_t i = 0; i < q_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
+  }
+  const Manifold& manifold() const override { return *manifold_; }
+  double t_begin() const override { return knots_.front(); }
+  double t_end() const override { return knots_.back(); }
+  std::vector<double> breakpoints() const override { return knots_; }
+
+  Mat evaluate(double t) const override {
+    const auto [i, tau] = so3::locate_piece(knots_, t, Side::Right);
+    return quat::to_rotation(squad(q_[i], q_[i + 1], s_[i], s_[i + 1], tau / dt_));
+  }
+
+ protected:
+  MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
+    const int i = so3::locate_piece(knots_, t.v, side).first;
+    const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
+    return quat::to_rotation(squad(q_[i].cast<Taylor2>(), q_[i + 1].cast<Taylor2>(), s_[i].cast<Taylor2>(),
+                                   s_[i + 1].cast<Taylor2>(), u));
+  }
+
+ private:
+  template <typename S>
+  static Quaternion<S> squad(const Quaternion<S>& q0, const Quaternion<S>& q1, const Quaternion<S>& s0,
+                             const Quaternion<S>& s1, const S& u) {
+    return quat::slerp(quat::slerp(q0, q1, u), quat::slerp(s0, s1, u), S(S(2.0) * u * (S(1.0) - u)));
+  }
+
+  ManifoldPtr manifold_;
+  double dt_;
+  std::vector<double> knots_;
+  std::vector<Quaternion<double>> q_, s_;
+};
+
+class Squad : public Method {
+ public:
+  std::string name() const override { return "squad"; }
+  std::string description() const override {
+    return "Shoemake 1987 Squad: Slerp(Slerp(q_i, q_i+1, u), Slerp(s_i, s_i+1, u), 2u(1-u)); C1; s_0 = q_0, "
+           "s_N = q_N; SO(3) only";
+  }
+  int min_N() const override { return 1; }
+  void check_manifold(const Manifold& M) const override { so3::require_so3(M, name()); }
+
+ protected:
+  Solution build(const InterpolationProblem& p) const override {
+    std::vector<Quaternion<double>> q = quat::aligned_quaternions(p.points);
+    std::vector<Quaternion<double>> s = so3::squad_inner_quaternions(q);
+    Solution sol;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      sol.control_points.emplace_back("s" + std::to_string(i), quat::to_rotation(s[i]));
+    sol.curve = std::make_shared<SquadCurve>(p.t0, p.dt, std::move(q), std::move(s));
+    sol.notes.push_back("ends: s_0 = q_0 and s_N = q_N (phantom keys by reflection); end velocity = end chord");
+    sol.notes.push_back("C1 at the keys, not C2");
+    return sol;
+  }
+};
+
+}  // namespace
+
+namespace so3 {
+
+std::vector<Quaternion<double>> squad_inner_quaternions(const std::vector<Quaternion<double>>& q) {
+  const std::size_t n = q.size();
+  if (n < 2) throw MethodError("squad needs at least 2 rotations");
+  std::vector<Quaternion<double>> s(n);
+  s.front() = q.front();
+  s.back() = q.back();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const quat::Vec3<double> lp = quat::log_unit(Quaternion<double>(conj(q[i]) * q[i + 1]));
+    const quat::Vec3<double> lm = quat::log_unit(Quaternion<double>(conj(q[i]) * q[i - 1]));
+    s[i] = q[i] * quat::exp_pure(quat::Vec3<double>(-0.25 * (lp + lm)));
+  }
+  return s;
+}
+
+}  // namespace so3
+
+std::unique_ptr<Method> make_squad() { return std::make_unique<Squad>(); }
+
+}  // namespace riembez
