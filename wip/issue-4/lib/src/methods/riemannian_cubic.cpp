@@ -37,7 +37,6 @@
 #include <ceres/problem.h>
 
 #include "riembez/core/error.hpp"
-#include "riembez/curves/bezier.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/methods/paper_composite.hpp"
@@ -226,7 +225,7 @@ class RiemannianCubic : public Method {
   std::string name() const override { return "riemannian-cubic"; }
   std::string description() const override {
     return "reference: discrete Riemannian cubic spline (K points per segment, data fixed, geodesic finite "
-           "differences, Ceres + SuiteSparse), as a C1 Hermite curve through the grid; the energy yardstick";
+           "differences, Ceres + SuiteSparse), as a C2 quintic Hermite curve through the grid; the energy yardstick";
   }
   int min_N() const override { return 1; }
   void check_manifold(const Manifold& M) const override { (void)make_ceres_manifold(M); }
@@ -284,25 +283,23 @@ class RiemannianCubic : public Method {
     for (int j = 1; j < Mg; ++j)
       problem.AddResidualBlock(ceres_detail::make_grid_acceleration_cost(M, h, 1.0), nullptr, grid[j - 1].data(),
                                grid[j].data(), grid[j + 1].data());
-    const ceres_detail::SolveReport rep =
-        Mg >= 2 ? ceres_detail::solve_least_squares(problem, settings, &sol.trace) : ceres_detail::SolveReport{};
+    // Mg = N K >= 2, so there is at least one free grid point.
+    const ceres_detail::SolveReport rep = ceres_detail::solve_least_squares(problem, settings, &sol.trace);
     for (int j = 0; j <= Mg; ++j)
-      if (j % K != 0) grid[j] = M.project_point(grid[j]);
+      if (j % K != 0) grid[j] = M.project_point(grid[j]);  // the rounding drift of the Plus steps
 
-    if (Mg >= 2) {
-      if (!rep.usable) {
-        sol.status = "not converged";
-        sol.notes.push_back("Ceres failed: " + rep.message);
-      } else if (!rep.converged) {
-        sol.status = "not converged";
-        sol.notes.push_back("Ceres did not converge: " + rep.message);
-      }
-      sol.notes.push_back("linear solver: " + rep.linear_solver);
+    if (!rep.usable) {
+      sol.status = "not converged";
+      sol.notes.push_back("Ceres failed: " + rep.message);
+    } else if (!rep.converged) {
+      sol.status = "not converged";
+      sol.notes.push_back("Ceres did not converge: " + rep.message);
     }
+    sol.notes.push_back("linear solver: " + rep.linear_solver);
     sol.extra["msa_discrete"] = ceres_detail::grid_discrete_energy(M, grid, h);
     sol.extra["msa_discrete_start"] = rep.initial_energy;
     sol.extra["iterations"] = rep.iterations;
-    sol.extra["converged"] = rep.converged || Mg < 2 ? 1.0 : 0.0;
+    sol.extra["converged"] = rep.converged ? 1.0 : 0.0;
     sol.extra["start_is_sa_c1"] = from_sa_c1 ? 1.0 : 0.0;
     sol.extra["points_per_segment"] = K;
     sol.curve = ceres_detail::make_grid_hermite_curve(p.manifold, p.t0, h, K, std::move(grid));

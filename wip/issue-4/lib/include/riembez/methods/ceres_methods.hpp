@@ -55,11 +55,34 @@
 ///                     same solver options with defaults max_iterations 200,
 ///                     function_tolerance 1e-13, gradient_tolerance 1e-14,
 ///                     parameter_tolerance 1e-12.
-/// Both report Solution.trace (one IterationRecord per Ceres iteration:
-/// cost = the discrete energy, i.e. 2 x Ceres' cost, gradient_norm = 2 x
-/// Ceres' gradient norm, step_norm, elapsed_s) and Solution.extra
-/// ("msa_discrete", "iterations", "converged", ...; msa-ceres also
-/// "msa_start", "msa_final", "msa_ratio_to_start").
+/// Both report Solution.trace (one IterationRecord per Ceres iteration,
+/// iteration 0 = the start: cost = the discrete energy, i.e. 2 x Ceres'
+/// cost, gradient_norm = 2 x Ceres' gradient norm, step_norm, elapsed_s).
+/// Solution.extra:
+///   msa-ceres:        msa_discrete (of the returned curve), msa_discrete_start,
+///                     msa_start and msa_final (the msa metric of the start
+///                     and of the returned curve), msa_ratio_to_start (their
+///                     ratio: msa(msa-ceres) / msa(sa-c1) when
+///                     start_is_sa_c1 = 1), msa_optimised (the optimised
+///                     curve's msa, also when it was rejected), iterations,
+///                     converged, returned_start, start_is_sa_c1,
+///                     samples_per_segment. Status always "ok": a failed or
+///                     worse optimisation returns the start (with a note).
+///   riemannian-cubic: msa_discrete, msa_discrete_start, iterations,
+///                     converged, start_is_sa_c1, points_per_segment. Status
+///                     "not converged" unless Ceres reports CONVERGENCE.
+///
+/// Accuracy of the yardstick (tests/test_ceres_methods.cpp): with K points
+/// per segment the discrete energy converges at O(K^-2) (1.3e-3 relative
+/// below the limit at K = 32) and the msa metric of its curve at ~O(K^-3)
+/// (6e-5 above it at K = 32); on R^m and SO(2) both tend to the natural
+/// cubic spline's energy. Raise points_per_segment when ratios closer to 1
+/// than ~1e-4 matter.
+///
+/// Cost: linear in N (sparse normal equations; measured exponent ~1.0 for
+/// N = 10..640 on SO(3)). On SO(n), n >= 4, the Jets go through the Pade
+/// exp and the Cayley / inverse-scaling-and-squaring log on dynamic-size
+/// matrices: ~15x (n = 4) and ~50x (n = 5) the SO(3) time per Jacobian.
 #include <memory>
 #include <string>
 #include <utility>
