@@ -251,7 +251,9 @@ TEST(RotationSplineScipy, StoppingRuleIsAbsolutePlusRelativeAsInScipy) {
     const so3::RotationSplineCurve c(times, R);
     EXPECT_TRUE(c.converged());
     EXPECT_LT(c.iterations(), 10);
-    compare_with_scipy(c, times, R, "50 random steps <= 0.5 rad, time scale " + g17(scale));
+    char label[64];
+    std::snprintf(label, sizeof label, "50 random steps <= 0.5 rad, time scale %g", scale);
+    compare_with_scipy(c, times, R, label);
     if (::testing::Test::IsSkipped()) return;
   }
 }

@@ -14,9 +14,10 @@
 //    (angle below pi).
 //  - slerp(p, q, u) = p exp(u log(p* q)) is Shoemake's (1985) slerp
 //    sin((1-u) W)/sin W p + sin(u W)/sin W q, cos W = p.q, WITHOUT a sign
-//    flip: for p.q < 0 it runs along the long arc, as the formula does. The
-//    methods make consecutive keys have positive dot products instead
-//    (align_signs), so that every slerp between keys is the short one.
+//    flip: for p.q < 0 (W > pi/2) its rotations turn the long way round, by
+//    2W > pi, as the formula does. The methods make consecutive keys have
+//    positive dot products instead (align_signs), so that every slerp
+//    between keys is the principal SO(3) geodesic.
 //
 // Everything is scalar-generic (double, Taylor2, ceres::Jet): the curves
 // evaluate the same formula on Taylor2 times to get exact jets. The branches
