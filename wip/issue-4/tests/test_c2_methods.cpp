@@ -519,14 +519,13 @@ TEST(PopielNoakes, CorrectedAlgorithm2IsThePopielNoakesStepAtCubicKnots) {
   for (int n : {3, 4}) {
     const InterpolationProblem p = smooth_problem(n, N, 0.05, 99);
     const Manifold& M = *p.manifold;
-    ASSERT_NO_THROW(paper::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), false, true,
-                                              "test", true));
+    ASSERT_NO_THROW(c2::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), true, "test"));
     const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
     const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
     std::printf("SO(%d), smooth data N = %d, h = 0.05: corrected Algorithm 2 vs Popiel-Noakes, knot by knot\n", n, N);
     for (int i = 2; i <= N - 2; ++i) {
       const auto [next0, next1] = c2::popiel_noakes_step(M, p.points[i], zp[i - 2], zm[i - 1]);
-      const auto [v1, v2] = paper::algorithm2_knot_vectors(M, p.points[i], zp[i - 2], zm[i - 1], i, "test");
+      const auto [v1, v2] = c2::algorithm2_knot_vectors(M, p.points[i], zp[i - 2], zm[i - 1]);
       const Mat printed = M.exp(next0, M.from_algebra(next0, Mat(v1 - 2.0 * v2)));
       const double d_corr = M.distance(next1, zm[i]), d_printed = M.distance(printed, zm[i]);
       std::printf("  knot %d: d(PN, corrected line 9) = %.2e, d(PN, printed line 9) = %.2e, |Log_{R_i} Z_i^-| = %.2f\n",
@@ -591,6 +590,26 @@ TEST(PopielNoakes, BadInputIsRejected) {
 // ---------------------------------------------------------------------------
 // sa-c2-shoot
 // ---------------------------------------------------------------------------
+
+TEST(Algorithm2Forward, ReproducesTheRegisteredSaC2) {
+  // sa-c2-shoot keeps its own copy of sa-c2's recursion (c2::algorithm2_forward,
+  // with an optional injectivity check): from Algorithm 1's Z_1^- it must be
+  // sa-c2, control point by control point, moved end point included, also on
+  // data where the recursion has long left the injectivity radius (no check).
+  for (int n : {2, 3, 4})
+    for (int N : {3, 4, 8}) {
+      const InterpolationProblem p = walk_problem(n, N, 0.5, 600 + 10 * n + N);
+      const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
+      const c2::Algorithm2Controls z =
+          c2::algorithm2_forward(*p.manifold, p.points, paper::algorithm1_control(*p.manifold, p.points, 1), false, "t");
+      const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
+      for (int j = 0; j < N - 1; ++j) {
+        EXPECT_MAT_NEAR(z.Zminus[j], zm[j], 1e-14) << "SO(" << n << ") N " << N << " Z" << j + 1 << "-";
+        EXPECT_MAT_NEAR(z.Zplus[j], zp[j], 1e-14) << "SO(" << n << ") N " << N << " Z" << j + 1 << "+";
+      }
+      EXPECT_MAT_NEAR(z.moved_end, s.moved_points.at(0).moved, 1e-14) << "SO(" << n << ") N " << N;
+    }
+}
 
 TEST(SaC2Shoot, OnRmItFindsTheExactC2Interpolant) {
   // Flat: the end point is affine in b_1^-, the shooting target is unique,
@@ -671,7 +690,7 @@ TEST(SaC2Shoot, FailureCurveOverN) {
   for (double sg : sigmas)
     for (const Variant& v : variants) std::printf(" s%.1f %-18s|", sg, v.label);
   std::printf("\n");
-  for (int N : {3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 16, 20, 25, 30, 40}) {
+  for (int N = 3; N <= 40; ++N) {
     std::printf("  %3d |", N);
     for (int a = 0; a < 2; ++a) {
       for (int b = 0; b < 3; ++b) {

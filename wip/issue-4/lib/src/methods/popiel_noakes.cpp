@@ -52,7 +52,6 @@
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/methods/c2_methods.hpp"
-#include "riembez/methods/paper_composite.hpp"
 
 namespace riembez {
 namespace c2 {
@@ -135,7 +134,7 @@ class PopielNoakes : public Method {
 std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Mat& a, const Mat& b) {
   const Mat next0 = M.symmetry(P, b);
   const Mat V = -M.dsymmetry(P, b, M.log(b, a)) - 2.0 * M.log(next0, P);
-  const double angle = paper::algebra_angle(M, M.to_algebra(next0, V));
+  const double angle = algebra_angle(M, M.to_algebra(next0, V));
   if (!(angle < so::kPi - so::kCutLocusAngleTol)) {
     std::ostringstream os;
     os << "the Popiel-Noakes step vector has rotation angle " << angle

@@ -60,13 +60,16 @@
 // knots, i.e. their V <- V + residual/4; 12 and 18 at the two end knots), a
 // Jacobi iteration with contraction ~1/2 per sweep on flat data.
 //
-// Starts (ExactC2Options): sa-c1 (Algorithm 1, O(N^2) logs; Theorem 1 needs
-// every pair of data points inside the injectivity radius, so it fails on
-// long walks), or O(N) local starts: "window" (the flat exact C2 solve of
-// ERRATA 7 in T_{R_i} on the data R_{i-w}..R_{i+w} mapped by Log_{R_i}, cut
-// short where a point is more than 2.5 rad away; the influence of the
-// artificial window ends decays like (2 - sqrt 3)^w) and "catmull-rom";
-// and "zero" (Z_i^- = R_i, BMV's initial guess, for the comparison).
+// Starts (ExactC2Options): sa-c1 (Algorithm 1: O(N^2) logs, since every
+// point is mapped into every tangent space; it throws on an exactly
+// antipodal pair, and far pairs' logs wrap silently, harmless only because
+// their weights decay like (2 - sqrt 3)^|i-k|), or O(N) local starts:
+// "window" (the flat exact C2 solve of ERRATA 7 in T_{R_i} on the data
+// R_{i-w}..R_{i+w} mapped by Log_{R_i}, cut short where a point is more than
+// 2.5 rad away; the influence of the artificial window ends decays like
+// (2 - sqrt 3)^w; default w = 4), "catmull-rom", and "zero" (Z_i^- = R_i,
+// BMV's initial guess). "auto" (the default): sa-c1 for N <= 100 unless it
+// throws or the solver fails from it, then window, then zero.
 #include <chrono>
 #include <cmath>
 #include <complex>

@@ -1,6 +1,6 @@
 // sa-c2-shoot (ours): the paper's forward recursion (Algorithm 2 as
 // corrected in ERRATA 11, read by left trivialisation, ERRATA 12: the same
-// step as sa-c2, paper::algorithm2_forward) with Z_1^- no longer taken from
+// step as sa-c2, c2::algorithm2_forward below) with Z_1^- no longer taken from
 // Algorithm 1 but chosen so that the moved end point R~_N of the lifted
 // (15c) lands on the data point R_N: a shooting method on
 //     min_xi  f(xi) = d( R~_N(Z_1^- = Exp_{R_1}(R_1 xi)), R_N )^2,  xi in so(n),
@@ -12,7 +12,7 @@
 // Starts: xi_0 = log(R_1^T Z_1^-) of Algorithm 1 (sa-c1's Z_1^-; option
 // start=sa-c2-exact takes the Z_1^- of our exact C2 solution instead, a
 // near-solution), then seeded random perturbations of xi_0 of growing size.
-// Every trial runs the recursion with paper::algorithm2_forward's
+// Every trial runs the recursion with algorithm2_forward's
 // injectivity check: a trial whose steps pass angle pi is infeasible (the
 // curve would silently stop being C2 there), not a solution. The initial trust
 // radius is scaled by the measured sensitivity S = |d R~_N / d xi| at xi_0
@@ -21,18 +21,22 @@
 // like 3.73^N and a unit trust radius would be absurd beyond a few knots.
 //
 // Where it must fail, and why (recorded by tests/test_c2_methods.cpp as a
-// curve over N, not hidden): xi can be represented only to ~1e-16 |xi|, so
-// the best attainable d(R~_N, R_N) is ~1e-16 |xi| S ~ 1e-16 3.73^N; beyond
-// N ~ 20 no double-precision xi puts R~_N within 1e-6 of R_N even on flat
-// space. On curved data the recursion also reaches the cut locus for most xi
-// long before that (the objective is then a penalty, 2 n pi^2 + 1, above any
-// squared distance on SO(n)), which cuts the region where f is smooth into
-// ever smaller islands.
-//
-// Option continuation=1: shoot on R_0..R_K for K = 3..N in turn, each stage
-// from the previous one's Z_1^- (see build()); it keeps the start inside the
-// shrinking island and pushes the failure point to where the island itself
-// is lost, not the start.
+// curve over N, not hidden). Two limits, both set by the 2 + sqrt(3) growth:
+//  - Feasibility. Only the Z_1^- whose recursion stays inside the
+//    injectivity radius at every knot give a C2 curve; they form an island of
+//    radius ~ pi (2 + sqrt 3)^-N around the solution (outside it the
+//    objective is a flat penalty, 2 n pi^2 + 1, above any squared distance
+//    on SO(n), and NLopt has nothing to follow). A start at distance delta
+//    from the solution works only while delta < pi 3.73^-N: Algorithm 1's
+//    Z_1^- (delta ~ 0.1) to N ~ 4, sa-c2-exact's (delta ~ 1e-3, the
+//    first-order error of the paper's degree-changing steps) to N ~ 7.
+//  - Precision. xi is known to ~1e-16 |xi|, so the attainable d(R~_N, R_N)
+//    is ~1e-16 |xi| S with S ~ 3.73^N: below 1e-10 only up to N ~ 13.
+// Measured on SO(3) random walks (sigma 0.3 / 1.0, one seed per N, N = 3..40,
+// tolerance 1e-10): last success at N = 4 / 4 from sa-c1's Z_1^-, 7 / 6 from
+// sa-c2-exact's, and 12 / 11 with continuation (sigma 1.0 with misses at
+// N = 8 and 12), which then meets the precision floor at N = 13-15
+// (d = 2e-10 .. 4e-9). Every N >= 16 fails with every start.
 //
 // Output: the recursion's curve at the best xi found, with R~_N reported as
 // the moved data point (interp_err_last = shoot_residual); status "ok" if
@@ -45,6 +49,7 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <nlopt.hpp>
 
 #include "riembez/core/error.hpp"
@@ -64,8 +69,10 @@ struct Shooter {
           std::vector<IterationRecord>& shared_trace, int& shared_evaluations, Clock::time_point start)
       : M(manifold), R(points), who(std::move(name)), trace(shared_trace), evaluations(shared_evaluations),
         t_start(start) {
-    // Above any squared distance on SO(n): 2 sum_j theta_j^2 <= n pi^2.
-    penalty = 2.0 * (M.is_special_orthogonal() ? M.size_parameter() : 1) * so::kPi * so::kPi + 1.0;
+    // Above any squared distance on SO(n): 2 sum_j theta_j^2 <= n pi^2. R^m
+    // has no cut locus (the recursion never fails there) and no bound.
+    penalty = M.is_special_orthogonal() ? 2.0 * M.size_parameter() * so::kPi * so::kPi + 1.0
+                                        : std::numeric_limits<double>::infinity();
   }
 
   const Manifold& M;
@@ -86,7 +93,7 @@ struct Shooter {
   /// R~_N for this xi; CutLocusError when the recursion breaks down or leaves
   /// the injectivity radius.
   Mat end_point(const Eigen::VectorXd& xi) const {
-    return paper::algorithm2_forward(M, R, z1(xi), false, true, who, true).moved_end;
+    return algorithm2_forward(M, R, z1(xi), true, who).moved_end;
   }
   double objective(const Eigen::VectorXd& xi) {
     double f = penalty;
@@ -282,7 +289,7 @@ class SaC2Shoot : public Method {
          << " trial Z_1^- (N = " << N << "; ERRATA 6 and 12): " << sh.last_error;
       throw CutLocusError(os.str(), R[1], sh.z1(sh.xi0));
     }
-    const paper::Algorithm2Controls z = paper::algorithm2_forward(M, R, sh.z1(sh.best_xi), false, true, name(), true);
+    const Algorithm2Controls z = algorithm2_forward(M, R, sh.z1(sh.best_xi), true, name());
     const double residual = std::sqrt(sh.best_f);
     std::vector<Mat> Rt = R;
     Rt[N] = z.moved_end;
@@ -317,6 +324,74 @@ class SaC2Shoot : public Method {
 };
 
 }  // namespace
+
+double algebra_angle(const Manifold& M, const Mat& xi) {
+  if (!M.is_special_orthogonal()) return 0.0;
+  if (xi.rows() == 2) return std::abs(xi(1, 0));
+  if (xi.rows() == 3) return std::sqrt(xi(2, 1) * xi(2, 1) + xi(0, 2) * xi(0, 2) + xi(1, 0) * xi(1, 0));
+  Eigen::SelfAdjointEigenSolver<Mat> es(Mat(xi.transpose() * xi), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+std::pair<Mat, Mat> algorithm2_knot_vectors(const Manifold& M, const Mat& Ri, const Mat& a, const Mat& b) {
+  const Mat vel_end = -M.log(b, a);  // alpha'(1, a, b), a vector at b
+  const Mat W = M.symmetry(Ri, b);
+  return {M.to_algebra(W, M.dsymmetry(Ri, b, vel_end)), M.to_algebra(b, M.log(b, Ri))};
+}
+
+Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
+                                      bool check_injectivity, const std::string& who) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < 3) throw MethodError(who + ": Algorithm 2 needs N >= 3");
+  auto knot_vectors = [&](int i, const Mat& a, const Mat& b) {
+    try {
+      return algorithm2_knot_vectors(M, R[i], a, b);
+    } catch (const CutLocusError& e) {
+      std::ostringstream os;
+      os << who << ": the recursion reached the cut locus at knot " << i
+         << " (its control points have drifted a distance pi apart; see ERRATA 6 and 12): " << e.what();
+      throw CutLocusError(os.str(), e.a(), e.b());
+    }
+  };
+  // With check_injectivity, refuse a vector the curve's geodesics would not
+  // reproduce (rotation angle >= pi).
+  auto checked = [&](const Mat& xi, const Mat& base, int knot, const char* what) {
+    if (check_injectivity && !(algebra_angle(M, xi) < so::kPi - so::kCutLocusAngleTol)) {
+      std::ostringstream os;
+      os << who << ": the recursion left the injectivity radius at knot " << knot << ": " << what
+         << " has rotation angle " << algebra_angle(M, xi) << " >= pi (ERRATA 6, 12)";
+      throw CutLocusError(os.str(), base, M.exp(base, M.from_algebra(base, xi)));
+    }
+    return xi;
+  };
+  auto tie = [&](int j, const Mat& zminus) {
+    const double c = paper::c1_tie_coefficient(j, N);
+    if (check_injectivity && c != -1.0) checked(Mat(M.to_algebra(R[j], M.log(R[j], zminus)) * c), R[j], j, "the C1 tie");
+    return paper::c1_plus(M, R[j], zminus, j, N);
+  };
+  Algorithm2Controls out;
+  out.Zminus.resize(N - 1);
+  out.Zplus.resize(N - 1);
+  std::vector<Mat>& Zm = out.Zminus;
+  std::vector<Mat>& Zp = out.Zplus;
+  Zm[0] = Z1minus;
+  Zp[0] = tie(1, Zm[0]);
+  {
+    const auto [v1, v2] = knot_vectors(1, R[0], Zm[0]);
+    Zm[1] = M.exp(Zp[0], M.from_algebra(Zp[0], checked(Mat(v1 / 3.0 + v2), Zp[0], 1, "the step")));  // line 6
+  }
+  for (int i = 2; i <= N - 2; ++i) {
+    Zp[i - 1] = tie(i, Zm[i - 1]);  // line 8
+    const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1]);
+    Zm[i] = M.exp(Zp[i - 1], M.from_algebra(Zp[i - 1], checked(Mat(v1 + 2.0 * v2), Zp[i - 1], i, "the step")));  // line 9
+  }
+  Zp[N - 2] = tie(N - 1, Zm[N - 2]);  // line 12, with -3/2 (ERRATA 9)
+  const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2]);
+  const Mat xi = checked(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)");
+  out.moved_end = M.project_point(M.exp(Zp[N - 2], M.from_algebra(Zp[N - 2], xi)));
+  return out;
+}
+
 }  // namespace c2
 
 std::unique_ptr<Method> make_sa_c2_shoot() { return std::make_unique<c2::SaC2Shoot>(); }

@@ -13,7 +13,7 @@
 ///    manifold version of ERRATA 7 and reduces to flat::c2_exact_controls on
 ///    SO(2) and R^m.
 ///  - `sa-c2-shoot` (sa_c2_shoot.cpp): the paper's forward recursion
-///    (Algorithm 2 as corrected, paper::algorithm2_forward) with Z_1^- chosen
+///    (Algorithm 2 as corrected, c2::algorithm2_forward) with Z_1^- chosen
 ///    by NLopt so that the moved end point lands on R_N.
 ///  - `popiel-noakes` (popiel_noakes.cpp): the all-cubic forward C2 recursion
 ///    of Popiel & Noakes (J. Approx. Theory 148, 2007) with the exact
@@ -30,6 +30,25 @@
 /// it is k (k-1) (b_0 - 2 b_1 + b_2). The C2 condition at a cubic-cubic knot
 /// written with it is exactly the one of Bogfjellmo, Modin & Verdier (their
 /// V_i = -Log_{R_i} Z_i^-).
+///
+/// Method options (InterpolationProblem::options; every value is checked and
+/// a bad one is an InputError naming the key):
+///   sa-c2-exact:   start = auto | sa-c1 | window | catmull-rom | zero,
+///                  solver = newton | fixed-point (alias bmv), backend = auto |
+///                  generic, window (>= 2, default 4), sa_c1_max_N (100),
+///                  max_iterations (0 = 50 Newton / 2000 fixed point),
+///                  tolerance (1e-13, relative to the mean acceleration).
+///                  extra: iterations, residual_evaluations, c2_residual_max,
+///                  start_residual_max; trace: one record per iteration.
+///   sa-c2-shoot:   algorithm (NLopt name, default LN_BOBYQA), starts (4),
+///                  max_evaluations (per start, 1500), tolerance (1e-10, on
+///                  d(R~_N, R_N)), seed (1), start = sa-c1 | sa-c2-exact,
+///                  continuation = 0 | 1. extra: shoot_residual,
+///                  shoot_residual_start, evaluations, starts_used,
+///                  sensitivity, nlopt_result [, continuation_stalled_at];
+///                  trace: one record per objective evaluation.
+///   popiel-noakes: start = three-point | natural-chord. extra:
+///                  growth_per_knot, max_control_leg.
 ///
 /// Algebra coordinates used by every Jacobian below: SO(3) the usual
 /// w = vee(W) (so |W|_F = sqrt(2) |w|, ERRATA 8); SO(2) the angle; SO(n),
@@ -146,6 +165,40 @@ ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const
 /// The two O(N) starts, as Z^- (indexed j - 1).
 std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window);
 std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R);
+
+/// Largest rotation angle of exp(xi) for xi in the algebra (SO(n): the
+/// spectral norm of the skew matrix; 0 on R^m, which has no cut locus).
+double algebra_angle(const Manifold& M, const Mat& xi);
+
+// ---------------------------------------------------------------------------
+// The paper's Algorithm 2, corrected (sa_c2_shoot.cpp)
+// ---------------------------------------------------------------------------
+// The same recursion as sa_c2.cpp's sa-c2 (ERRATA 11, left trivialisation of
+// ERRATA 12, lifted (15c) end point), kept here from a GIVEN Z_1^- and with
+// an optional injectivity check, for sa-c2-shoot. tests/test_c2_methods.cpp
+// checks that it reproduces the registered sa-c2 to rounding.
+
+/// The left-trivialised pair (v1, v2) of Algorithm 2 lines 6 and 9 at knot i,
+/// from the previous segment's inner control points a = Z_{i-1}^+ (R_0 at
+/// knot 1) and b = Z_i^-:
+///   v1 = W^T (d phi_{R_i})_b [ alpha'(1, a, b) ],  W = phi_{R_i}(b),
+///   v2 = b^T alpha'(0, b, R_i) = log(b^T R_i).
+/// Corrected line 6: Z_2^- = Z_1^+ exp(v1/3 + v2); line 9: Z_{i+1}^- =
+/// Z_i^+ exp(v1 + 2 v2); as printed: (v1 - 4 v2)/3 and v1 - 2 v2.
+std::pair<Mat, Mat> algorithm2_knot_vectors(const Manifold& M, const Mat& Ri, const Mat& a, const Mat& b);
+
+struct Algorithm2Controls {
+  std::vector<Mat> Zminus, Zplus;  ///< indexed j - 1, j = 1..N-1
+  Mat moved_end;                   ///< R~_N = Z_{N-1}^+ exp(3 v1 + 9/2 v2), re-projected
+};
+/// Lines 3-12 of the corrected Algorithm 2 from Z_1^-, and the moved end
+/// point. CutLocusError (message naming `who` and the knot) when a log is
+/// not unique; with `check_injectivity` also as soon as a vector handed to
+/// Exp (a step, a C1 tie c Log_{R_j} Z_j^-, the lifted (15c)) has rotation
+/// angle >= pi: past that the segment's geodesic is not the one the step
+/// assumed and the curve silently stops being C2 (ERRATA 12, 14).
+Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
+                                      bool check_injectivity, const std::string& who);
 
 // ---------------------------------------------------------------------------
 // Popiel & Noakes 2007 (popiel_noakes.cpp)
