@@ -401,8 +401,8 @@ TEST(Shoemake, EqualsTheSO3GeodesicBezierOfItsControlRotations) {
       EXPECT_MAT_NEAR(a.acceleration, b.acceleration, 1e-10) << "t " << t;
     }
     // End handling: the first inner point is a third of the way to R_1.
-    EXPECT_MAT_NEAR(s.control_points.front().second, so3m()->geodesic(p.points[0], p.points[1], 1.0 / 3.0), 1e-14);
-    EXPECT_MAT_NEAR(s.control_points.back().second, so3m()->geodesic(p.points[N], p.points[N - 1], 1.0 / 3.0), 1e-14);
+    EXPECT_MAT_NEAR(s.control_points[0].second, so3m()->geodesic(p.points[0], p.points[1], 1.0 / 3.0), 1e-14);
+    EXPECT_MAT_NEAR(s.control_points[s.control_points.size() - 1].second, so3m()->geodesic(p.points[N], p.points[N - 1], 1.0 / 3.0), 1e-14);
   }
 }
 
@@ -476,6 +476,153 @@ TEST(RotationSplineCore, HelpersMatchTheirDefinitions) {
     const Mat rhs = rotation(th) * rotation(Vec3(e2 * (so3::rotvec_dot_to_rate(th) * thd)));
     EXPECT_MAT_NEAR(lhs, rhs, 1e-12) << "angle " << angle;
   }
+}
+
+TEST(RotationSplineCore, PrecomputedCoefficientsEqualTheDirectFormulas) {
+  // rotvec_coefficients (from t^2 and sin, cos of t/2, as the solver gets
+  // them from a quaternion) in J_r x, A x and the quadratic term equal the
+  // direct functions (matrices and trig of t) to round-off, on both sides of
+  // every series threshold (t = 0.1 for k, t = 1 for the others), below
+  // 1e-4 (scipy's own series region) and near pi.
+  Rng rng(78);
+  std::vector<double> angles = {0.0,    1e-12,  1e-8,   1e-6,   3e-5,   9.9e-5, 1.01e-4, 1e-3,       0.05,
+                                0.0999, 0.1001, 0.5,    0.9999, 1.0001, 1.7,    2.5,     3.0,        3.14,
+                                so::kPi - 1e-4, so::kPi - 1e-8};
+  for (int k = 0; k < 200; ++k) angles.push_back(so::kPi * rng.uniform());
+  double worst_jr = 0.0, worst_a = 0.0, worst_q = 0.0;
+  for (double angle : angles) {
+    const Vec3 th = angle * random_unit(rng), x(rng.normal(), rng.normal(), rng.normal()),
+               thd(rng.normal(), rng.normal(), rng.normal());
+    const so3::RotvecCoefficients c =
+        so3::rotvec_coefficients(th.squaredNorm(), std::sin(0.5 * th.norm()), std::cos(0.5 * th.norm()));
+    const double e_jr = (so3::apply_rotvec_dot_to_rate(c, th, x) - so3::rotvec_dot_to_rate(th) * x).norm() / x.norm();
+    const double e_a = (so3::apply_rate_to_rotvec_dot(c, th, x) - so3::rate_to_rotvec_dot(th) * x).norm() / x.norm();
+    // The quadratic term is of size |theta| |theta'|^2 (times O(1)).
+    const double e_q = (so3::angular_acceleration_quadratic_term(c, th, thd) -
+                        so3::angular_acceleration_quadratic_term(th, thd))
+                           .norm() /
+                       (std::max(angle, 1e-300) * thd.squaredNorm());
+    // The matrix forms (W^2 = theta theta^T - t^2 I), as the factorisation uses them.
+    EXPECT_MAT_NEAR(Mat(so3::rotvec_dot_to_rate(c, th)), Mat(so3::rotvec_dot_to_rate(th)), 1e-15) << "angle " << angle;
+    EXPECT_MAT_NEAR(Mat(so3::rate_to_rotvec_dot(c, th)), Mat(so3::rate_to_rotvec_dot(th)), 2e-15) << "angle " << angle;
+    worst_jr = std::max(worst_jr, e_jr);
+    worst_a = std::max(worst_a, e_a);
+    worst_q = std::max(worst_q, e_q);
+    EXPECT_LE(e_jr, 1e-15) << "angle " << angle;
+    EXPECT_LE(e_a, 2e-15) << "angle " << angle;
+    EXPECT_LE(e_q, 1e-14) << "angle " << angle;
+    if (angle < 1e-4) {
+      // Both on the series side: the same formulas, bit for bit up to the
+      // order of operations.
+      EXPECT_LE(e_q, 1e-16) << "angle " << angle;
+    }
+  }
+  std::printf("coefficient form vs direct: J_r %.1e, A %.1e, quadratic term %.1e (relative)\n", worst_jr, worst_a,
+              worst_q);
+}
+
+TEST(RotationSplineCore, QuaternionRotationVectorEqualsTheMatrixLog) {
+  // rotation_vector_between(q(R_p), q(R_q)) = vee(log(R_p^T R_q)) at every
+  // angle (atan2 form; the matrix log switches formulas at pi/3), with the
+  // half-angle sine and cosine it returns; pi apart is a CutLocusError with
+  // so::log_rotation's message.
+  Rng rng(79);
+  for (double angle : {0.0, 1e-12, 1e-8, 1e-4, 0.3, 1.0, so::kPi / 3, 2.0, 3.0, so::kPi - 1e-4, so::kPi - 1e-8}) {
+    for (int rep = 0; rep < 5; ++rep) {
+      const Mat Rp = so3m()->random_point(rng);
+      const Mat Rq = Rp * rotation(angle * random_unit(rng));
+      double s = -1.0, c = -1.0;
+      const Vec3 r = so3::rotation_vector_between(quat::from_rotation(Rp), quat::from_rotation(Rq), &s, &c);
+      const Vec3 expected = so::vee3(so::log_rotation(Mat(Rp.transpose() * Rq)));
+      EXPECT_LE((r - expected).norm(), 1e-14 * std::max(1.0, angle) + (angle > 3.0 ? 1e-12 : 0.0)) << "angle " << angle;
+      EXPECT_NEAR(s, std::sin(0.5 * r.norm()), 1e-15) << "angle " << angle;
+      EXPECT_NEAR(c, std::cos(0.5 * r.norm()), 1e-15) << "angle " << angle;
+    }
+  }
+  const Mat I = Mat::Identity(3, 3), half_turn = rotation(Vec3(0.0, so::kPi, 0.0));
+  EXPECT_THROW(so3::rotation_vector_between(quat::from_rotation(I), quat::from_rotation(half_turn)), CutLocusError);
+  std::string old_message;
+  try {
+    so::log_rotation(Mat(I.transpose() * half_turn));
+  } catch (const CutLocusError& e) {
+    old_message = e.what();
+  }
+  ASSERT_FALSE(old_message.empty());
+  try {
+    so3::RotationSplineCurve({0.0, 1.0, 2.0}, {I, half_turn, half_turn});
+    ADD_FAILURE() << "no CutLocusError";
+  } catch (const CutLocusError& e) {
+    EXPECT_EQ(std::string(e.what()), "rotation spline: rotations 0 and 1 are a rotation by pi apart: " + old_message);
+    EXPECT_MAT_NEAR(e.a(), I, 0.0);
+    EXPECT_MAT_NEAR(e.b(), half_turn, 0.0);
+  }
+}
+
+TEST(RotationSplineCore, SegmentsAreTheHermiteCubicsAndEvaluateIsRiExpTheta) {
+  // theta_i(0) = 0, theta_i(h_i) = log(R_i^T R_{i+1}), theta_i'(0) = w_i,
+  // theta_i'(h_i) = A(r_i) w_{i+1}; evaluate(t) = R_i exp(hat(theta_i(tau)))
+  // (the quaternion path equals the matrix formula), and the jets' values
+  // are evaluate().
+  const int N = 12;
+  const std::vector<double> t = random_times(N, 80);
+  const std::vector<Mat> R = random_steps(N, 2.8, 81);
+  so3::RotationSplineSettings more;
+  more.max_iterations = 100;
+  const so3::RotationSplineCurve c(t, R, more);
+  for (int i = 0; i < N; ++i) {
+    const double h = t[i + 1] - t[i], e = 1e-6 * h;
+    const Vec3 r = so::vee3(so::log_rotation(Mat(R[i].transpose() * R[i + 1])));
+    EXPECT_EQ(c.segment_rotvec(i, 0.0).norm(), 0.0);
+    EXPECT_LE((c.segment_rotvec(i, h) - r).norm(), 1e-13);
+    const Vec3 d0 = (c.segment_rotvec(i, e) - c.segment_rotvec(i, -e)) / (2 * e);
+    const Vec3 dh = (c.segment_rotvec(i, h + e) - c.segment_rotvec(i, h - e)) / (2 * e);
+    const double scale = 1.0 + c.knot_rates()[i].norm() + c.knot_rates()[i + 1].norm();
+    EXPECT_LE((d0 - c.knot_rates()[i]).norm(), 1e-7 * scale);
+    EXPECT_LE((dh - so3::rate_to_rotvec_dot(r) * c.knot_rates()[i + 1]).norm(), 1e-7 * scale);
+    for (double u : {0.0, 0.3, 0.77, 1.0}) {
+      const double tau = u * h, ti = t[i] + tau;
+      const Side side = u == 1.0 ? Side::Left : Side::Right;
+      const Mat expected = R[i] * rotation(c.segment_rotvec(i, tau));
+      if (u < 1.0) {
+        EXPECT_MAT_NEAR(c.evaluate(ti), expected, 1e-14) << "segment " << i << " u " << u;
+      }
+      EXPECT_MAT_NEAR(c.jet(ti, side).value, expected, 1e-14) << "segment " << i << " u " << u;
+    }
+  }
+  EXPECT_THROW(c.segment_rotvec(N, 0.0), MethodError);
+  EXPECT_THROW(c.segment_rotvec(-1, 0.0), MethodError);
+}
+
+TEST(RotationSplineCore, RejectsNonRotationsWithTheManifoldsMessage) {
+  // The constructor's fixed-size check is the manifold's check_point: same
+  // tolerance (1e-9), same messages.
+  const std::vector<double> t = {0.0, 1.0, 2.0};
+  std::vector<Mat> bad;
+  Mat skewed = rotation(Vec3(0.1, 0.2, 0.3));
+  skewed(0, 1) += 2e-9;
+  bad.push_back(skewed);
+  Mat nearly = rotation(Vec3(0.1, 0.2, 0.3));
+  nearly(0, 1) += 1e-10;  // within the tolerance: accepted
+  Mat reflection = Mat::Identity(3, 3);
+  reflection(2, 2) = -1.0;
+  bad.push_back(reflection);
+  Mat nan = Mat::Identity(3, 3);
+  nan(1, 2) = std::nan("");
+  bad.push_back(nan);
+  bad.push_back(Mat::Identity(2, 2));
+  bad.push_back(Mat::Identity(3, 4));
+  for (const Mat& b : bad) {
+    const std::string why = so3m()->check_point(b, 1e-9);
+    ASSERT_FALSE(why.empty());
+    try {
+      so3::RotationSplineCurve(t, {Mat::Identity(3, 3), b, Mat::Identity(3, 3)});
+      ADD_FAILURE() << "accepted " << why;
+    } catch (const MethodError& e) {
+      EXPECT_EQ(std::string(e.what()), "rotation spline: rotation 1 is not in SO(3): " + why);
+    }
+  }
+  EXPECT_TRUE(so3m()->check_point(nearly, 1e-9).empty());
+  EXPECT_NO_THROW(so3::RotationSplineCurve(t, {Mat::Identity(3, 3), nearly, Mat::Identity(3, 3)}));
 }
 
 TEST(RotationSplineCore, ScipysTenSolvesFallShortOnHaarRandomData) {

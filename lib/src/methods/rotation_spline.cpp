@@ -46,11 +46,33 @@
 // max(1, |sinc(|r|/2)|) = 1 and |A(r)|_2 = 1/sinc(|r|/2) <= pi/2 for |r| <= pi,
 // so each block row has |L_j| + |U_j| <= 2/h_{j-1} + pi/h_j < 4/h_{j-1} + 4/h_j,
 // the diagonal: strict block diagonal dominance, under which block Gaussian
-// elimination is stable and every pivot block is invertible.
+// elimination is stable and every pivot block S_j is invertible (and well
+// conditioned, so its explicit 3x3 inverse is as good as an LU solve).
+//
+// Speed (issue 6: N = 2 * 10^4 in a few ms, N = 10^6 within 1 GiB). All per
+// knot work is fixed-size (Vector3d, Matrix3d, quaternions), nothing is
+// allocated per point:
+//  - inputs checked with 3x3 arithmetic (the manifold's check_point test,
+//    tolerance and message: check_rotation below);
+//  - r_i from unit quaternions (Shepperd, as scipy does): q_i* q_{i+1} with
+//    w >= 0, then 2 atan2(|v|, w) v/|v|; its |v| and w are sin and cos of
+//    |r_i|/2, which give every coefficient of J_r, A and q without another
+//    trigonometric call (rotvec_coefficients). Each segment's coefficients
+//    are computed once: r_i does not change between iterations;
+//  - the factorisation stores per row P_j = S_j^{-1}, M_j = P_j L_j and
+//    C_j = P_j U_j, so a solve is y_j = P_j rhs_j - M_j y_{j-1} forward and
+//    w_j = y_j - C_j w_{j+1} backward: mat-vecs only; the right side is
+//    formed inside the forward sweep and the stopping rule is checked inside
+//    the backward sweep;
+//  - the curve keeps per knot a time, a unit quaternion and a rate, per
+//    segment the three cubic coefficients (136 bytes per point).
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/LU>
 
@@ -135,54 +157,169 @@ Vector3d angular_acceleration_quadratic_term(const Vector3d& theta, const Vector
   return theta.dot(theta_dot) * (g1 * cp + g2 * theta.cross(cp)) + b * theta_dot.cross(cp);
 }
 
+// ---- the precomputed coefficient form (one call per segment) -------------
+
 namespace {
 
-/// Block LU of the block-tridiagonal matrix with diagonal d_j I, sub-diagonal
-/// L_j (j >= 1) and super-diagonal U_j (j < m - 1), factored once and solved
-/// in O(m) (block Thomas algorithm; stable here by block diagonal dominance,
-/// see the file comment).
-class BlockTridiagonal {
- public:
-  BlockTridiagonal(const std::vector<double>& d, std::vector<Matrix3d> L, std::vector<Matrix3d> U)
-      : L_(std::move(L)), U_(std::move(U)) {
-    const std::size_t m = d.size();
-    pivots_.reserve(m);
-    cprime_.resize(m);
-    for (std::size_t j = 0; j < m; ++j) {
-      Matrix3d S = d[j] * Matrix3d::Identity();
-      if (j > 0) S -= L_[j] * cprime_[j - 1];
-      pivots_.emplace_back(S);
-      if (j + 1 < m) cprime_[j] = pivots_[j].solve(U_[j]);
+/// The Maclaurin coefficients (in t^2, numerics::kSeriesTerms of them) of
+/// a = (1 - cos t)/t^2, b = (t - sin t)/t^3, g1 and g2, tabulated once with
+/// the very expressions numerics:: and angular_acceleration_quadratic_term
+/// use per call, so the sums are the same to the last bit.
+struct SeriesTables {
+  double a[numerics::kSeriesTerms], b[numerics::kSeriesTerms], g1[numerics::kSeriesTerms],
+      g2[numerics::kSeriesTerms];
+  SeriesTables() {
+    for (int k = 0; k < numerics::kSeriesTerms; ++k) {
+      a[k] = (k % 2 ? -1.0 : 1.0) * numerics::detail::inv_factorial(2 * k + 2);
+      b[k] = (k % 2 ? -1.0 : 1.0) * numerics::detail::inv_factorial(2 * k + 3);
+      g1[k] = (k % 2 ? -1.0 : 1.0) * 2.0 * (k + 1) / factorial(2 * k + 4);
+      g2[k] = (k % 2 ? 1.0 : -1.0) * 2.0 * (k + 1) / factorial(2 * k + 5);
     }
   }
+};
 
-  std::vector<Vector3d> solve(const std::vector<Vector3d>& rhs) const {
-    const std::size_t m = rhs.size();
-    std::vector<Vector3d> y(m);
-    for (std::size_t j = 0; j < m; ++j) y[j] = pivots_[j].solve(j > 0 ? Vector3d(rhs[j] - L_[j] * y[j - 1]) : rhs[j]);
-    for (std::size_t j = m - 1; j-- > 0;) y[j] -= cprime_[j] * y[j + 1];
-    return y;
+const SeriesTables& series_tables() {
+  static const SeriesTables tables;
+  return tables;
+}
+
+inline double horner(const double* c, double x) {
+  double acc = c[numerics::kSeriesTerms - 1];
+  for (int k = numerics::kSeriesTerms - 2; k >= 0; --k) acc = acc * x + c[k];
+  return acc;
+}
+
+}  // namespace
+
+RotvecCoefficients rotvec_coefficients(double t2, double sin_half, double cos_half) {
+  // The branches and thresholds of rate_to_rotvec_dot, rotvec_dot_to_rate
+  // and angular_acceleration_quadratic_term; on the closed-form sides
+  // sin t = 2 s c and 1 - cos t = 2 s^2 (s, c = sin, cos of t/2).
+  RotvecCoefficients out;
+  const double s = sin_half, c = cos_half;
+  if (t2 < 1e-2) {
+    out.k = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0));
+  } else {
+    out.k = (1.0 - 0.5 * std::sqrt(t2) * c / s) / t2;
   }
+  if (t2 < numerics::kSeriesThresholdSq) {
+    const SeriesTables& T = series_tables();
+    out.a = horner(T.a, t2);
+    out.b = horner(T.b, t2);
+    out.g1 = horner(T.g1, t2);
+    out.g2 = horner(T.g2, t2);
+  } else {
+    const double t = std::sqrt(t2), sin_t = 2.0 * s * c, one_minus_cos = 2.0 * s * s;
+    out.a = one_minus_cos / t2;
+    out.b = (t - sin_t) / (t2 * t);
+    out.g1 = (2.0 * one_minus_cos - t * sin_t) / (t2 * t2);
+    // 3 sin t - t cos t - 2t = 3 sin t + t (1 - cos t) - 3t.
+    out.g2 = (3.0 * sin_t + t * one_minus_cos - 3.0 * t) / (t2 * t2 * t);
+  }
+  return out;
+}
 
- private:
-  std::vector<Matrix3d> L_, U_, cprime_;
-  std::vector<Eigen::PartialPivLU<Matrix3d>> pivots_;
+namespace {
+
+// Inline forms for the solver's loops (the exported functions below call them).
+inline Vector3d jr_times(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& x) {
+  const Vector3d u = th.cross(x);
+  return x - c.a * u + c.b * th.cross(u);
+}
+inline Vector3d a_times(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& x) {
+  const Vector3d u = th.cross(x);
+  return x + 0.5 * u + c.k * th.cross(u);
+}
+inline Vector3d quadratic(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& td) {
+  const Vector3d cp = th.cross(td);
+  return th.dot(td) * (c.g1 * cp + c.g2 * th.cross(cp)) + c.b * td.cross(cp);
+}
+/// I + alpha W + beta W^2 with W = hat(th), W^2 = th th^T - |th|^2 I.
+Matrix3d identity_plus(double alpha, double beta, const Vector3d& th) {
+  Matrix3d out = (beta * th) * th.transpose();
+  out.diagonal().array() += 1.0 - beta * th.squaredNorm();
+  const Vector3d u = alpha * th;
+  out(0, 1) -= u(2);
+  out(0, 2) += u(1);
+  out(1, 0) += u(2);
+  out(1, 2) -= u(0);
+  out(2, 0) -= u(1);
+  out(2, 1) += u(0);
+  return out;
+}
+Matrix3d jr_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(-c.a, c.b, th); }
+Matrix3d a_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(0.5, c.k, th); }
+
+/// The manifold's check_point for SO(3) (manifold.cpp: same tests, same
+/// messages), with fixed-size 3x3 arithmetic.
+std::string check_rotation(const Mat& p, double tol) {
+  if (p.rows() != 3 || p.cols() != 3)
+    return "expected a 3x3 matrix, got " + std::to_string(p.rows()) + "x" + std::to_string(p.cols());
+  const Matrix3d R = p;
+  if (!R.allFinite()) return "not finite (NaN or Inf)";
+  const double orth = (R.transpose() * R - Matrix3d::Identity()).norm();
+  if (!(orth <= tol)) return "not orthogonal: |R^T R - I|_F = " + std::to_string(orth);
+  const double det = R.determinant();
+  if (det < 0) return "det = " + std::to_string(det) + " (a reflection, not a rotation)";
+  return "";
+}
+
+}  // namespace
+
+Matrix3d rotvec_dot_to_rate(const RotvecCoefficients& c, const Vector3d& theta) { return jr_matrix(c, theta); }
+Matrix3d rate_to_rotvec_dot(const RotvecCoefficients& c, const Vector3d& theta) { return a_matrix(c, theta); }
+Vector3d apply_rotvec_dot_to_rate(const RotvecCoefficients& c, const Vector3d& theta, const Vector3d& x) {
+  return jr_times(c, theta, x);
+}
+Vector3d apply_rate_to_rotvec_dot(const RotvecCoefficients& c, const Vector3d& theta, const Vector3d& x) {
+  return a_times(c, theta, x);
+}
+Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Vector3d& theta,
+                                             const Vector3d& theta_dot) {
+  return quadratic(c, theta, theta_dot);
+}
+
+Vector3d rotation_vector_between(const quat::Quaternion<double>& p, const quat::Quaternion<double>& q,
+                                 double* sin_half, double* cos_half) {
+  quat::Quaternion<double> d = conj(p) * q;  // R_p^T R_q
+  if (d.w < 0.0) d = -d;
+  const Vector3d v = d.vec();
+  const double s = v.norm();
+  // Half the angle: atan2 is well-conditioned at every angle (no asin near
+  // pi/2, no acos near 0). pi - angle = 2 atan2(w, s).
+  const double half = std::atan2(s, d.w);
+  if (so::kPi - 2.0 * half < so::kCutLocusAngleTol) so::throw_cut_locus(2.0 * half, quat::to_rotation(d));
+  if (sin_half != nullptr) *sin_half = s;
+  if (cos_half != nullptr) *cos_half = d.w;
+  // s = 0: v = 0 and the factor does not matter (w = 1 then).
+  return s > 0.0 ? Vector3d(v * (2.0 * half / s)) : Vector3d(2.0 * v);
+}
+
+namespace {
+
+/// One block row j of the factored block-tridiagonal system (unknown w_j at
+/// index j - 1): P = S_j^{-1} (S_j the pivot block), M = P L_j, C = P U_j
+/// (zero where L_j or U_j is absent), b0 the constant part of the right side.
+struct FactoredRow {
+  Matrix3d P, M, C;
+  Vector3d b0;
 };
 
 }  // namespace
 
-RotationSplineCurve::RotationSplineCurve(std::vector<double> times, std::vector<Mat> rotations,
+RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::vector<Mat>& rotations,
                                          const RotationSplineSettings& settings)
-    : manifold_(make_special_orthogonal(3)), times_(std::move(times)), rotations_(std::move(rotations)) {
+    : manifold_(make_special_orthogonal(3)), times_(std::move(times)) {
   const int N = static_cast<int>(times_.size()) - 1;
-  if (times_.size() != rotations_.size()) {
+  if (times_.size() != rotations.size()) {
     std::ostringstream os;
-    os << "rotation spline: " << times_.size() << " times but " << rotations_.size() << " rotations";
+    os << "rotation spline: " << times_.size() << " times but " << rotations.size() << " rotations";
     throw MethodError(os.str());
   }
   if (N < 1) throw MethodError("rotation spline: need at least 2 rotations");
   if (settings.max_iterations < 1 || !(settings.tolerance >= 0.0))
     throw MethodError("rotation spline: need max_iterations >= 1 and tolerance >= 0");
+  quats_.resize(N + 1);
   for (int i = 0; i <= N; ++i) {
     if (!std::isfinite(times_[i])) throw MethodError("rotation spline: time " + std::to_string(i) + " is not finite");
     if (i > 0 && !(times_[i] > times_[i - 1])) {
@@ -192,64 +329,94 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, std::vector<
          << " and t_" << i << " = " << times_[i];
       throw MethodError(os.str());
     }
-    const std::string why = manifold_->check_point(rotations_[i], 1e-9);
+    const std::string why = check_rotation(rotations[i], 1e-9);
     if (!why.empty()) throw MethodError("rotation spline: rotation " + std::to_string(i) + " is not in SO(3): " + why);
+    quats_[i] = quat::from_rotation(rotations[i]);
   }
 
+  // Per segment: h_i, r_i and the coefficients of J_r(r_i), A(r_i), q(r_i, .).
   std::vector<double> h(N);
   std::vector<Vector3d> r(N);
+  std::vector<RotvecCoefficients> coef(N);
   for (int i = 0; i < N; ++i) {
     h[i] = times_[i + 1] - times_[i];
+    double s = 0.0, c = 1.0;
     try {
-      r[i] = so::vee3(so::log_rotation(Mat(rotations_[i].transpose() * rotations_[i + 1])));
+      r[i] = rotation_vector_between(quats_[i], quats_[i + 1], &s, &c);
     } catch (const CutLocusError& e) {
       std::ostringstream os;
       os << "rotation spline: rotations " << i << " and " << i + 1 << " are a rotation by pi apart: " << e.what();
-      throw CutLocusError(os.str(), rotations_[i], rotations_[i + 1]);
+      throw CutLocusError(os.str(), rotations[i], rotations[i + 1]);
     }
+    coef[i] = rotvec_coefficients(r[i].squaredNorm(), s, c);
   }
 
   rates_.assign(N + 1, Vector3d::Zero());
   rates_[0] = r[0] / h[0];
   rates_[N] = r[N - 1] / h[N - 1];
-  std::vector<Matrix3d> A(N);
-  for (int i = 0; i < N; ++i) A[i] = rate_to_rotvec_dot(r[i]);
 
   if (N >= 2) {
-    // Unknowns w_1..w_{N-1}, stored at index j - 1.
+    // Unknowns w_1..w_{N-1}, row j at index j - 1. Row j:
+    //   L_j w_{j-1} + d_j w_j + U_j w_{j+1} = b0_j - q(r_{j-1}, A(r_{j-1}) w_j),
+    // L_j = 2/h_{j-1} J_r(r_{j-1}), U_j = 2/h_j A(r_j), d_j = 4 (1/h_{j-1} + 1/h_j).
+    // Block Thomas: S_1 = d_1 I, S_j = d_j I - L_j C_{j-1}, C_j = S_j^{-1} U_j.
     const int m = N - 1;
-    std::vector<double> d(m);
-    std::vector<Matrix3d> L(m, Matrix3d::Zero()), U(m, Matrix3d::Zero());
-    std::vector<Vector3d> b0(m);
+    std::vector<FactoredRow> rows(m);
+    Matrix3d C_prev = Matrix3d::Zero();
     for (int j = 1; j <= N - 1; ++j) {
-      d[j - 1] = 4.0 * (1.0 / h[j - 1] + 1.0 / h[j]);
-      b0[j - 1] = 6.0 * (r[j - 1] / (h[j - 1] * h[j - 1]) + r[j] / (h[j] * h[j]));
-      const Matrix3d lower = 2.0 / h[j - 1] * rotvec_dot_to_rate(r[j - 1]);
-      const Matrix3d upper = 2.0 / h[j] * A[j];
-      if (j > 1) L[j - 1] = lower;
-      else b0[0] -= lower * rates_[0];  // w_0 known (clamped)
-      if (j < N - 1) U[j - 1] = upper;
-      else b0[m - 1] -= upper * rates_[N];  // w_N known (clamped)
+      FactoredRow& row = rows[j - 1];
+      const double d = 4.0 * (1.0 / h[j - 1] + 1.0 / h[j]);
+      row.b0 = 6.0 * (r[j - 1] / (h[j - 1] * h[j - 1]) + r[j] / (h[j] * h[j]));
+      Matrix3d S = d * Matrix3d::Identity();
+      Matrix3d L;
+      if (j > 1) {
+        L = (2.0 / h[j - 1]) * jr_matrix(coef[j - 1], r[j - 1]);
+        S -= L * C_prev;
+      } else {
+        row.b0 -= (2.0 / h[0]) * jr_times(coef[0], r[0], rates_[0]);  // w_0 known (clamped)
+      }
+      row.P = S.inverse();
+      if (j > 1) {
+        row.M.noalias() = row.P * L;
+      } else {
+        row.M.setZero();
+      }
+      if (j < N - 1) {
+        row.C.noalias() = row.P * ((2.0 / h[j]) * a_matrix(coef[j], r[j]));
+      } else {
+        row.C.setZero();
+        row.b0 -= (2.0 / h[j]) * a_times(coef[j], r[j], rates_[N]);  // w_N known (clamped)
+      }
+      C_prev = row.C;
     }
-    const BlockTridiagonal system(d, std::move(L), std::move(U));
 
     for (int j = 1; j <= N - 1; ++j) rates_[j] = r[j - 1] / h[j - 1];  // scipy's starting guess
     converged_ = false;
-    std::vector<Vector3d> rhs(m);
+    std::vector<Vector3d> y(m);
+    const double tol = settings.tolerance;
     for (int it = 1; it <= settings.max_iterations; ++it) {
-      for (int j = 1; j <= N - 1; ++j)
-        rhs[j - 1] = b0[j - 1] - angular_acceleration_quadratic_term(r[j - 1], A[j - 1] * rates_[j]);
-      const std::vector<Vector3d> next = system.solve(rhs);
+      // Forward sweep, forming the right side from the current rates.
+      Vector3d y_prev = Vector3d::Zero();
+      for (int j = 1; j <= N - 1; ++j) {
+        const FactoredRow& row = rows[j - 1];
+        const Vector3d rhs =
+            row.b0 - quadratic(coef[j - 1], r[j - 1], a_times(coef[j - 1], r[j - 1], rates_[j]));
+        y_prev = row.P * rhs - row.M * y_prev;
+        y[j - 1] = y_prev;
+      }
+      // Backward sweep, checking the stopping rule and updating the rates.
       bool all_below = true;
       double change = 0.0;
-      for (int j = 1; j <= N - 1; ++j) {
+      Vector3d next = Vector3d::Zero();
+      for (int j = N - 1; j >= 1; --j) {
+        next = y[j - 1] - rows[j - 1].C * next;
         for (int c = 0; c < 3; ++c) {
-          const double delta = std::abs(next[j - 1](c) - rates_[j](c));
-          const double scale = 1.0 + std::abs(next[j - 1](c));
-          if (!(delta < settings.tolerance * scale)) all_below = false;
+          const double delta = std::abs(next(c) - rates_[j](c));
+          const double scale = 1.0 + std::abs(next(c));
+          if (!(delta < tol * scale)) all_below = false;
           change = std::max(change, delta / scale);
         }
-        rates_[j] = next[j - 1];
+        rates_[j] = next;
       }
       iterations_ = it;
       last_change_ = change;
@@ -266,25 +433,32 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, std::vector<
   c2_.resize(N);
   c3_.resize(N);
   for (int i = 0; i < N; ++i) {
-    const Vector3d v = A[i] * rates_[i + 1];
+    const Vector3d v = a_times(coef[i], r[i], rates_[i + 1]);
     c1_[i] = rates_[i];
     c2_[i] = (3.0 * r[i] - 2.0 * h[i] * rates_[i] - h[i] * v) / (h[i] * h[i]);
     c3_[i] = (-2.0 * r[i] + h[i] * rates_[i] + h[i] * v) / (h[i] * h[i] * h[i]);
   }
 }
 
+Eigen::Vector3d RotationSplineCurve::segment_rotvec(int i, double tau) const {
+  if (i < 0 || i >= static_cast<int>(c1_.size())) throw MethodError("rotation spline: no segment " + std::to_string(i));
+  return ((c3_[i] * tau + c2_[i]) * tau + c1_[i]) * tau;
+}
+
 Mat RotationSplineCurve::evaluate(double t) const {
   const auto [i, tau] = locate_piece(times_, t, Side::Right);
   const Vector3d th = ((c3_[i] * tau + c2_[i]) * tau + c1_[i]) * tau;
-  return rotations_[i] * so::exp_skew(Mat(hat(th)));
+  // R_i exp(hat(theta)) = rotation of q_i exp((0, theta/2)).
+  return quat::to_rotation(quats_[i] * quat::exp_pure(Vector3d(0.5 * th)));
 }
 
 MatT2 RotationSplineCurve::evaluate_t2(const Taylor2& t, Side side) const {
   const int i = locate_piece(times_, t.v, side).first;
   const Taylor2 tau = t - Taylor2(times_[i]);
-  Taylor2 th[3];
-  for (int c = 0; c < 3; ++c) th[c] = ((Taylor2(c3_[i](c)) * tau + Taylor2(c2_[i](c))) * tau + Taylor2(c1_[i](c))) * tau;
-  return to_taylor2(rotations_[i]) * so::exp_skew(so::hat3(th[0], th[1], th[2]));
+  quat::Vec3<Taylor2> half;
+  for (int c = 0; c < 3; ++c)
+    half(c) = ((Taylor2(c3_[i](c)) * tau + Taylor2(c2_[i](c))) * tau + Taylor2(c1_[i](c))) * tau * Taylor2(0.5);
+  return quat::to_rotation(quats_[i].cast<Taylor2>() * quat::exp_pure(half));
 }
 
 Eigen::Vector3d RotationSplineCurve::angular_rate(double t, Side side) const {
@@ -322,7 +496,7 @@ class RotationSplineMethod : public Method {
     if (!(settings.tolerance >= 0.0)) throw InputError("option 'tolerance'", "must be >= 0");
     std::vector<double> times;
     for (int i = 0; i <= p.N(); ++i) times.push_back(p.time(i));
-    auto curve = std::make_shared<so3::RotationSplineCurve>(times, p.points, settings);
+    auto curve = std::make_shared<so3::RotationSplineCurve>(std::move(times), p.points, settings);
     Solution s;
     s.extra["iterations"] = curve->iterations();
     s.extra["converged"] = curve->converged() ? 1.0 : 0.0;

@@ -74,12 +74,17 @@ struct RotationSplineSettings {
 /// theta_i a cubic vector polynomial, theta_i(0) = 0, theta_i(h_i) = r_i =
 /// log(R_i^T R_{i+1}), theta_i'(0) = w_i and theta_i'(h_i) = A(r_i) w_{i+1},
 /// w_i the body angular rate at t_i.
+///
+/// Storage (O(N), compact: N = 10^6 fits well inside 1 GiB): per knot the
+/// time, the unit quaternion of R_i (Shepperd, w >= 0) and the rate w_i; per
+/// segment the three vector coefficients of theta_i. evaluate(t) is
+/// q_i exp(theta_i(tau)/2) as a rotation matrix (fixed-size arithmetic).
 class RotationSplineCurve : public Taylor2Curve {
  public:
   /// times: t_0 < ... < t_N (N >= 1); rotations: N + 1 rotation matrices.
   /// Throws MethodError on bad sizes or times, CutLocusError if consecutive
   /// rotations are a rotation by pi apart.
-  RotationSplineCurve(std::vector<double> times, std::vector<Mat> rotations,
+  RotationSplineCurve(std::vector<double> times, const std::vector<Mat>& rotations,
                       const RotationSplineSettings& settings = {});
 
   const Manifold& manifold() const override { return *manifold_; }
@@ -96,6 +101,9 @@ class RotationSplineCurve : public Taylor2Curve {
   /// The solved body rates w_0..w_N at the knots (w_0 = r_0/h_0 and
   /// w_N = r_{N-1}/h_{N-1}, the clamped ends).
   const std::vector<Eigen::Vector3d>& knot_rates() const { return rates_; }
+  /// theta_i(tau), the rotation vector of segment i (0 <= i < N) at
+  /// tau = t - t_i: R(t_i + tau) = R_i exp(hat(theta_i(tau))).
+  Eigen::Vector3d segment_rotvec(int i, double tau) const;
   /// Linear solves done (0 for N = 1), whether the stopping rule was met,
   /// and the last max over components of |delta| / (1 + |w|).
   int iterations() const { return iterations_; }
@@ -108,7 +116,7 @@ class RotationSplineCurve : public Taylor2Curve {
  private:
   ManifoldPtr manifold_;
   std::vector<double> times_;
-  std::vector<Mat> rotations_;
+  std::vector<quat::Quaternion<double>> quats_;  // of R_i, unit, w >= 0
   std::vector<Eigen::Vector3d> rates_;
   // theta_i(tau) = ((c3 tau + c2) tau + c1) tau.
   std::vector<Eigen::Vector3d> c1_, c2_, c3_;
@@ -128,6 +136,41 @@ Eigen::Matrix3d rotvec_dot_to_rate(const Eigen::Vector3d& theta);
 /// ((d/dt J_r(theta)) theta'), so that the angular acceleration is
 /// J_r(theta) theta'' + this.
 Eigen::Vector3d angular_acceleration_quadratic_term(const Eigen::Vector3d& theta, const Eigen::Vector3d& theta_dot);
+
+/// The scalar coefficients of the three maps above at one rotation vector
+/// theta (they depend on t = |theta| only), so that with W = hat(theta) and
+/// c = theta x theta':
+///   J_r(theta)  = I - a W + b W^2,      A(theta) = I + W/2 + k W^2,
+///   quadratic term = (theta.theta') (g1 c + g2 theta x c) + b theta' x c.
+/// The spline's solver computes them once per segment (its rotation vectors
+/// are fixed) so that each fixed-point iteration is pure arithmetic.
+struct RotvecCoefficients {
+  double a = 0.0, b = 0.0, k = 0.0, g1 = 0.0, g2 = 0.0;
+};
+/// From t2 = t^2 and the half-angle sine and cosine sin(t/2), cos(t/2) (a
+/// unit quaternion's |vector part| and scalar part: no trigonometric call).
+/// Same series branches and thresholds as the three functions above; on the
+/// closed-form side 1 - cos t = 2 sin^2(t/2) and sin t = 2 sin(t/2) cos(t/2).
+RotvecCoefficients rotvec_coefficients(double t2, double sin_half, double cos_half);
+/// J_r(theta) and A(theta) from the coefficients (W^2 = theta theta^T - t^2 I).
+Eigen::Matrix3d rotvec_dot_to_rate(const RotvecCoefficients& c, const Eigen::Vector3d& theta);
+Eigen::Matrix3d rate_to_rotvec_dot(const RotvecCoefficients& c, const Eigen::Vector3d& theta);
+/// J_r(theta) x, A(theta) x and the quadratic term from the coefficients
+/// (cross products, no 3x3 matrix).
+Eigen::Vector3d apply_rotvec_dot_to_rate(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
+                                         const Eigen::Vector3d& x);
+Eigen::Vector3d apply_rate_to_rotvec_dot(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
+                                         const Eigen::Vector3d& x);
+Eigen::Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
+                                                    const Eigen::Vector3d& theta_dot);
+
+/// The rotation vector log(R_p^T R_q) of unit quaternions p, q (p* q with
+/// its sign made w >= 0, then 2 atan2(|v|, w) v/|v|: well-conditioned at
+/// every angle). Also returns that quaternion's |v| and w, i.e. sin and cos
+/// of half the angle. Throws CutLocusError (so::throw_cut_locus's message)
+/// when the angle is within so::kCutLocusAngleTol of pi.
+Eigen::Vector3d rotation_vector_between(const quat::Quaternion<double>& p, const quat::Quaternion<double>& q,
+                                        double* sin_half = nullptr, double* cos_half = nullptr);
 
 }  // namespace so3
 }  // namespace riembez
