@@ -45,6 +45,17 @@ target_link_libraries(riembez PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Ceres::ceres NLopt::nlopt_cxx)
 target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
 target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
+# The batch SO(3) kernels (lib/src/geometry/so3_kernels*.cpp): polynomial
+# arithmetic only (-fno-math-errno lets sqrt vectorise); on x86-64 a second
+# build with AVX2 + FMA, chosen at run time by the CPU (so3_kernels.cpp).
+set(RIEMBEZ_KERNEL_DIR ${CMAKE_SOURCE_DIR}/lib/src/geometry)
+set_source_files_properties(${RIEMBEZ_KERNEL_DIR}/so3_kernels_generic.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${RIEMBEZ_KERNEL_DIR}/so3_kernels_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast;-fno-math-errno")
+  target_compile_definitions(riembez PRIVATE RIEMBEZ_HAVE_AVX2_KERNELS=1)
+endif()
 
 # The command-line program, at build/bin/riembez. CLI11 is only included in
 # experiments/main.cpp (its headers are slow to compile).

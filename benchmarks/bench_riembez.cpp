@@ -4,14 +4,17 @@
 // ratios to results/bench/bench.csv.
 //
 //   BM_Construct/<method>/N   Method::solve on N + 1 points (seconds per build)
-//   BM_Evaluate/<method>      evaluate() at kEvalTimes sorted times on the
-//                             N = kEvalN curve (items = points: ns per point)
+//   BM_Evaluate/<method>      evaluate_batch() at kEvalTimes sorted times on
+//                             the N = kEvalN curve, chunks of 4096 (items =
+//                             points: ns per point)
+//   BM_EvaluateOne/<method>   evaluate(t) one call per time (the same times)
 //
 // Data: R_0 = I, steps of sigma = 0.5 (Frobenius, 0.354 rad), seed 1, t_k = k.
 // With RIEMBEZ_BENCH_DATA=FILE the N = kEvalN data are also written to FILE
 // (t,m11..m33, 17 digits) for the scipy script.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -28,7 +31,7 @@ namespace {
 using namespace riembez;
 
 constexpr int kEvalN = 20000;
-constexpr int kEvalTimes = 100000;
+constexpr int kEvalTimes = 1000000;
 constexpr double kSigma = 0.5;
 
 const InterpolationProblem& problem(int N) {
@@ -60,6 +63,21 @@ void BM_Evaluate(benchmark::State& state, const std::string& method) {
   const InterpolationProblem& p = problem(kEvalN);
   const Solution s = MethodRegistry::builtin().get(method).solve(p);
   const std::vector<double> ts = io::sample_times(s.curve->t_begin(), s.curve->t_end(), kEvalTimes);
+  std::vector<double> out(9 * 4096);
+  for (auto _ : state) {
+    for (std::size_t c0 = 0; c0 < ts.size(); c0 += 4096) {
+      s.curve->evaluate_batch(ts.data() + c0, std::min<std::size_t>(4096, ts.size() - c0), out.data());
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(ts.size()));
+  state.counters["N"] = kEvalN;
+}
+
+void BM_EvaluateOne(benchmark::State& state, const std::string& method) {
+  const InterpolationProblem& p = problem(kEvalN);
+  const Solution s = MethodRegistry::builtin().get(method).solve(p);
+  const std::vector<double> ts = io::sample_times(s.curve->t_begin(), s.curve->t_end(), kEvalTimes);
   for (auto _ : state) {
     for (double t : ts) {
       Mat R = s.curve->evaluate(t);
@@ -72,24 +90,30 @@ void BM_Evaluate(benchmark::State& state, const std::string& method) {
 
 void register_all() {
   // sa-c1 maps every point into every tangent space: O(N^2) logs, so it
-  // stops at 2000; the Ceres methods at 1000 (each is ~0.1 s per 100 points).
+  // stops at 2000; the Ceres methods at 10^4 (each is ~0.1 s per 100
+  // points), the linear ones at 10^5 (issue 6's ranges for the exponents).
+  const std::vector<int> linear = {100, 1000, 10000, 20000, 100000};
   const std::vector<std::pair<std::string, std::vector<int>>> construct = {
       {"sa-c1", {100, 300, 1000, 2000}},
-      {"sa-c1-local", {100, 1000, 10000, 20000}},
-      {"sa-c2-exact", {100, 1000, 10000, 20000}},
-      {"rotation-spline", {100, 1000, 10000, 20000}},
-      {"msa-ceres", {100, 300, 1000}},
-      {"riemannian-cubic", {100, 300, 1000}},
+      {"sa-c1-local", linear},
+      {"sa-c2-exact", linear},
+      {"rotation-spline", linear},
+      {"msa-ceres", {100, 300, 1000, 3000, 10000}},
+      {"riemannian-cubic", {100, 300, 1000, 3000, 10000}},
   };
   for (const auto& [name, Ns] : construct) {
     auto* b = benchmark::RegisterBenchmark(("BM_Construct/" + name).c_str(), BM_Construct, name);
     for (int N : Ns) b->Arg(N);
     b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
   }
-  for (const std::string name : {"sa-c1-local", "sa-c2-exact", "rotation-spline", "shoemake", "squad"})
+  for (const std::string name : {"sa-c1-local", "sa-c2-exact", "rotation-spline", "shoemake", "squad"}) {
     benchmark::RegisterBenchmark(("BM_Evaluate/" + name).c_str(), BM_Evaluate, name)
         ->Unit(benchmark::kMillisecond)
+        ->Iterations(2);
+    benchmark::RegisterBenchmark(("BM_EvaluateOne/" + name).c_str(), BM_EvaluateOne, name)
+        ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+  }
 }
 
 void write_data_for_scipy() {

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
-"""Merges one bench run (Google Benchmark JSON of bench_riembez and the JSON
-line of bench_scipy.py, measured in the same run) into OUT/bench.csv,
-OUT/bench.md (the table the README shows) and OUT/construct.png.
+"""Merges one bench run (Google Benchmark JSON of bench_riembez, the JSON
+line of bench_scipy.py and the JSON lines of bench_memory, measured in the
+same run) into OUT/bench.csv, OUT/bench.md (the table the README shows) and
+OUT/construct.png.
 
-bench.csv: kind (construct | evaluate | fit), method, N, value, unit,
-speedup_vs_scipy (scipy's time / ours; > 1: ours is faster), target (the
-issue-6 target speed-up, where there is one), machine."""
+bench.csv: kind (construct | evaluate | evaluate_one | fit | memory), method,
+N, value, unit, speedup_vs_scipy (scipy's time / ours; > 1: ours is faster),
+target (the issue-6 target: a speed-up, or for memory the MiB limit), machine.
+evaluate is evaluate_batch (sorted times, chunks of 4096), evaluate_one one
+evaluate(t) call per time."""
 import argparse
 import json
 import os
@@ -25,17 +28,25 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("gbench", help="bench_riembez --benchmark_format=json output")
     parser.add_argument("scipy", help="bench_scipy.py output")
+    parser.add_argument("--memory", help="bench_memory output (JSON lines)")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     with open(args.gbench) as f:
         gb = json.load(f)
     with open(args.scipy) as f:
         sp = json.loads(f.read().strip().splitlines()[-1])
+    memory = []
+    if args.memory:
+        with open(args.memory) as f:
+            memory = [json.loads(line) for line in f if line.strip()]
     machine = f"{gb['context'].get('num_cpus', '?')} x {gb['context'].get('mhz_per_cpu', '?')} MHz, {platform.node()}"
     rows, construct = [], {}
     for b in gb["benchmarks"]:
         parts = b["name"].split("/")
-        kind, method = parts[0].replace("BM_", "").lower(), parts[1]
+        kind = {"BM_Construct": "construct", "BM_Evaluate": "evaluate", "BM_EvaluateOne": "evaluate_one"}.get(parts[0])
+        if kind is None:
+            raise SystemExit(f"bench_report.py: unknown benchmark {b['name']}")
+        method = parts[1]
         N = int(b.get("N", 0))
         if kind == "construct":
             secs = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
@@ -45,15 +56,21 @@ def main(argv=None):
         else:
             ns = 1e9 / b["items_per_second"]
             rows.append(("evaluate", method, N, ns, "ns/point", sp["eval_ns_per_point"] / ns))
+    fit_range = {}
     for method, pts in construct.items():
         p = ps.fit_power([n for n, _ in pts], [s for _, s in pts])
+        fit_range[method] = (min(n for n, _ in pts), max(n for n, _ in pts))
         rows.append(("fit", method, max(n for n, _ in pts), p, "exponent of construct_s in N", None))
+    for m in memory:
+        rows.append(("memory", m["method"], m["N"], m["peak_rss_mib"], "MiB", None))
     rows.append(("construct", "scipy RotationSpline", sp["N"], sp["construct_s"], "s", 1.0))
     rows.append(("evaluate", "scipy RotationSpline", sp["N"], sp["eval_ns_per_point"], "ns/point", 1.0))
     os.makedirs(args.out, exist_ok=True)
     lines = ["kind,method,N,value,unit,speedup_vs_scipy,target,machine"]
     for kind, method, N, v, unit, speed in rows:
         t = TARGETS.get((kind, method)) if N == sp["N"] else None
+        if kind == "memory":
+            t = 1024.0
         lines.append(",".join([kind, method, str(N), f"{v:.6g}", unit, "" if speed is None else f"{speed:.3g}",
                                "" if t is None else f"{t:g}", f'"{machine}"']))
     ps.write_text_atomic(os.path.join(args.out, "bench.csv"), "\n".join(lines) + "\n")
@@ -61,15 +78,24 @@ def main(argv=None):
     md = [f"SO(3), N = {sp['N']} (random walk, steps 0.35 rad), one core of {machine}; scipy {sp['scipy']} "
           "measured in the same run. Speed-up = scipy's time / ours.", "",
           "| what | method | ours | scipy | speed-up | target |", "|---|---|---|---|---|---|"]
+    what = {"construct": "build", "evaluate": "evaluate (batch)", "evaluate_one": "evaluate (one call per time)"}
     for kind, method, N, v, unit, speed in rows:
-        if N != sp["N"] or method.startswith("scipy") or kind == "fit":
+        if N != sp["N"] or method.startswith("scipy") or kind not in what:
             continue
         ref = sp["construct_s"] if kind == "construct" else sp["eval_ns_per_point"]
         t = TARGETS.get((kind, method))
-        md.append(f"| {'build' if kind == 'construct' else 'evaluate'} | `{method}` | {v:.3g} {unit} | {ref:.3g} {unit} "
+        md.append(f"| {what[kind]} | `{method}` | {v:.3g} {unit} | {ref:.3g} {unit} "
                   f"| {speed:.2g}x | {'' if t is None else f'>= {t:g}x'} |")
-    md += ["", "Fitted exponents of build time in N: " + ", ".join(
-        f"`{m}` {v:.2f}" for k, m, _, v, _, _ in rows if k == "fit" and v is not None) + "."]
+    md += ["", "Fitted exponents of build time in N (range): " + ", ".join(
+        f"`{m}` {v:.2f} ({fit_range[m][0]:g}..{fit_range[m][1]:g})"
+        for k, m, _, v, _, _ in rows if k == "fit" and v is not None) + "."]
+    if memory:
+        md += ["", f"Build and evaluate at N = {memory[0]['N']:g} ({memory[0]['evals']:g} evaluations, one process each; "
+               "peak RSS of the whole process, data included; limit 1024 MiB):", "",
+               "| method | build | evaluate | peak RSS |", "|---|---|---|---|"]
+        for m in memory:
+            md.append(f"| `{m['method']}` | {m['build_s']:.3g} s | {m['eval_ns_per_point']:.3g} ns/point "
+                      f"| {m['peak_rss_mib']:.0f} MiB |")
     ps.write_text_atomic(os.path.join(args.out, "bench.md"), "\n".join(md) + "\n")
 
     ps.apply()

@@ -294,7 +294,7 @@ TEST(SaC1Local, StaysDefinedPastTheCutLocusAndMatchesTheFlatAnswer) {
   const Solution s = run("sa-c1-local", p);
   const Eigen::MatrixXd Bm = flat::c1_msa_controls(angles);
   for (int i = 1; i <= N - 1; ++i) {
-    const Mat& Z = s.control_points[2 * static_cast<std::size_t>(i - 1)].second;
+    const Mat Z = s.control_points[2 * static_cast<std::size_t>(i - 1)].second;
     // Z_i^- is the rotation by the flat control angle (mod 2 pi)
     EXPECT_LE((Z - so::exp_skew(so::hat3(0.0, 0.0, Bm(i - 1, 0)))).norm(), 1e-12) << "knot " << i;
   }

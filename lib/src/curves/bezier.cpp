@@ -1,9 +1,11 @@
 #include "riembez/curves/bezier.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/methods/quaternion.hpp"
 
 namespace riembez {
@@ -25,97 +27,125 @@ MatT2 de_casteljau(const Manifold& M, const std::vector<MatT2>& control, const T
 }
 
 // ---------------------------------------------------------------------------
-// The fast SO(3) path of evaluate() (issue 6). The geodesic A exp(u log(A^T B))
-// is, on unit quaternions a, b with a.b >= 0, a exp(u h), h = log(a* b) (half
-// the rotation vector of A^T B). The first de Casteljau level has fixed end
-// points, so its h are computed once here; the later levels need one
-// quaternion log each. Where a pair is within 1e-6 rad of the cut locus (the
+// The SO(3) path (issue 6). The geodesic A exp(u log(A^T B)) is, on unit
+// quaternions a, b with a.b >= 0, a exp(u h), h = log(a* b) (half the
+// rotation vector of A^T B). The first de Casteljau level has fixed end
+// points, so its h are computed here once; the later levels need one
+// quaternion log each, which the kernel (so3_kernels.hpp) computes four
+// points at a time. Where a pair is within 1e-6 rad of the cut locus (the
 // generic path's principal log is then ill-conditioned or undefined) the
 // generic path is used, so behaviour there (CutLocusError) is unchanged.
 // ---------------------------------------------------------------------------
 
 namespace {
 using Q = quat::Quaternion<double>;
-using V3 = Eigen::Vector3d;
+constexpr int kMaxKernelDegree = 7;
+constexpr std::size_t kChunk = 256;  // points per kernel call
 
 /// The half rotation vector of the unit quaternion r (sign chosen so that
-/// r.w >= 0): atan2(|v|, w) v / |v|, well conditioned at every angle.
-/// Returns false when the rotation is within 1e-6 rad of angle pi.
-bool half_log(Q r, V3& out) {
+/// r.w >= 0) and its norm: atan2(|v|, w) v / |v|, well conditioned at every
+/// angle. Returns false when the rotation is within 1e-6 rad of angle pi.
+bool half_log(Q r, double out[4]) {
   if (r.w < 0.0) r = -r;
   if (r.w < 5e-7) return false;  // rotation angle 2 acos(w) > pi - 1e-6
-  const V3 v = r.vec();
-  const double s = v.norm();
-  out = s < 1e-8 ? V3(v / r.w) : V3(v * (std::atan2(s, r.w) / s));  // atan2(s,w)/s = (1 - s^2/3 ...)/w
+  const double s = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+  const double alpha = std::atan2(s, r.w);
+  const double f = s < 1e-8 ? 1.0 / r.w : alpha / s;  // atan2(s,w)/s = (1 - s^2/3 ...)/w
+  out[0] = f * r.x, out[1] = f * r.y, out[2] = f * r.z, out[3] = s < 1e-8 ? s / r.w : alpha;
   return true;
-}
-
-Q exp_half(const V3& h) {
-  const double a = h.norm();
-  if (a < 1e-8) return {1.0 - 0.5 * a * a, h(0), h(1), h(2)};
-  const double k = std::sin(a) / a;
-  return {std::cos(a), k * h(0), k * h(1), k * h(2)};
 }
 }  // namespace
 
-struct BezierSpline::So3Fast {
-  std::vector<std::vector<Q>> q;   // per segment, the control quaternions
-  std::vector<std::vector<V3>> h;  // per segment, h_j = log(q_j* q_{j+1})
-  std::vector<char> usable;        // 0: a first-level pair is near the cut locus
-};
-
-Mat BezierSpline::evaluate_so3(int i, double u) const {
-  const So3Fast& f = *so3_;
-  if (!f.usable[static_cast<std::size_t>(i)]) return de_casteljau(*manifold_, segments_[static_cast<std::size_t>(i)], u);
-  const std::vector<Q>& q = f.q[static_cast<std::size_t>(i)];
-  const std::vector<V3>& h = f.h[static_cast<std::size_t>(i)];
-  const std::size_t k = q.size() - 1;
-  Q level[8];
-  if (k + 1 > 8) return de_casteljau(*manifold_, segments_[static_cast<std::size_t>(i)], u);
-  for (std::size_t j = 0; j < k; ++j) level[j] = q[j] * exp_half(V3(u * h[j]));
-  for (std::size_t m = k - 1; m >= 1; --m) {
-    for (std::size_t j = 0; j < m; ++j) {
-      V3 hj;
-      if (!half_log(conj(level[j]) * level[j + 1], hj))
-        return de_casteljau(*manifold_, segments_[static_cast<std::size_t>(i)], u);
-      level[j] = level[j] * exp_half(V3(u * hj));
-    }
+BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments)
+    : manifold_(std::move(manifold)), t0_(t0), dt_(dt), rows_(manifold_->rows()), cols_(manifold_->cols()) {
+  std::vector<int> degrees;
+  for (const auto& seg : segments) {
+    if (seg.size() < 2) throw MethodError("BezierSpline: segment with fewer than 2 control points");
+    degrees.push_back(static_cast<int>(seg.size()) - 1);
   }
-  return quat::to_rotation(quat::normalized(level[0]));
+  init(degrees, [&](int i, int j) { return segments[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]; });
 }
 
-BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments)
-    : manifold_(std::move(manifold)), t0_(t0), dt_(dt), segments_(std::move(segments)) {
+BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, const std::vector<int>& degrees,
+                           const ControlPointFn& control)
+    : manifold_(std::move(manifold)), t0_(t0), dt_(dt), rows_(manifold_->rows()), cols_(manifold_->cols()) {
+  init(degrees, control);
+}
+
+void BezierSpline::init(const std::vector<int>& degrees, const ControlPointFn& control) {
   if (!(dt_ > 0.0) || !std::isfinite(dt_) || !std::isfinite(t0_))
     throw MethodError("BezierSpline: need finite t0 and dt > 0");
-  if (segments_.empty()) throw MethodError("BezierSpline: no segments");
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    if (segments_[i].size() < 2) throw MethodError("BezierSpline: segment with fewer than 2 control points");
-    if (i > 0 && (segments_[i].front() - segments_[i - 1].back()).norm() > 1e-12) {
+  if (degrees.empty()) throw MethodError("BezierSpline: no segments");
+  const std::size_t p = static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_);
+  const bool so3 = manifold_->is_special_orthogonal() && rows_ == 3;
+  // Exact sizes first, so that nothing is reallocated (peak memory, issue 6).
+  std::size_t count = 1;  // the shared end points are stored once
+  std::vector<std::size_t> of_degree(kMaxKernelDegree + 1, 0);
+  for (int k : degrees) {
+    if (k < 1) throw MethodError("BezierSpline: segment with fewer than 2 control points");
+    count += static_cast<std::size_t>(k);
+    if (k <= kMaxKernelDegree) ++of_degree[static_cast<std::size_t>(k)];
+  }
+  points_.reserve(count * p);
+  offset_.reserve(degrees.size() + 1);
+  offset_.push_back(0);
+  if (so3) {
+    so3_.resize(kMaxKernelDegree + 1);
+    for (std::size_t k = 1; k < so3_.size(); ++k) {
+      so3_[k].ctrl.reserve(4 * k * of_degree[k]);
+      so3_[k].half.reserve(4 * k * of_degree[k]);
+    }
+    so3_slot_.reserve(degrees.size());
+  }
+  std::vector<Mat> seg;
+  std::vector<Q> q;
+  for (std::size_t i = 0; i < degrees.size(); ++i) {
+    const int k = degrees[i];
+    seg.clear();
+    for (int j = 0; j <= k; ++j) {
+      seg.push_back(control(static_cast<int>(i), j));
+      if (seg.back().rows() != rows_ || seg.back().cols() != cols_)
+        throw MethodError("BezierSpline: a control point of segment " + std::to_string(i) + " has the wrong shape");
+    }
+    if (i > 0 && (seg.front() - control_point(offset_.back())).norm() > 1e-12) {
       std::ostringstream os;
       os << "BezierSpline: segment " << i << " does not start where segment " << i - 1 << " ends";
       throw MethodError(os.str());
     }
-  }
-  if (manifold_->is_special_orthogonal() && manifold_->rows() == 3) {
-    auto f = std::make_shared<So3Fast>();
-    for (const auto& seg : segments_) {
-      std::vector<Q> q;
-      std::vector<V3> h;
-      bool ok = seg.size() <= 8;
+    for (std::size_t j = i > 0 ? 1 : 0; j < seg.size(); ++j) points_.insert(points_.end(), seg[j].data(), seg[j].data() + p);
+    offset_.push_back(offset_.back() + static_cast<std::size_t>(k));
+    if (!so3) continue;
+    std::int32_t slot = -1;
+    if (k <= kMaxKernelDegree) {
+      q.clear();
       for (const Mat& R : seg) q.push_back(quat::from_rotation(R));
-      for (std::size_t j = 0; ok && j + 1 < q.size(); ++j) {
-        V3 hj;
-        ok = half_log(conj(q[j]) * q[j + 1], hj);
-        h.push_back(hj);
+      double h[4 * kMaxKernelDegree];
+      bool ok = true;
+      for (int j = 0; ok && j < k; ++j) ok = half_log(conj(q[j]) * q[j + 1], h + 4 * j);
+      if (ok) {
+        So3Degree& d = so3_[static_cast<std::size_t>(k)];
+        slot = static_cast<std::int32_t>(d.half.size() / (4 * static_cast<std::size_t>(k)));
+        for (int j = 0; j < k; ++j) d.ctrl.insert(d.ctrl.end(), {q[j].w, q[j].x, q[j].y, q[j].z});
+        d.half.insert(d.half.end(), h, h + 4 * k);
       }
-      f->q.push_back(std::move(q));
-      f->h.push_back(std::move(h));
-      f->usable.push_back(ok ? 1 : 0);
     }
-    so3_ = std::move(f);
+    so3_slot_.push_back(slot);
   }
 }
+
+Mat BezierSpline::control_point(std::size_t index) const {
+  const std::size_t p = static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_);
+  return Eigen::Map<const Mat>(points_.data() + index * p, rows_, cols_);
+}
+
+std::vector<Mat> BezierSpline::control_points(int i) const {
+  std::vector<Mat> c;
+  for (std::size_t k = offset_[static_cast<std::size_t>(i)]; k <= offset_[static_cast<std::size_t>(i) + 1]; ++k)
+    c.push_back(control_point(k));
+  return c;
+}
+
+Mat BezierSpline::evaluate_generic(int i, double u) const { return de_casteljau(*manifold_, control_points(i), u); }
 
 std::pair<int, double> BezierSpline::locate(double t, Side side) const {
   const int S = segment_count();
@@ -141,11 +171,87 @@ std::pair<int, double> BezierSpline::locate(double t, Side side) const {
 }
 
 Mat BezierSpline::evaluate(double t) const {
-  const auto [i, u] = locate(t, Side::Right);
-  if (u == 0.0) return segments_[i].front();
-  if (u == 1.0) return segments_[i].back();
-  if (so3_) return evaluate_so3(i, u);
-  return de_casteljau(*manifold_, segments_[i], u);
+  Mat out(rows_, cols_);
+  evaluate_batch(&t, 1, out.data());
+  return out;
+}
+
+void BezierSpline::evaluate_batch(const double* ts, std::size_t m, double* out) const {
+  const std::size_t p = static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_);
+  auto put = [&](std::size_t k, const Mat& v) { std::copy(v.data(), v.data() + p, out + k * p); };
+  if (so3_.empty()) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto [i, u] = locate(ts[k], Side::Right);
+      if (u == 0.0 || u == 1.0) {
+        const std::size_t c = u == 0.0 ? offset_[static_cast<std::size_t>(i)] : offset_[static_cast<std::size_t>(i) + 1];
+        std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out + k * p);
+      } else {
+        put(k, evaluate_generic(i, u));
+      }
+    }
+    return;
+  }
+  if (m == 1) {  // evaluate(t): no scratch allocation
+    const auto [i, u] = locate(ts[0], Side::Right);
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (u == 0.0 || u == 1.0) {
+      const std::size_t c = u == 0.0 ? offset_[si] : offset_[si + 1];
+      std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out);
+      return;
+    }
+    unsigned char bad1 = 1;
+    if (const std::int32_t slot = so3_slot_[si]; slot >= 0) {
+      const std::size_t deg = static_cast<std::size_t>(degree(i));
+      so3k::bezier(static_cast<int>(deg), so3_[deg].ctrl.data(), so3_[deg].half.data(), &slot, &u, 1, out, &bad1);
+    }
+    if (bad1) put(0, evaluate_generic(i, u));
+    return;
+  }
+  // SO(3): chunks of kChunk points, bucketed by segment degree, each bucket
+  // through the kernel; end points copied; the rest generic.
+  struct Bucket {
+    std::vector<std::int32_t> slot;
+    std::vector<double> u;
+    std::vector<std::size_t> where;
+  };
+  std::vector<Bucket> bucket(so3_.size());
+  std::vector<double> buf(9 * kChunk);
+  std::vector<unsigned char> bad(kChunk);
+  for (std::size_t c0 = 0; c0 < m; c0 += kChunk) {
+    const std::size_t c1 = std::min(m, c0 + kChunk);
+    for (Bucket& b : bucket) b.slot.clear(), b.u.clear(), b.where.clear();
+    for (std::size_t k = c0; k < c1; ++k) {
+      const auto [i, u] = locate(ts[k], Side::Right);
+      const std::size_t si = static_cast<std::size_t>(i);
+      if (u == 0.0 || u == 1.0) {
+        const std::size_t c = u == 0.0 ? offset_[si] : offset_[si + 1];
+        std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out + k * p);
+      } else if (so3_slot_[si] < 0) {
+        put(k, evaluate_generic(i, u));
+      } else {
+        Bucket& b = bucket[static_cast<std::size_t>(degree(i))];
+        b.slot.push_back(so3_slot_[si]);
+        b.u.push_back(u);
+        b.where.push_back(k);
+      }
+    }
+    for (std::size_t deg = 1; deg < bucket.size(); ++deg) {
+      const Bucket& b = bucket[deg];
+      if (b.where.empty()) continue;
+      const std::size_t n = b.where.size();
+      so3k::bezier(static_cast<int>(deg), so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), n,
+                   buf.data(), bad.data());
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t k = b.where[j];
+        if (bad[j]) {
+          const auto [i, u] = locate(ts[k], Side::Right);
+          put(k, evaluate_generic(i, u));
+        } else {
+          std::copy(buf.data() + 9 * j, buf.data() + 9 * (j + 1), out + 9 * k);
+        }
+      }
+    }
+  }
 }
 
 MatT2 to_taylor2(const Mat& m) {
@@ -181,8 +287,7 @@ CurveJet Taylor2Curve::jet(double t, Side side) const {
 CurveJet BezierSpline::jet(double t, Side side) const {
   const auto [i, u] = locate(t, side);
   std::vector<MatT2> ctrl;
-  ctrl.reserve(segments_[i].size());
-  for (const Mat& c : segments_[i]) ctrl.push_back(to_taylor2(c));
+  for (const Mat& c : control_points(i)) ctrl.push_back(to_taylor2(c));
   // u(s) = u + s / dt: derivatives in t, not in the local parameter.
   const Taylor2 us(u, 1.0 / dt_, 0.0);
   return jet_from_taylor2(*manifold_, de_casteljau(*manifold_, ctrl, us));

@@ -393,8 +393,10 @@ void write_curve_csv(std::ostream& out, const Curve& curve, int K) {
   const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
   const Manifold& M = curve.manifold();
   out << curve_csv_header(M.rows(), M.cols()) << '\n';
-  for (double t : ts) {
-    const Mat P = curve.evaluate(t);
+  const std::vector<Mat> values = curve.evaluate_batch(ts);  // equals evaluate(t) per time
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    const double t = ts[k];
+    const Mat& P = values[k];
     std::string row = format_double(t);
     for (Eigen::Index i = 0; i < P.rows(); ++i)
       for (Eigen::Index j = 0; j < P.cols(); ++j) row += ',' + format_double(P(i, j));

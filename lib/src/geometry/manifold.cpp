@@ -81,9 +81,16 @@ std::string ManifoldModel<SpecialOrthogonal>::check_point(const Mat& p, double t
     return "expected a " + std::to_string(n) + "x" + std::to_string(n) + " matrix, got " +
            std::to_string(p.rows()) + "x" + std::to_string(p.cols());
   if (!all_finite(p)) return "not finite (NaN or Inf)";
-  const double orth = (p.transpose() * p - Mat::Identity(n, n)).norm();
+  double orth, det;
+  if (n == 3) {  // fixed size: no allocation (every data point is checked; issue 6)
+    const Eigen::Matrix3d R = p;
+    orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+    det = R.determinant();
+  } else {
+    orth = (p.transpose() * p - Mat::Identity(n, n)).norm();
+    det = p.determinant();
+  }
   if (!(orth <= tol)) return "not orthogonal: |R^T R - I|_F = " + std::to_string(orth);
-  const double det = p.determinant();
   if (det < 0) return "det = " + std::to_string(det) + " (a reflection, not a rotation)";
   return "";
 }

@@ -8,6 +8,36 @@
 
 namespace riembez {
 
+void LabelledPoints::emplace_back(const std::string& label, const Mat& m) {
+  values_.insert(values_.end(), m.data(), m.data() + m.size());
+  value_end_.push_back(values_.size());
+  rows_.push_back(static_cast<int>(m.rows()));
+  cols_.push_back(static_cast<int>(m.cols()));
+  labels_ += label;
+  label_end_.push_back(labels_.size());
+}
+
+void LabelledPoints::reserve(std::size_t count, std::size_t values_each, std::size_t label_chars_each) {
+  values_.reserve(count * values_each);
+  value_end_.reserve(count);
+  rows_.reserve(count);
+  cols_.reserve(count);
+  labels_.reserve(count * label_chars_each);
+  label_end_.reserve(count);
+}
+
+void LabelledPoints::clear() { *this = LabelledPoints(); }
+
+std::string LabelledPoints::label(std::size_t j) const {
+  const std::size_t a = j == 0 ? 0 : label_end_[j - 1];
+  return labels_.substr(a, label_end_[j] - a);
+}
+
+Mat LabelledPoints::matrix(std::size_t j) const {
+  const std::size_t a = j == 0 ? 0 : value_end_[j - 1];
+  return Eigen::Map<const Mat>(values_.data() + a, rows_[j], cols_[j]);
+}
+
 double Options::get_double(const std::string& key, double fallback) const {
   auto it = values_.find(key);
   if (it == values_.end()) return fallback;

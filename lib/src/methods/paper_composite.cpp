@@ -41,15 +41,53 @@ std::vector<std::vector<Mat>> composite_segments(const std::vector<Mat>& R, cons
   return seg;
 }
 
-void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
-                   const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus) {
-  solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.t0, problem.dt,
-                                                  composite_segments(R, Zminus, Zplus));
+namespace {
+/// The curve of solution.control_points (Z_1^-, Z_1^+, Z_2^-, ...: Z_j^- at
+/// 2(j - 1), Z_j^+ at 2(j - 1) + 1) and R. Segment a (0-based) of N:
+/// (R_0, Z_1^-, R_1), (R_a, Z_a^+, Z_{a+1}^-, R_{a+1}), (R_{N-1}, Z_{N-1}^+,
+/// R_N), as composite_segments, read in place (no nested copy: issue 6).
+void curve_from_labelled(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R) {
+  const int N = static_cast<int>(R.size()) - 1;
+  std::vector<int> degrees(static_cast<std::size_t>(N), 3);
+  degrees.front() = 2;
+  degrees.back() = 2;
+  const LabelledPoints& Z = solution.control_points;
+  const auto minus = [&](int j) { return Z.matrix(2 * static_cast<std::size_t>(j - 1)); };
+  const auto plus = [&](int j) { return Z.matrix(2 * static_cast<std::size_t>(j - 1) + 1); };
+  const auto control = [&](int a, int j) -> Mat {
+    const std::size_t ua = static_cast<std::size_t>(a);
+    if (j == 0) return R[ua];
+    if (j == degrees[ua]) return R[ua + 1];
+    if (a == 0) return minus(1);
+    if (a == N - 1 && degrees[ua] == 2) return plus(N - 1);
+    return j == 1 ? plus(a) : minus(a + 1);
+  };
+  solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.t0, problem.dt, degrees, control);
+}
+
+void fill_labelled(Solution& solution, const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus) {
   solution.control_points.clear();
+  solution.control_points.reserve(2 * Zminus.size(), Zminus.empty() ? 0 : static_cast<std::size_t>(Zminus[0].size()),
+                                  4 + std::to_string(Zminus.size()).size());
   for (std::size_t j = 0; j < Zminus.size(); ++j) {
     solution.control_points.emplace_back("Z" + std::to_string(j + 1) + "-", Zminus[j]);
     solution.control_points.emplace_back("Z" + std::to_string(j + 1) + "+", Zplus[j]);
   }
+}
+}  // namespace
+
+void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
+                   const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus) {
+  fill_labelled(solution, Zminus, Zplus);
+  curve_from_labelled(solution, problem, R);
+}
+
+void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
+                   std::vector<Mat>&& Zminus, std::vector<Mat>&& Zplus) {
+  fill_labelled(solution, Zminus, Zplus);
+  std::vector<Mat>().swap(Zminus);  // the labelled copy is the only one now
+  std::vector<Mat>().swap(Zplus);
+  curve_from_labelled(solution, problem, R);
 }
 
 Eigen::RowVectorXd flatten(const Mat& m) {

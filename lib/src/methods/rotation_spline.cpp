@@ -68,6 +68,8 @@
 //    segment the three cubic coefficients (136 bytes per point).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -77,6 +79,7 @@
 #include <Eigen/LU>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/methods/so3_methods.hpp"
 
 namespace riembez {
@@ -319,7 +322,7 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
   if (N < 1) throw MethodError("rotation spline: need at least 2 rotations");
   if (settings.max_iterations < 1 || !(settings.tolerance >= 0.0))
     throw MethodError("rotation spline: need max_iterations >= 1 and tolerance >= 0");
-  quats_.resize(N + 1);
+  quat4_.resize(4 * static_cast<std::size_t>(N + 1));
   for (int i = 0; i <= N; ++i) {
     if (!std::isfinite(times_[i])) throw MethodError("rotation spline: time " + std::to_string(i) + " is not finite");
     if (i > 0 && !(times_[i] > times_[i - 1])) {
@@ -331,7 +334,9 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
     }
     const std::string why = check_rotation(rotations[i], 1e-9);
     if (!why.empty()) throw MethodError("rotation spline: rotation " + std::to_string(i) + " is not in SO(3): " + why);
-    quats_[i] = quat::from_rotation(rotations[i]);
+    const quat::Quaternion<double> q = quat::from_rotation(rotations[i]);
+    const std::size_t at = 4 * static_cast<std::size_t>(i);
+    quat4_[at] = q.w, quat4_[at + 1] = q.x, quat4_[at + 2] = q.y, quat4_[at + 3] = q.z;
   }
 
   // Per segment: h_i, r_i and the coefficients of J_r(r_i), A(r_i), q(r_i, .).
@@ -342,7 +347,7 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
     h[i] = times_[i + 1] - times_[i];
     double s = 0.0, c = 1.0;
     try {
-      r[i] = rotation_vector_between(quats_[i], quats_[i + 1], &s, &c);
+      r[i] = rotation_vector_between(knot_quaternion(i), knot_quaternion(i + 1), &s, &c);
     } catch (const CutLocusError& e) {
       std::ostringstream os;
       os << "rotation spline: rotations " << i << " and " << i + 1 << " are a rotation by pi apart: " << e.what();
@@ -446,10 +451,48 @@ Eigen::Vector3d RotationSplineCurve::segment_rotvec(int i, double tau) const {
 }
 
 Mat RotationSplineCurve::evaluate(double t) const {
-  const auto [i, tau] = locate_piece(times_, t, Side::Right);
-  const Vector3d th = ((c3_[i] * tau + c2_[i]) * tau + c1_[i]) * tau;
-  // R_i exp(hat(theta)) = rotation of q_i exp((0, theta/2)).
-  return quat::to_rotation(quats_[i] * quat::exp_pure(Vector3d(0.5 * th)));
+  Mat out(3, 3);
+  evaluate_batch(&t, 1, out.data());
+  return out;
+}
+
+void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double* out) const {
+  constexpr std::size_t kChunk = 256;
+  const int S = static_cast<int>(times_.size()) - 1;
+  // locate_piece's knot snapping tolerance: a time farther than this from
+  // both ends of the current segment is inside it, with no snapping.
+  const double a = times_.front(), b = times_.back();
+  const double tol =
+      1e-12 * (b - a) + 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b));
+  std::int32_t seg[kChunk];
+  double theta[3 * kChunk];
+  unsigned char bad[kChunk];
+  int i = 0;
+  for (std::size_t c0 = 0; c0 < m; c0 += kChunk) {
+    const std::size_t n = std::min(kChunk, m - c0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t = ts[c0 + k];
+      double tau;
+      if (t > times_[static_cast<std::size_t>(i)] + tol && t < times_[static_cast<std::size_t>(i) + 1] - tol) {
+        tau = t - times_[static_cast<std::size_t>(i)];
+      } else {
+        const auto located = locate_piece(times_, t, Side::Right);
+        i = located.first;
+        tau = located.second;
+      }
+      const std::size_t si = static_cast<std::size_t>(std::min(i, S - 1));
+      const Vector3d th = ((c3_[si] * tau + c2_[si]) * tau + c1_[si]) * tau;
+      seg[k] = static_cast<std::int32_t>(si);
+      theta[3 * k] = th(0), theta[3 * k + 1] = th(1), theta[3 * k + 2] = th(2);
+    }
+    if (so3k::rotvec(quat4_.data(), seg, theta, n, out + 9 * c0, bad) == 0) continue;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!bad[k]) continue;  // |theta| > 4: the closed form (the kernel's series stop at 4)
+      const Vector3d th(theta[3 * k], theta[3 * k + 1], theta[3 * k + 2]);
+      const Mat R = quat::to_rotation(knot_quaternion(static_cast<std::size_t>(seg[k])) * quat::exp_pure(Vector3d(0.5 * th)));
+      std::copy(R.data(), R.data() + 9, out + 9 * (c0 + k));
+    }
+  }
 }
 
 MatT2 RotationSplineCurve::evaluate_t2(const Taylor2& t, Side side) const {
@@ -458,7 +501,7 @@ MatT2 RotationSplineCurve::evaluate_t2(const Taylor2& t, Side side) const {
   quat::Vec3<Taylor2> half;
   for (int c = 0; c < 3; ++c)
     half(c) = ((Taylor2(c3_[i](c)) * tau + Taylor2(c2_[i](c))) * tau + Taylor2(c1_[i](c))) * tau * Taylor2(0.5);
-  return quat::to_rotation(quats_[i].cast<Taylor2>() * quat::exp_pure(half));
+  return quat::to_rotation(knot_quaternion(static_cast<std::size_t>(i)).cast<Taylor2>() * quat::exp_pure(half));
 }
 
 Eigen::Vector3d RotationSplineCurve::angular_rate(double t, Side side) const {

@@ -48,9 +48,9 @@ class SaC1 : public Method {
     for (int i = 1; i <= N - 1; ++i)
       Zminus.push_back(local_ ? paper::algorithm1_control_local(M, p.points, i, h)
                               : paper::algorithm1_control(M, p.points, i));
-    const std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus);
+    std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus);
     Solution s;
-    paper::fill_solution(s, p, p.points, Zminus, Zplus);
+    paper::fill_solution(s, p, p.points, std::move(Zminus), std::move(Zplus));
     return s;
   }
 

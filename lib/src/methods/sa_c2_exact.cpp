@@ -435,7 +435,19 @@ class PaperC2System {
     // Scratch reused between evaluations (no per-evaluation allocation: at
     // N = 10^4 the allocations and page faults cost more than the algebra).
     std::vector<Pt> zm, zp;
-    std::vector<Blk> jr_m, jr_p;  // Jr(x_j), Jr(c_j x_j), each used by two knots
+
+    /// Swaps the values (residuals, control points, norms) with o but not the
+    /// Jacobian buffers: the solver evaluates Jacobians in one Eval only, so
+    /// only one set of them is ever allocated (at N = 10^6 a second set is
+    /// 360 MB; issue 6).
+    void swap_values(Eval& o) {
+      r.swap(o.r);
+      zm.swap(o.zm);
+      zp.swap(o.zp);
+      std::swap(rmax, o.rmax);
+      std::swap(sumsq, o.sumsq);
+      std::swap(acc_scale, o.acc_scale);
+    }
   };
 
   PaperC2System(const L& lie, const std::vector<Mat>& R) : lie_(lie), N_(static_cast<int>(R.size()) - 1) {
@@ -463,14 +475,10 @@ class PaperC2System {
     }
     std::vector<Pt>& zm = out.zm;
     std::vector<Pt>& zp = out.zp;
-    std::vector<Blk>& jr_m = out.jr_m;
-    std::vector<Blk>& jr_p = out.jr_p;
     zm.resize(n);
     zp.resize(n);
     out.r.resize(n);
     if (jacobian) {
-      jr_m.resize(n);
-      jr_p.resize(n);
       out.lower.resize(n);
       out.diag.resize(n);
       out.upper.resize(n);
@@ -481,10 +489,14 @@ class PaperC2System {
       const Vec xp = tie(j) * x[j - 1];
       zm[j - 1] = lie_.exp_at(R_[j], x[j - 1]);
       zp[j - 1] = lie_.exp_at(R_[j], xp);
-      if (jacobian) {
-        jr_m[j - 1] = lie_.jr(x[j - 1]);
-        jr_p[j - 1] = lie_.jr(xp);
-      }
+    }
+    // Jr(x_j) and Jr(c_j x_j), each used by two knots, rolled along i rather
+    // than stored (memory at N = 10^6, issue 6): jm = Jr(x_{i-1}),
+    // jp = Jr(c_i x_{i-1}), jp_prev = Jr(c_{i-1} x_{i-2}).
+    Blk jm, jp, jp_prev;
+    if (jacobian) {
+      jm = lie_.jr(x[0]);
+      jp = lie_.jr(Vec(tie(1) * x[0]));
     }
     out.rmax = out.sumsq = out.acc_scale = 0.0;
     const Blk I = lie_.identity();
@@ -507,11 +519,17 @@ class PaperC2System {
       out.acc_scale += 0.5 * (fR * lie_.frob(GR) + fL * lie_.frob(GL));
       if (!jacobian) continue;
       const Blk JiaR = lie_.jrinv(aR), JiaL = lie_.jrinv(xi);
-      const Blk dGR = lie_.djrinv(aR, BR) - JiaR * lie_.jlinv(BR) * jr_p[i - 1] - I;
-      const Blk dGL = lie_.djrinv(xi, BL) - JiaL * lie_.jlinv(BL) * jr_m[i - 1] - I;
+      const Blk dGR = lie_.djrinv(aR, BR) - JiaR * lie_.jlinv(BR) * jp - I;
+      const Blk dGL = lie_.djrinv(xi, BL) - JiaL * lie_.jlinv(BL) * jm - I;
       out.diag[i - 1] = (fR * tie(i)) * dGR - fL * dGL;
-      if (right_cubic) out.upper[i - 1] = fR * (JiaR * lie_.jrinv(BR) * jr_m[i]);
-      if (left_cubic) out.lower[i - 1] = (-fL * tie(i - 1)) * (JiaL * lie_.jrinv(BL) * jr_p[i - 2]);
+      const Blk jm_next = right_cubic ? lie_.jr(x[i]) : jm;
+      if (right_cubic) out.upper[i - 1] = fR * (JiaR * lie_.jrinv(BR) * jm_next);
+      if (left_cubic) out.lower[i - 1] = (-fL * tie(i - 1)) * (JiaL * lie_.jrinv(BL) * jp_prev);
+      if (right_cubic) {
+        jp_prev = jp;
+        jm = jm_next;
+        jp = lie_.jr(Vec(tie(i + 1) * x[i]));
+      }
     }
     out.acc_scale /= n;
     return true;
@@ -537,8 +555,6 @@ bool block_tridiagonal_solve(const L& lie, const typename PaperC2System<L>::Eval
   using Vec = typename L::Vec;
   using Blk = typename L::Blk;
   const int n = static_cast<int>(rhs.size());
-  std::vector<Eigen::PartialPivLU<Blk>> piv;
-  piv.reserve(n);
   std::vector<Blk> upper_scaled(n);  // D'_i^{-1} U_i
   std::vector<Vec> g(n);
   bool ok = true;
@@ -549,12 +565,12 @@ bool block_tridiagonal_solve(const L& lie, const typename PaperC2System<L>::Eval
       Dp -= e.lower[i] * upper_scaled[i - 1];
       gi -= e.lower[i] * g[i - 1];
     }
-    piv.emplace_back(Dp);
-    const double det = piv.back().determinant();
+    const Eigen::PartialPivLU<Blk> piv(Dp);  // used for this row only: not stored (memory at large N)
+    const double det = piv.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-300) ok = false;
     if (!ok) break;
-    if (i + 1 < n) upper_scaled[i] = piv.back().solve(e.upper[i]);
-    g[i] = piv.back().solve(gi);
+    if (i + 1 < n) upper_scaled[i] = piv.solve(e.upper[i]);
+    g[i] = piv.solve(gi);
   }
   if (ok) {
     delta.assign(n, lie.zero());
@@ -709,7 +725,7 @@ SolverOutcome run_solver(const L& lie, const PaperC2System<L>& sys, std::vector<
       step_norm = 0.0;
       for (int i = 0; i < n; ++i) step_norm = std::max(step_norm, lie.frob(Vec(t * delta[i])));
       std::swap(x, xn);
-      std::swap(cur, trial);
+      cur.swap_values(trial);  // cur's Jacobian is rebuilt at the new x before it is used
     } else {
       step_norm = 0.0;
       for (int i = 0; i < n; ++i) {
@@ -738,7 +754,7 @@ SolverOutcome run_solver(const L& lie, const PaperC2System<L>& sys, std::vector<
         best_rmax = cur.rmax;
       }
       std::swap(x, xn);
-      std::swap(cur, next);
+      cur.swap_values(next);
       if (cur.rmax <= best_rmax) {
         best_x.clear();  // the current iterate is the best
         best_rmax = cur.rmax;
@@ -954,9 +970,9 @@ class SaC2Exact : public Method {
     if (opt.max_iterations < 0) throw InputError("option 'max_iterations'", "must be >= 0");
     if (!(opt.tolerance > 0.0)) throw InputError("option 'tolerance'", "must be > 0");
 
-    const ExactC2Result r = solve_paper_c2(*p.manifold, p.points, opt);
+    ExactC2Result r = solve_paper_c2(*p.manifold, p.points, opt);
     Solution s;
-    paper::fill_solution(s, p, p.points, r.Zminus, r.Zplus);
+    paper::fill_solution(s, p, p.points, std::move(r.Zminus), std::move(r.Zplus));
     s.status = r.converged ? "ok" : "not_converged";
     s.notes = r.notes;
     {

@@ -7,6 +7,8 @@
 // BezierSpline: a composite curve on uniform knots t_i = t0 + i dt,
 // i = 0..S, segment i on [t_i, t_{i+1}] with its own degree and control
 // points; segment i is evaluated at local parameter u = (t - t_i)/dt.
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -23,21 +25,38 @@ class BezierSpline : public Curve {
  public:
   /// segments[i] = control points of segment i (first = knot i, last = knot
   /// i+1). Throws MethodError if consecutive segments do not share their end
-  /// points (to 1e-12) or dt <= 0.
+  /// points (to 1e-12) or dt <= 0. The segments are moved into one flat
+  /// array (each one freed as it is copied, so peak memory stays near one
+  /// copy).
   BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments);
+  /// The same without a nested copy of the control points (long curves):
+  /// segment i has degree degrees[i] and control point j of it is
+  /// control(i, j), j = 0..degrees[i]; control is called once per point
+  /// (twice for the shared end points, which are checked).
+  using ControlPointFn = std::function<Mat(int segment, int j)>;
+  BezierSpline(ManifoldPtr manifold, double t0, double dt, const std::vector<int>& degrees,
+               const ControlPointFn& control);
 
   const Manifold& manifold() const override { return *manifold_; }
   ManifoldPtr manifold_ptr() const { return manifold_; }
   double t_begin() const override { return t0_; }
-  double t_end() const override { return t0_ + dt_ * static_cast<double>(segments_.size()); }
+  double t_end() const override { return t0_ + dt_ * static_cast<double>(segment_count()); }
   Mat evaluate(double t) const override;
+  using Curve::evaluate_batch;
+  /// On SO(3) the quaternion kernel (riembez/geometry/so3_kernels.hpp), four
+  /// points at a time; the generic de Casteljau for segments or points near
+  /// the cut locus and on other manifolds. evaluate(t) is this at one time.
+  void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
   CurveJet jet(double t, Side side) const override;
   std::vector<double> breakpoints() const override;
 
   double t0() const { return t0_; }
   double dt() const { return dt_; }
-  int segment_count() const { return static_cast<int>(segments_.size()); }
-  const std::vector<std::vector<Mat>>& segments() const { return segments_; }
+  int segment_count() const { return static_cast<int>(offset_.size()) - 1; }
+  /// Degree of segment i (its number of control points - 1).
+  int degree(int i) const { return static_cast<int>(offset_[i + 1] - offset_[i]); }
+  /// The control points of segment i.
+  std::vector<Mat> control_points(int i) const;
   /// Knot time t_i = t0 + i dt.
   double knot(int i) const { return t0_ + dt_ * i; }
 
@@ -45,16 +64,29 @@ class BezierSpline : public Curve {
   /// Segment index and local parameter for t; at a knot, Side picks the
   /// segment. t outside [t_begin, t_end] is an error (no extrapolation).
   std::pair<int, double> locate(double t, Side side) const;
+  Mat control_point(std::size_t index) const;
+  /// The generic geodesic de Casteljau of segment i at u (any manifold).
+  Mat evaluate_generic(int i, double u) const;
+  void init(const std::vector<int>& degrees, const ControlPointFn& control);
 
   ManifoldPtr manifold_;
   double t0_, dt_;
-  std::vector<std::vector<Mat>> segments_;
-  /// SO(3) only: unit quaternions of the control points and the precomputed
-  /// half rotation vectors of the first de Casteljau level, so that
-  /// evaluate() runs on quaternions (bezier.cpp); null on other manifolds.
-  struct So3Fast;
-  std::shared_ptr<const So3Fast> so3_;
-  Mat evaluate_so3(int segment, double u) const;
+  int rows_, cols_;
+  /// Control point k (over all segments) at points_[k * rows_ * cols_];
+  /// segment i has control points offset_[i] .. offset_[i + 1]: the end
+  /// point shared with segment i + 1 is stored once (segment i's; segment
+  /// i + 1's own first point agrees with it to 1e-12, checked).
+  std::vector<double> points_;
+  std::vector<std::size_t> offset_;
+  /// SO(3) only (empty elsewhere): per segment degree k, the control
+  /// quaternions and first-level half logs of the segments of that degree in
+  /// the kernel's layout, and each segment's slot in them (-1: the segment
+  /// has a pair near the cut locus or degree > 7; the generic path is used).
+  struct So3Degree {
+    std::vector<double> ctrl, half;
+  };
+  std::vector<So3Degree> so3_;
+  std::vector<std::int32_t> so3_slot_;
 };
 
 }  // namespace riembez

@@ -1,6 +1,7 @@
 #pragma once
 // The Curve interface: anything that can be evaluated at t. Metrics take any
 // Curve, so every method is measured the same way.
+#include <cstddef>
 #include <vector>
 
 #include "riembez/geometry/manifold.hpp"
@@ -28,6 +29,17 @@ class Curve {
   virtual double t_begin() const = 0;
   virtual double t_end() const = 0;
   virtual Mat evaluate(double t) const = 0;
+  /// Batch evaluation: the values at ts[0..m) written to out, point k at
+  /// out + k p (p = rows * cols of the manifold's point matrix, column-major,
+  /// as Eigen stores a Mat). Equal to evaluate(ts[k]) up to round-off (the
+  /// tests hold every override to 1e-13). Any order of times is allowed;
+  /// increasing times are the fast case (pieces are found by walking
+  /// forward). Same errors as evaluate(); on an error, out may be partly
+  /// written. The default calls evaluate() per time; curves with a faster
+  /// path (the SO(3) Bezier and rotation-spline kernels) override it.
+  virtual void evaluate_batch(const double* ts, std::size_t m, double* out) const;
+  /// The same, as matrices.
+  std::vector<Mat> evaluate_batch(const std::vector<double>& ts) const;
   /// One-sided exact derivatives; at a point inside a smooth piece both sides
   /// agree.
   virtual CurveJet jet(double t, Side side) const = 0;

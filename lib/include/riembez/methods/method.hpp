@@ -3,6 +3,8 @@
 // InterpolationProblem and returns a Solution. A registry maps the names
 // used in configs and on the command line to methods; a new method is one
 // file plus one line in lib/src/methods/registry.cpp.
+#include <cstddef>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -56,10 +58,58 @@ struct IterationRecord {
   double elapsed_s = 0.0;
 };
 
+/// Labelled matrices ("Z1-", Z_1^-), in order, stored flat (one array of
+/// values, one of label characters): a few bytes over the values themselves
+/// rather than a heap block per matrix and per label, so that N = 10^6
+/// solutions stay small (issue 6). Reads return copies:
+///   for (const auto& [label, m] : points) ...;  points[j].second; points.size()
+class LabelledPoints {
+ public:
+  using value_type = std::pair<std::string, Mat>;
+  void emplace_back(const std::string& label, const Mat& m);
+  void reserve(std::size_t count, std::size_t values_each, std::size_t label_chars_each);
+  std::size_t size() const { return rows_.size(); }
+  bool empty() const { return rows_.empty(); }
+  void clear();
+  std::string label(std::size_t j) const;
+  Mat matrix(std::size_t j) const;
+  value_type operator[](std::size_t j) const { return {label(j), matrix(j)}; }
+
+  class const_iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = LabelledPoints::value_type;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = value_type;
+    const_iterator(const LabelledPoints* p, std::size_t j) : p_(p), j_(j) {}
+    value_type operator*() const { return (*p_)[j_]; }
+    const_iterator& operator++() {
+      ++j_;
+      return *this;
+    }
+    bool operator==(const const_iterator& o) const { return j_ == o.j_ && p_ == o.p_; }
+    bool operator!=(const const_iterator& o) const { return !(*this == o); }
+
+   private:
+    const LabelledPoints* p_;
+    std::size_t j_;
+  };
+  const_iterator begin() const { return {this, 0}; }
+  const_iterator end() const { return {this, size()}; }
+
+ private:
+  std::vector<double> values_;
+  std::vector<std::size_t> value_end_;  ///< values of entry j end at value_end_[j]
+  std::vector<int> rows_, cols_;
+  std::string labels_;
+  std::vector<std::size_t> label_end_;
+};
+
 struct Solution {
   std::shared_ptr<const Curve> curve;
   /// The method's control points, labelled ("Z1-", "Z1+", ...), in order.
-  std::vector<std::pair<std::string, Mat>> control_points;
+  LabelledPoints control_points;
   std::vector<MovedPoint> moved_points;
   /// "ok", or "not_converged" (an iterative method stopped short of its
   /// tolerance; the curve is still returned and measured). Failures throw.

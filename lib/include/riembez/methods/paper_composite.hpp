@@ -31,9 +31,13 @@ std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R
 std::vector<std::vector<Mat>> composite_segments(const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
                                                  const std::vector<Mat>& Zplus);
 
-/// Fills solution.curve and solution.control_points.
+/// Fills solution.curve and solution.control_points (the curve reads its
+/// inner control points from the latter).
 void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
                    const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus);
+/// The same, freeing Zminus and Zplus once copied (peak memory at large N).
+void fill_solution(Solution& solution, const InterpolationProblem& problem, const std::vector<Mat>& R,
+                   std::vector<Mat>&& Zminus, std::vector<Mat>&& Zplus);
 
 /// Flattens an n x n (or m x 1) matrix to a row vector, and back.
 Eigen::RowVectorXd flatten(const Mat& m);

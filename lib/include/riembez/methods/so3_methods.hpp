@@ -77,8 +77,9 @@ struct RotationSplineSettings {
 ///
 /// Storage (O(N), compact: N = 10^6 fits well inside 1 GiB): per knot the
 /// time, the unit quaternion of R_i (Shepperd, w >= 0) and the rate w_i; per
-/// segment the three vector coefficients of theta_i. evaluate(t) is
-/// q_i exp(theta_i(tau)/2) as a rotation matrix (fixed-size arithmetic).
+/// segment the three vector coefficients of theta_i. evaluate(t) and
+/// evaluate_batch are q_i exp(theta_i(tau)/2) as a rotation matrix, by the
+/// batch kernel (riembez/geometry/so3_kernels.hpp).
 class RotationSplineCurve : public Taylor2Curve {
  public:
   /// times: t_0 < ... < t_N (N >= 1); rotations: N + 1 rotation matrices.
@@ -91,6 +92,11 @@ class RotationSplineCurve : public Taylor2Curve {
   double t_begin() const override { return times_.front(); }
   double t_end() const override { return times_.back(); }
   Mat evaluate(double t) const override;
+  using Curve::evaluate_batch;
+  /// q_i Exp(theta_i(tau)) by so3k::rotvec, four points at a time;
+  /// evaluate(t) is this at one time. Increasing times find their segment
+  /// by walking forward.
+  void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
   std::vector<double> breakpoints() const override { return times_; }
 
   /// Body angular rate w(t) (R^T R' = hat(w)) and its derivative, rad per
@@ -116,7 +122,12 @@ class RotationSplineCurve : public Taylor2Curve {
  private:
   ManifoldPtr manifold_;
   std::vector<double> times_;
-  std::vector<quat::Quaternion<double>> quats_;  // of R_i, unit, w >= 0
+  /// The unit quaternion of R_i (w >= 0) at quat4_[4 i .. 4 i + 3] as (w, x,
+  /// y, z): flat, the layout of so3k::rotvec's base.
+  std::vector<double> quat4_;
+  quat::Quaternion<double> knot_quaternion(std::size_t i) const {
+    return {quat4_[4 * i], quat4_[4 * i + 1], quat4_[4 * i + 2], quat4_[4 * i + 3]};
+  }
   std::vector<Eigen::Vector3d> rates_;
   // theta_i(tau) = ((c3 tau + c2) tau + c1) tau.
   std::vector<Eigen::Vector3d> c1_, c2_, c3_;

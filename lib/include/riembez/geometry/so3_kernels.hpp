@@ -1,0 +1,55 @@
+#pragma once
+// Batch SO(3) kernels on unit quaternions (issue 6): the inner loops of
+// BezierSpline::evaluate_batch and RotationSplineCurve::evaluate_batch,
+// four points at a time.
+//
+// Every transcendental function is a fixed polynomial on a bounded range, so
+// the loops are straight-line arithmetic that the compiler vectorises (the
+// AVX2 + FMA build is picked at run time where the CPU has it, see
+// so3_kernels.cpp):
+//  - exp: (cos a, sin(a)/a v), a = |v|, from the Maclaurin series of cos a
+//    and sin(a)/a in a^2, 12 terms each, for a <= 2 (first neglected term
+//    below 3e-17 there; the callers keep a <= pi/2 or flag the point);
+//  - log: the angle a = atan2(s, w) of a unit quaternion (w, v), s = |v|,
+//    w >= 0 (a in [0, pi/2]), by three half-angle steps
+//    tan(a/2) = s/(w + 1), tan(a/4) = t/(1 + sqrt(1 + t^2)), ... down to
+//    tan(a/8) <= tan(pi/16) ~ 0.199, then 11 terms of the atan series; a/s
+//    is formed as a product of bounded factors, so nothing is divided by a
+//    small number near the identity.
+// Tests hold the kernels to the scalar paths (std::sin, std::atan2) to 1e-13
+// on every ISA (so3_kernels_test in tests/test_curves.cpp).
+#include <cstddef>
+#include <cstdint>
+
+namespace riembez::so3k {
+
+/// Composite geodesic Bezier curves on S^3 covering SO(3), every segment of
+/// the same degree k (1 <= k <= 7). Segment s's first k control quaternions
+/// q_0..q_{k-1} (w, x, y, z) are at ctrl + 4 k s (q_k is not needed: the
+/// first level is q_j Exp(u h_j)), and the halves of its first-level
+/// rotation vectors h_j = log(q_j* q_{j+1}) with their norms (x, y, z, |h|)
+/// at half + 4 k s, |h_j| < pi/2. Point p: segment seg[p], local parameter u[p]
+/// in [0, 1]. Writes the rotation matrix of the de Casteljau point,
+/// column-major, at out + 9 p, and bad[p] = 1 where a later-level pair is
+/// within 1e-6 rad of the cut locus (out is then meaningless and the caller
+/// must use its generic path), else 0. Returns the number of bad points.
+std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                   std::size_t m, double* out, unsigned char* bad);
+
+/// Rotations base[seg[p]] * Exp(theta[p]): base quaternions (w, x, y, z) at
+/// base + 4 seg[p], rotation vectors theta at theta + 3 p. Writes the
+/// rotation matrix at out + 9 p. Points with |theta| > 4 (beyond the range of
+/// the series) get bad[p] = 1 and must be redone by the caller; returns how
+/// many.
+std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,
+                   unsigned char* bad);
+
+/// Which build of the kernels runs. Avx2 is used by default where the CPU
+/// has AVX2 and FMA; tests switch to Generic to check both.
+enum class Isa { Generic, Avx2 };
+Isa active_isa();
+/// Returns false (and changes nothing) if `isa` is not available here.
+bool set_isa(Isa isa);
+const char* isa_name(Isa isa);
+
+}  // namespace riembez::so3k

@@ -1,0 +1,63 @@
+// Run-time choice between the kernel builds (so3_kernels_impl.inc).
+#include "riembez/geometry/so3_kernels.hpp"
+
+#include <atomic>
+
+namespace riembez::so3k {
+
+#define RIEMBEZ_KERNEL_DECLS                                                                                   \
+  std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u, \
+                     std::size_t m, double* out, unsigned char* bad);                                          \
+  std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m,         \
+                     double* out, unsigned char* bad);
+namespace generic {
+RIEMBEZ_KERNEL_DECLS
+}
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+namespace avx2 {
+RIEMBEZ_KERNEL_DECLS
+}
+#endif
+#undef RIEMBEZ_KERNEL_DECLS
+
+namespace {
+bool avx2_available() {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+std::atomic<Isa>& current() {
+  static std::atomic<Isa> isa{avx2_available() ? Isa::Avx2 : Isa::Generic};
+  return isa;
+}
+}  // namespace
+
+Isa active_isa() { return current().load(std::memory_order_relaxed); }
+
+bool set_isa(Isa isa) {
+  if (isa == Isa::Avx2 && !avx2_available()) return false;
+  current().store(isa, std::memory_order_relaxed);
+  return true;
+}
+
+const char* isa_name(Isa isa) { return isa == Isa::Avx2 ? "avx2+fma" : "generic"; }
+
+std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                   std::size_t m, double* out, unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2) return avx2::bezier(k, ctrl, half, seg, u, m, out, bad);
+#endif
+  return generic::bezier(k, ctrl, half, seg, u, m, out, bad);
+}
+
+std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,
+                   unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2) return avx2::rotvec(base, seg, theta, m, out, bad);
+#endif
+  return generic::rotvec(base, seg, theta, m, out, bad);
+}
+
+}  // namespace riembez::so3k
