@@ -12,7 +12,7 @@
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/geometry/so3_kernels.hpp"
-#include "riembez/methods/quaternion.hpp"
+#include "riembez/geometry/quaternion.hpp"
 #include "riembez/methods/so3_methods.hpp"
 #include "test_support.hpp"
 

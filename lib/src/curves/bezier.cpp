@@ -6,7 +6,7 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/geometry/so3_kernels.hpp"
-#include "riembez/methods/quaternion.hpp"
+#include "riembez/geometry/quaternion.hpp"
 
 namespace riembez {
 

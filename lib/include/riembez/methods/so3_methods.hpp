@@ -24,7 +24,7 @@
 #include "riembez/curves/curve.hpp"
 #include "riembez/methods/builtin.hpp"  // the factories
 #include "riembez/methods/method.hpp"
-#include "riembez/methods/quaternion.hpp"
+#include "riembez/geometry/quaternion.hpp"
 
 namespace riembez {
 

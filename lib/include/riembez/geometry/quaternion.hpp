@@ -1,6 +1,7 @@
 #pragma once
-// Unit quaternions for the SO(3)-only methods (shoemake, squad): rotation
-// matrices at the Method interface, quaternions inside.
+// Unit quaternions for SO(3): the SO(3)-only methods (shoemake, squad,
+// rotation-spline) and the SO(3) path of BezierSpline take rotation matrices
+// at their interfaces and work on quaternions inside.
 //
 // Conventions.
 //  - q = (w, x, y, z) = w + x i + y j + z k, Hamilton product; q acts on
