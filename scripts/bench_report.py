@@ -39,7 +39,14 @@ def main(argv=None):
     if args.memory:
         with open(args.memory) as f:
             memory = [json.loads(line) for line in f if line.strip()]
-    machine = f"{gb['context'].get('num_cpus', '?')} x {gb['context'].get('mhz_per_cpu', '?')} MHz, {platform.node()}"
+    model = ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
+    except OSError:
+        pass
+    machine = (f"{model + ', ' if model else ''}{gb['context'].get('num_cpus', '?')} x "
+               f"{gb['context'].get('mhz_per_cpu', '?')} MHz, host {platform.node()}")
     rows, construct = [], {}
     for b in gb["benchmarks"]:
         parts = b["name"].split("/")
@@ -55,7 +62,7 @@ def main(argv=None):
             rows.append(("construct", method, N, secs, "s", speed))
         else:
             ns = 1e9 / b["items_per_second"]
-            rows.append(("evaluate", method, N, ns, "ns/point", sp["eval_ns_per_point"] / ns))
+            rows.append((kind, method, N, ns, "ns/point", sp["eval_ns_per_point"] / ns))
     fit_range = {}
     for method, pts in construct.items():
         p = ps.fit_power([n for n, _ in pts], [s for _, s in pts])
@@ -79,7 +86,7 @@ def main(argv=None):
           "measured in the same run. Speed-up = scipy's time / ours.", "",
           "| what | method | ours | scipy | speed-up | target |", "|---|---|---|---|---|---|"]
     what = {"construct": "build", "evaluate": "evaluate (batch)", "evaluate_one": "evaluate (one call per time)"}
-    for kind, method, N, v, unit, speed in rows:
+    for kind, method, N, v, unit, speed in sorted(rows, key=lambda r: list(what).index(r[0]) if r[0] in what else 9):
         if N != sp["N"] or method.startswith("scipy") or kind not in what:
             continue
         ref = sp["construct_s"] if kind == "construct" else sp["eval_ns_per_point"]

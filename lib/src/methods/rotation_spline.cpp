@@ -52,8 +52,9 @@
 // Speed (issue 6: N = 2 * 10^4 in a few ms, N = 10^6 within 1 GiB). All per
 // knot work is fixed-size (Vector3d, Matrix3d, quaternions), nothing is
 // allocated per point:
-//  - inputs checked with 3x3 arithmetic (the manifold's check_point test,
-//    tolerance and message: check_rotation below);
+//  - inputs checked by the manifold's check_point (3x3 fixed-size for SO(3),
+//    tolerance 1e-9), once: the method skips the constructor's check
+//    (RotationSplineSettings::check_rotations) since Method::solve did it;
 //  - r_i from unit quaternions (Shepperd, as scipy does): q_i* q_{i+1} with
 //    w >= 0, then 2 atan2(|v|, w) v/|v|; its |v| and w are sin and cos of
 //    |r_i|/2, which give every coefficient of J_r, A and q without another
@@ -253,20 +254,6 @@ Matrix3d identity_plus(double alpha, double beta, const Vector3d& th) {
 Matrix3d jr_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(-c.a, c.b, th); }
 Matrix3d a_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(0.5, c.k, th); }
 
-/// The manifold's check_point for SO(3) (manifold.cpp: same tests, same
-/// messages), with fixed-size 3x3 arithmetic.
-std::string check_rotation(const Mat& p, double tol) {
-  if (p.rows() != 3 || p.cols() != 3)
-    return "expected a 3x3 matrix, got " + std::to_string(p.rows()) + "x" + std::to_string(p.cols());
-  const Matrix3d R = p;
-  if (!R.allFinite()) return "not finite (NaN or Inf)";
-  const double orth = (R.transpose() * R - Matrix3d::Identity()).norm();
-  if (!(orth <= tol)) return "not orthogonal: |R^T R - I|_F = " + std::to_string(orth);
-  const double det = R.determinant();
-  if (det < 0) return "det = " + std::to_string(det) + " (a reflection, not a rotation)";
-  return "";
-}
-
 }  // namespace
 
 Matrix3d rotvec_dot_to_rate(const RotvecCoefficients& c, const Vector3d& theta) { return jr_matrix(c, theta); }
@@ -332,8 +319,11 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
          << " and t_" << i << " = " << times_[i];
       throw MethodError(os.str());
     }
-    const std::string why = check_rotation(rotations[i], 1e-9);
-    if (!why.empty()) throw MethodError("rotation spline: rotation " + std::to_string(i) + " is not in SO(3): " + why);
+    if (settings.check_rotations) {
+      const std::string why = manifold_->check_point(rotations[i], 1e-9);
+      if (!why.empty())
+        throw MethodError("rotation spline: rotation " + std::to_string(i) + " is not in SO(3): " + why);
+    }
     const quat::Quaternion<double> q = quat::from_rotation(rotations[i]);
     const std::size_t at = 4 * static_cast<std::size_t>(i);
     quat4_[at] = q.w, quat4_[at + 1] = q.x, quat4_[at + 2] = q.y, quat4_[at + 3] = q.z;
@@ -532,6 +522,7 @@ class RotationSplineMethod : public Method {
  protected:
   Solution build(const InterpolationProblem& p) const override {
     so3::RotationSplineSettings settings;
+    settings.check_rotations = false;  // Method::solve has checked every point with check_point(1e-9)
     settings.max_iterations = p.options.get_int("max_iterations", settings.max_iterations);
     settings.tolerance = p.options.get_double("tolerance", settings.tolerance);
     if (settings.max_iterations < 1)

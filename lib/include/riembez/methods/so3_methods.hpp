@@ -66,6 +66,9 @@ std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<
 struct RotationSplineSettings {
   int max_iterations = 10;
   double tolerance = 1e-9;
+  /// Check every rotation with the manifold's check_point (tolerance 1e-9).
+  /// The method turns it off: Method::solve has made that same check.
+  bool check_rotations = true;
 };
 
 /// The C2 rotation spline of scipy.spatial.transform.RotationSpline on
