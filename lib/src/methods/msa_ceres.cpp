@@ -59,6 +59,7 @@
 #include "riembez/geometry/euclidean.hpp"
 #include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/methods/ceres_methods.hpp"
+#include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 #include "riembez/metrics/metrics.hpp"
 
@@ -755,7 +756,7 @@ class MsaCeres : public Method {
   std::string description() const override {
     return "full Riemannian MSA: the free control points Z_i^- of the C1 composite Bezier optimised with Ceres "
            "(Levenberg-Marquardt, sparse Cholesky) on SO(n)^(N-1), discretised covariant acceleration, started from "
-           "sa-c1";
+           "sa-c1 (its windowed form, sa-c1-local, equal to 1e-12)";
   }
   int min_N() const override { return 3; }
   void check_manifold(const Manifold& M) const override { (void)block_geom(M); }
@@ -783,7 +784,9 @@ class MsaCeres : public Method {
     bool from_sa_c1 = start_kind == "sa-c1";
     if (from_sa_c1) {
       try {
-        for (int i = 1; i <= N - 1; ++i) Z0.push_back(paper::algorithm1_control(M, p.points, i));
+        // sa-c1-local's windowed Algorithm 1: sa-c1 to 1e-12, O(N) (issue 6).
+        for (int i = 1; i <= N - 1; ++i)
+          Z0.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth));
       } catch (const CutLocusError& e) {
         from_sa_c1 = false;
         Z0.clear();

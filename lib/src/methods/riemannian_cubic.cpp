@@ -39,6 +39,7 @@
 #include "riembez/core/error.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/ceres_methods.hpp"
+#include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 
 namespace riembez {
@@ -256,7 +257,9 @@ class RiemannianCubic : public Method {
     if (start == "sa-c1" && N >= 3) {
       try {
         std::vector<Mat> Z;
-        for (int i = 1; i <= N - 1; ++i) Z.push_back(paper::algorithm1_control(M, p.points, i));
+        // sa-c1-local's windowed Algorithm 1: sa-c1 to 1e-12, O(N) (issue 6).
+        for (int i = 1; i <= N - 1; ++i)
+          Z.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth));
         Solution s;
         paper::fill_solution(s, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z));
         for (int j = 0; j <= Mg; ++j) grid[j] = j % K == 0 ? p.points[j / K] : s.curve->evaluate(p.t0 + h * j);
