@@ -11,7 +11,9 @@
 #include <cstdio>
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/bezier.hpp"
 #include "riembez/methods/flat_paper.hpp"
+#include "riembez/methods/paper_composite.hpp"
 #include "riembez/methods/method.hpp"
 #include "riembez/metrics/metrics.hpp"
 #include "test_support.hpp"
@@ -336,6 +338,42 @@ TEST(Registry, HasThePaperMethodsAndRejectsUnknownNames) {
   p.manifold = make_special_orthogonal(3);
   p.points = testing::random_walk(*p.manifold, 2, 0.3, 5);  // N = 2 < 3
   EXPECT_THROW(run("sa-c1", p), MethodError);
+}
+
+// fill_solution builds the composite curve in place from the labelled
+// control points (no nested copy, issue 6); its segments must be exactly
+// composite_segments (the readable definition), for every N including the
+// two-quadratic N = 2, through both overloads.
+TEST(PaperComposite, InPlaceCurveIsCompositeSegmentsExactly) {
+  auto M = make_special_orthogonal(3);
+  for (int N : {2, 3, 4, 7}) {
+    InterpolationProblem p;
+    p.manifold = M;
+    p.points = testing::random_walk(*M, N, 0.6, 40 + static_cast<std::uint64_t>(N));
+    Rng rng(90);
+    std::vector<Mat> Zm;
+    for (int j = 1; j <= N - 1; ++j) Zm.push_back(M->exp(p.points[j], M->random_unit_tangent(p.points[j], rng) * 0.3));
+    const std::vector<Mat> Zp = paper::c1_plus_from_minus(*M, p.points, Zm);
+    const std::vector<std::vector<Mat>> ref = paper::composite_segments(p.points, Zm, Zp);
+    Solution a, b;
+    paper::fill_solution(a, p, p.points, Zm, Zp);
+    paper::fill_solution(b, p, p.points, std::vector<Mat>(Zm), std::vector<Mat>(Zp));
+    for (const Solution* s : {&a, &b}) {
+      const auto* c = dynamic_cast<const BezierSpline*>(s->curve.get());
+      ASSERT_NE(c, nullptr);
+      ASSERT_EQ(c->segment_count(), N);
+      for (int i = 0; i < N; ++i) {
+        const std::vector<Mat> got = c->control_points(i);
+        ASSERT_EQ(got.size(), ref[static_cast<std::size_t>(i)].size()) << "N " << N << " segment " << i;
+        for (std::size_t j = 0; j < got.size(); ++j)
+          EXPECT_EQ((got[j] - ref[static_cast<std::size_t>(i)][j]).norm(), 0.0) << "N " << N << " segment " << i << " point " << j;
+      }
+      ASSERT_EQ(s->control_points.size(), 2 * Zm.size());
+      EXPECT_EQ(s->control_points[0].first, "Z1-");
+      EXPECT_EQ(s->control_points[1].first, "Z1+");
+      EXPECT_EQ((s->control_points[2 * Zm.size() - 1].second - Zp.back()).norm(), 0.0);
+    }
+  }
 }
 
 }  // namespace

@@ -25,9 +25,8 @@ class BezierSpline : public Curve {
  public:
   /// segments[i] = control points of segment i (first = knot i, last = knot
   /// i+1). Throws MethodError if consecutive segments do not share their end
-  /// points (to 1e-12) or dt <= 0. The segments are moved into one flat
-  /// array (each one freed as it is copied, so peak memory stays near one
-  /// copy).
+  /// points (to 1e-12) or dt <= 0. The control points are copied into one
+  /// flat array (the constructor below avoids the nested copy).
   BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments);
   /// The same without a nested copy of the control points (long curves):
   /// segment i has degree degrees[i] and control point j of it is

@@ -12,12 +12,12 @@
 //    below 3e-17 there; the callers keep a <= pi/2 or flag the point);
 //  - log: the angle a = atan2(s, w) of a unit quaternion (w, v), s = |v|,
 //    w >= 0 (a in [0, pi/2]), by three half-angle steps
-//    tan(a/2) = s/(w + 1), tan(a/4) = t/(1 + sqrt(1 + t^2)), ... down to
+//    tan(a/2) = s/(w + |(w, v)|), tan(a/4) = t/(1 + sqrt(1 + t^2)), ... to
 //    tan(a/8) <= tan(pi/16) ~ 0.199, then 11 terms of the atan series; a/s
 //    is formed as a product of bounded factors, so nothing is divided by a
 //    small number near the identity.
 // Tests hold the kernels to the scalar paths (std::sin, std::atan2) to 1e-13
-// on every ISA (so3_kernels_test in tests/test_curves.cpp).
+// on every ISA (So3Kernels.* in tests/test_so3_kernels.cpp).
 #include <cstddef>
 #include <cstdint>
 
