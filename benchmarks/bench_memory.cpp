@@ -10,6 +10,7 @@
 // everything else) in MiB, and a checksum of the values.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
