@@ -77,6 +77,23 @@ Mat random_point_near(const Manifold& M, const Mat& p, double r, Rng& rng) {
 // The shared formulas
 // ---------------------------------------------------------------------------
 
+/// A steady spin about z by `a` rad per step with a random wobble of 0.3
+/// (seed 77), `steps` steps from I on SO(3): near-antipodal consecutive data
+/// for a close to pi.
+InterpolationProblem steady_spin(double a, int steps) {
+  InterpolationProblem p;
+  p.manifold = make_special_orthogonal(3);
+  Rng rng(77);
+  Mat R = Mat::Identity(3, 3);
+  p.points.push_back(R);
+  for (int k = 0; k < steps; ++k) {
+    const Mat wobble = p.manifold->to_algebra(R, p.manifold->random_unit_tangent(R, rng)) * 0.3;
+    R = R * so::exp_skew(Mat(so::hat3(0.0, 0.0, a) + wobble));
+    p.points.push_back(p.manifold->project_point(R));
+  }
+  return p;
+}
+
 TEST(EndAcceleration, ClosedFormEqualsTheTaylor2JetsOfBezierSpline) {
   for (const ManifoldPtr& M : {make_special_orthogonal(3), make_special_orthogonal(4), make_special_orthogonal(5),
                                make_special_orthogonal(2), make_euclidean(3)}) {
@@ -406,16 +423,7 @@ TEST(SaC2Exact, ComparedWithTheFixedPointOfBogfjellmoModinVerdier) {
   // default start (auto) then retries from zero, which converges.
   std::printf("  steady spin, N = 200 (one seed):\n");
   for (double a : {2.83, 2.97, 3.11}) {
-    InterpolationProblem p;
-    p.manifold = make_special_orthogonal(3);
-    Rng rng(77);
-    Mat R = Mat::Identity(3, 3);
-    p.points.push_back(R);
-    for (int k = 0; k < 200; ++k) {
-      const Mat wobble = p.manifold->to_algebra(R, p.manifold->random_unit_tangent(R, rng)) * 0.3;
-      R = R * so::exp_skew(Mat(so::hat3(0.0, 0.0, a) + wobble));
-      p.points.push_back(p.manifold->project_point(R));
-    }
+    InterpolationProblem p = steady_spin(a, 200);
     Solution res[2];
     for (int k = 0; k < 2; ++k) {
       InterpolationProblem q = p;
@@ -560,16 +568,7 @@ TEST(SaC2Exact, FixedPointThatStallsReturnsItsBestIterate) {
   // max |r_i|_F, so "best" and "last" coincide here; the check guards the
   // bookkeeping.)
   for (double a : {3.05, 3.11}) {
-    InterpolationProblem p;
-    p.manifold = make_special_orthogonal(3);
-    Rng rng(77);
-    Mat R = Mat::Identity(3, 3);
-    p.points.push_back(R);
-    for (int k = 0; k < 60; ++k) {
-      const Mat wobble = p.manifold->to_algebra(R, p.manifold->random_unit_tangent(R, rng)) * 0.3;
-      R = R * so::exp_skew(Mat(so::hat3(0.0, 0.0, a) + wobble));
-      p.points.push_back(p.manifold->project_point(R));
-    }
+    InterpolationProblem p = steady_spin(a, 60);
     for (int iters : {5, 20, 80}) {
       c2::ExactC2Options o;
       o.start = c2::C2Start::Window;

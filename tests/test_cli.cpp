@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -95,9 +96,8 @@ class Cli : public ::testing::Test {
  protected:
   static constexpr int kTimeoutSeconds = 60;
   void SetUp() override {
-    char tmpl[] = "/tmp/riembez_test_cli_XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    root = tmpl;
+    tmp = std::make_unique<testing::TempDir>("riembez-test-cli");
+    root = tmp->path();
     fs::create_directories(root / "in");
     fs::create_directories(root / "out");
     fs::create_directories(root / "log");
@@ -105,7 +105,7 @@ class Cli : public ::testing::Test {
     curve = (root / "out" / "curve.csv").string();
     summary = (root / "out" / "summary.json").string();
   }
-  void TearDown() override { fs::remove_all(root); }
+  void TearDown() override { tmp.reset(); }
 
   /// Runs the program under coreutils `timeout`, so that a hang fails the
   /// test (exit code 124) instead of blocking the suite.
@@ -132,6 +132,7 @@ class Cli : public ::testing::Test {
     return names;
   }
 
+  std::unique_ptr<testing::TempDir> tmp;
   fs::path root;
   std::string input, curve, summary;
 };

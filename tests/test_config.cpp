@@ -14,33 +14,17 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/config.hpp"
+#include "test_support.hpp"
 
 namespace riembez::experiments {
 namespace {
 
 using ::testing::HasSubstr;
 
-/// A fresh folder under $TMPDIR, removed at the end of the test.
-class TempDir {
+/// Scratch folders of this file: riembez-test-config-XXXXXX.
+class TempDir : public ::riembez::testing::TempDir {
  public:
-  TempDir() {
-    std::string t = (std::getenv("TMPDIR") ? std::string(std::getenv("TMPDIR")) : std::string("/tmp")) +
-                    "/riembez-test-config-XXXXXX";
-    path_ = ::mkdtemp(t.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = path_ + "/" + name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::string path_;
+  TempDir() : ::riembez::testing::TempDir("riembez-test-config") {}
 };
 
 const char* kMinimal = R"(name: t

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <functional>
 #include <random>
@@ -379,9 +380,8 @@ TEST(IoReadDataCsv, EmptyOrHeaderOnly) {
 }
 
 TEST(IoReadDataCsv, FromAFileAndMissingFile) {
-  const fs::path dir = fs::temp_directory_path() / "riembez_test_io_read";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp("riembez-test-io-read");
+  const fs::path dir = tmp.path();
   const std::string path = (dir / "d.csv").string();
   {
     std::ofstream f(path);
@@ -394,7 +394,6 @@ TEST(IoReadDataCsv, FromAFileAndMissingFile) {
   EXPECT_THAT(e.problem(), HasSubstr("No such file"));
   e = input_error_of([&] { (void)io::read_data_csv(dir.string()); });
   EXPECT_THAT(e.problem(), HasSubstr("directory"));
-  fs::remove_all(dir);
 }
 
 TEST(IoCheckDataForMethod, TooFewPointsNamesMethodAndMinimum) {
@@ -611,11 +610,10 @@ TEST(IoSummaryJson, ErrorSummaryAndNonFiniteMetrics) {
 class IoAtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    char tmpl[] = "/tmp/riembez_test_io_XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir = tmpl;
+    tmp = std::make_unique<testing::TempDir>("riembez-test-io");
+    dir = tmp->path();
   }
-  void TearDown() override { fs::remove_all(dir); }
+  void TearDown() override { tmp.reset(); }
   std::string read(const fs::path& p) {
     std::ifstream f(p);
     std::stringstream ss;
@@ -628,6 +626,7 @@ class IoAtomicFile : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
+  std::unique_ptr<testing::TempDir> tmp;
   fs::path dir;
 };
 

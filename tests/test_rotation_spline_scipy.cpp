@@ -80,9 +80,8 @@ ScipyResult run_scipy(const std::vector<double>& times, const std::vector<Mat>& 
     res.why = "no Python interpreter was found by CMake (RIEMBEZ_PYTHON is empty)";
     return res;
   }
-  char tmpl[] = "/tmp/riembez_test_scipy_XXXXXX";
-  if (::mkdtemp(tmpl) == nullptr) throw Error("mkdtemp failed");
-  const fs::path dir = tmpl;
+  const testing::TempDir tmp("riembez-test-scipy");  // removed on every exit
+  const fs::path dir = tmp.path();
   {
     std::ofstream d(dir / "data.csv");
     d << "t,m11,m12,m13,m21,m22,m23,m31,m32,m33\n";
@@ -108,7 +107,6 @@ ScipyResult run_scipy(const std::vector<double>& times, const std::vector<Mat>& 
     res.skipped = true;
     res.why = "scipy is not available to " + python + ": " + err;
   } else if (code != 0) {
-    fs::remove_all(dir);
     throw Error("scipy_rotation_spline.py failed (exit " + std::to_string(code) + "): " + err);
   } else {
     std::ifstream f(dir / "out.csv");
@@ -135,7 +133,6 @@ ScipyResult run_scipy(const std::vector<double>& times, const std::vector<Mat>& 
     }
     std::printf("scipy: %s", out.c_str());
   }
-  fs::remove_all(dir);
   return res;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -35,15 +36,15 @@ inline ::testing::AssertionResult MatNear(const char* a_expr, const char* b_expr
 #define EXPECT_MAT_NEAR(a, b, tol) EXPECT_PRED_FORMAT3(::riembez::testing::MatNear, a, b, tol)
 #define ASSERT_MAT_NEAR(a, b, tol) ASSERT_PRED_FORMAT3(::riembez::testing::MatNear, a, b, tol)
 
-/// A random walk R_{k+1} = Exp_{R_k}(sigma * unit tangent), consecutive points exactly sigma apart.
-/// A fresh directory under $TMPDIR (or /tmp) named PREFIX-XXXXXX, removed
-/// with everything in it when the object goes.
+/// A fresh directory under $TMPDIR (or /tmp) named PREFIX-XXXXXX (mkdtemp
+/// fills in the X's), removed with everything in it when the object goes.
 class TempDir {
  public:
   explicit TempDir(const std::string& prefix) {
     std::string t = (std::getenv("TMPDIR") ? std::string(std::getenv("TMPDIR")) : std::string("/tmp")) + "/" +
                     prefix + "-XXXXXX";
-    path_ = ::mkdtemp(t.data());
+    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + t);
+    path_ = t;
   }
   ~TempDir() {
     std::error_code ec;
@@ -53,6 +54,12 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
   std::string operator/(const std::string& name) const { return path_ + "/" + name; }
   const std::string& path() const { return path_; }
+  /// Writes `text` to the file `name` in the directory; returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string p = *this / name;
+    std::ofstream(p) << text;
+    return p;
+  }
 
  private:
   std::string path_;
@@ -66,6 +73,7 @@ inline std::string slurp(const std::string& path) {
   return os.str();
 }
 
+/// A random walk R_{k+1} = Exp_{R_k}(sigma * unit tangent), consecutive points exactly sigma apart.
 inline std::vector<Mat> random_walk(const Manifold& M, int N, double sigma, std::uint64_t seed, bool random_start = true) {
   Rng rng(seed);
   std::vector<Mat> pts;

@@ -837,12 +837,7 @@ class MsaCeres : public Method {
     const double E = ceres_detail::composite_discrete_energy(M, p.points, Z, K, p.dt, mode);
     if (!std::isfinite(E)) throw MethodError(name() + ": the discrete energy of the returned controls is not finite");
     sol.extra["msa_discrete"] = E;
-    // Ceres reports initial_cost = -1 when it fails before evaluating the
-    // start: then there is no start energy to report.
-    if (std::isfinite(rep.initial_energy) && rep.initial_energy >= 0.0)
-      sol.extra["msa_discrete_start"] = rep.initial_energy;
-    else
-      sol.notes.push_back("the discrete energy of the start is unknown (Ceres did not evaluate it)");
+    ceres_detail::record_start_energy(rep, sol);
     sol.extra["msa_start"] = msa_start;
     sol.extra["msa_final"] = msa_final;
     sol.extra["msa_ratio_to_start"] = msa_start > 0.0 ? msa_final / msa_start : 1.0;

@@ -309,12 +309,7 @@ class RiemannianCubic : public Method {
     const double E = ceres_detail::grid_discrete_energy(M, grid, h);
     if (!std::isfinite(E)) throw MethodError(name() + ": the discrete energy of the result is not finite");
     sol.extra["msa_discrete"] = E;
-    // Ceres reports initial_cost = -1 when it fails before evaluating the
-    // start: then there is no start energy to report.
-    if (std::isfinite(rep.initial_energy) && rep.initial_energy >= 0.0)
-      sol.extra["msa_discrete_start"] = rep.initial_energy;
-    else
-      sol.notes.push_back("the discrete energy of the start is unknown (Ceres did not evaluate it)");
+    ceres_detail::record_start_energy(rep, sol);
     sol.extra["iterations"] = rep.iterations;
     sol.extra["converged"] = rep.converged ? 1.0 : 0.0;
     sol.extra["start_is_sa_c1"] = from_sa_c1 ? 1.0 : 0.0;

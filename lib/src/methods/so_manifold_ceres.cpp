@@ -206,6 +206,13 @@ SolveReport solve_least_squares(ceres::Problem& problem, const SolverSettings& s
   return rep;
 }
 
+void record_start_energy(const SolveReport& rep, Solution& sol) {
+  if (std::isfinite(rep.initial_energy) && rep.initial_energy >= 0.0)
+    sol.extra["msa_discrete_start"] = rep.initial_energy;
+  else
+    sol.notes.push_back("the discrete energy of the start is unknown (Ceres did not evaluate it)");
+}
+
 }  // namespace ceres_detail
 
 }  // namespace riembez

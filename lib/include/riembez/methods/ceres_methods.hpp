@@ -194,6 +194,10 @@ struct SolveReport {
 /// `trace` (iteration 0 = the start).
 SolveReport solve_least_squares(ceres::Problem& problem, const SolverSettings& settings,
                                 std::vector<IterationRecord>* trace);
+/// sol.extra["msa_discrete_start"] = the report's start energy, or, when
+/// Ceres failed before evaluating the start (initial_cost -1), a note that
+/// it is unknown.
+void record_start_energy(const SolveReport& rep, Solution& sol);
 
 /// The two discretisations of the msa-ceres energy (msa_ceres.cpp).
 enum class MsaDiscretisation { Gauss, FiniteDifference };
