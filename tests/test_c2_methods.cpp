@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/experiments/generators.hpp"
@@ -637,7 +638,7 @@ TEST(PopielNoakes, IsExactlyC2AndInterpolatesOnSOn) {
     problems.push_back(smooth_problem(n, 6, 0.05, 78 + n));
   }
   for (const InterpolationProblem& p : problems) {
-    const int n = p.manifold->size_parameter();
+    const int n = p.manifold->rows();
     for (const char* start : {"three-point", "natural-chord"}) {
       InterpolationProblem q = p;
       q.options.set("start", start);
@@ -690,8 +691,9 @@ TEST(PopielNoakes, CorrectedAlgorithm2IsThePopielNoakesStepAtCubicKnots) {
     std::printf("SO(%d), smooth data N = %d, h = 0.05: corrected Algorithm 2 vs Popiel-Noakes, knot by knot\n", n, N);
     for (int i = 2; i <= N - 2; ++i) {
       const auto [next0, next1] = c2::popiel_noakes_step(M, p.points[i], zp[i - 2], zm[i - 1]);
-      const auto [v1, v2] = c2::algorithm2_knot_vectors(M, p.points[i], zp[i - 2], zm[i - 1]);
-      const Mat printed = M.exp(next0, M.from_algebra(next0, Mat(v1 - 2.0 * v2)));
+      const auto [v1, v2] = paper::recursion_vectors(M, paper::VectorReading::LeftTrivialisation, p.points[i],
+                                                     zp[i - 2], zm[i - 1], next0);
+      const Mat printed = M.exp(next0, Mat(v1 - 2.0 * v2));
       const double d_corr = M.distance(next1, zm[i]), d_printed = M.distance(printed, zm[i]);
       std::printf("  knot %d: d(PN, corrected line 9) = %.2e, d(PN, printed line 9) = %.2e, |Log_{R_i} Z_i^-| = %.2f\n",
                   i, d_corr, d_printed, M.distance(p.points[i], zm[i - 1]));

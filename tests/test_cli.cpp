@@ -19,6 +19,7 @@
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/geometry/manifold.hpp"
 #include "riembez/methods/method.hpp"
 #include "test_support.hpp"

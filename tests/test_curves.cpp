@@ -4,6 +4,7 @@
 // the flat reductions (SO(2), R^m) to the Euclidean Bernstein formulas.
 #include <cmath>
 
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "test_support.hpp"

@@ -2,6 +2,7 @@
 // detection, time column, quaternions, every error with its line number),
 // the curve CSV writer (exact header, sample times, 17-digit round trip), the
 // summary JSON and the atomic output files. Fixed data and seeds only.
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/experiments/io.hpp"
 
 #include <stdlib.h>

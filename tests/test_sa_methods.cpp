@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/methods/flat_paper.hpp"

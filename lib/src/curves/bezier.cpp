@@ -7,6 +7,9 @@
 #include "riembez/core/error.hpp"
 #include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/geometry/quaternion.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 
@@ -77,7 +80,7 @@ void BezierSpline::init(const std::vector<int>& degrees, const ControlPointFn& c
     throw MethodError("BezierSpline: need finite t0 and dt > 0");
   if (degrees.empty()) throw MethodError("BezierSpline: no segments");
   const std::size_t p = static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_);
-  const bool so3 = manifold_->is_special_orthogonal() && rows_ == 3;
+  const bool so3 = manifold_->is<SpecialOrthogonal>() && rows_ == 3;
   // Exact sizes first, so that nothing is reallocated (peak memory, issue 6).
   std::size_t count = 1;  // the shared end points are stored once
   std::vector<std::size_t> of_degree(kMaxKernelDegree + 1, 0);

@@ -5,7 +5,10 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/core/random.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
 #include "riembez/geometry/so_n.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 namespace {
@@ -14,11 +17,11 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("generator", what);
 }
 
-/// A random direction of the tangent space at the identity (the algebra),
-/// with Frobenius norm `norm`.
-Mat random_algebra(const Manifold& M, Rng& rng, double norm) {
+/// A random tangent vector at the base point with norm `norm` (on SO(n) an
+/// element of the algebra).
+Mat random_base_tangent(const Manifold& M, Rng& rng, double norm) {
   const Mat e = M.identity();
-  return M.to_algebra(e, M.random_unit_tangent(e, rng)) * norm;
+  return M.random_unit_tangent(e, rng) * norm;
 }
 
 }  // namespace
@@ -41,17 +44,25 @@ GeneratedData generate_smooth(const Manifold& M, int N, double h, std::uint64_t 
   require(N >= 1, "smooth needs N >= 1");
   require(std::isfinite(h) && h > 0.0, "smooth needs a step h > 0");
   Rng rng(seed);
-  const Mat A = random_algebra(M, rng, speed);
-  const Mat B = random_algebra(M, rng, bend);
+  const Mat A = random_base_tangent(M, rng, speed);
+  const Mat B = random_base_tangent(M, rng, bend);
   GeneratedData d;
   d.t0 = 0.0;
   d.dt = h;
-  if (M.is_flat()) {
+  // R^m: A sin t + B t^2; SO(n): exp(t A) exp(t^2 B) (a product of
+  // one-parameter subgroups); any other space: Exp_o(A sin t + B t^2), the
+  // image of the flat curve under the exponential map at the base point o
+  // (smooth, and a geodesic through o when B = 0).
+  if (M.is<Euclidean>()) {
     d.truth = [A, B](double t) -> Mat { return A * std::sin(t) + B * (t * t); };
-  } else {
+  } else if (M.is<SpecialOrthogonal>()) {
     d.truth = [A, B](double t) -> Mat {
       return so::exp_skew(Mat(A * t)) * so::exp_skew(Mat(B * (t * t)));
     };
+  } else {
+    // The truth curve refers to M, which outlives it (generators.hpp).
+    const Mat o = M.identity();
+    d.truth = [A, B, o, &M](double t) -> Mat { return M.exp(o, Mat(A * std::sin(t) + B * (t * t))); };
   }
   for (int k = 0; k <= N; ++k) d.points.push_back(d.truth(k * h));
   return d;

@@ -62,6 +62,9 @@
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 #include "riembez/metrics/metrics.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 namespace {
@@ -219,9 +222,9 @@ struct BlockGeom {
 
 BlockGeom block_geom(const Manifold& M) {
   BlockGeom g;
-  if (M.is_special_orthogonal()) {
+  if (M.is<SpecialOrthogonal>()) {
     g.so = true;
-  } else if (M.is_flat() && M.cols() == 1) {
+  } else if (M.is<Euclidean>()) {
     g.so = false;
   } else {
     throw MethodError("the Ceres methods support SO(n) and R^m, not " + M.name());
@@ -741,11 +744,11 @@ std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R) {
   const int N = static_cast<int>(R.size()) - 1;
   std::vector<Mat> Z;
   for (int i = 1; i <= N - 1; ++i) {
-    const Mat v = (paper::data_log_algebra(M, R, i, i + 1, "msa-ceres local start") -
-                   paper::data_log_algebra(M, R, i, i - 1, "msa-ceres local start")) *
+    const Mat v = (paper::data_log(M, R, i, i + 1, "msa-ceres local start") -
+                   paper::data_log(M, R, i, i - 1, "msa-ceres local start")) *
                   0.5;
     const double degree = i == 1 ? 2.0 : 3.0;
-    Z.push_back(M.exp(R[i], M.from_algebra(R[i], Mat(-v / degree))));
+    Z.push_back(M.exp(R[i], Mat(-v / degree)));
   }
   return Z;
 }

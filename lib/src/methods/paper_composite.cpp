@@ -98,16 +98,38 @@ Mat unflatten(const Eigen::RowVectorXd& v, int rows, int cols) {
   return Eigen::Map<const Mat>(v.data(), rows, cols);
 }
 
-Mat data_log_algebra(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who) {
+Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who) {
   try {
-    return M.to_algebra(R[i], M.log(R[i], R[k]));
+    return M.log(R[i], R[k]);
   } catch (const CutLocusError& e) {
     std::ostringstream os;
-    os << who << ": data points " << i << " and " << k
-       << " are on each other's cut locus, so Log_{R_" << i << "}(R_" << k
-       << ") is not unique (Theorem 1 needs every R_i^T R_k close to I): " << e.what();
+    os << who << ": data points " << i << " and " << k << " are on each other's cut locus, so Log_{R_" << i
+       << "}(R_" << k << ") is not unique (Theorem 1 needs the data sufficiently close): " << e.what();
     throw CutLocusError(os.str(), R[i], R[k]);
   }
+}
+
+VectorReading vector_reading(const Manifold& M, const Options& options) {
+  const std::string r = options.get_string("transport", M.is_lie_group() ? "left" : "parallel");
+  if (r == "parallel") return VectorReading::ParallelTransport;
+  if (r == "left") {
+    if (!M.is_lie_group())
+      throw InputError("option 'transport'", "'left' needs a Lie group; " + M.name() + " has none (use parallel)");
+    return VectorReading::LeftTrivialisation;
+  }
+  throw InputError("option 'transport'", "expected left or parallel, got '" + r + "'");
+}
+
+Mat carry(const Manifold& M, VectorReading reading, const Mat& from, const Mat& v, const Mat& to) {
+  if (reading == VectorReading::LeftTrivialisation) return M.from_algebra(to, M.to_algebra(from, v));
+  return M.transport(from, to, v);
+}
+
+std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, const Mat& Ri, const Mat& a,
+                                      const Mat& b, const Mat& base) {
+  const Mat vel_end = -M.log(b, a);  // alpha'(1, a, b), a vector at b
+  const Mat W = M.symmetry(Ri, b);
+  return {carry(M, reading, W, M.dsymmetry(Ri, b, vel_end), base), carry(M, reading, b, M.log(b, Ri), base)};
 }
 
 Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
@@ -116,9 +138,9 @@ Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
   Mat y = Mat::Zero(R[i].rows(), R[i].cols());
   for (int k = 0; k <= N; ++k) {
     if (k == i || w(k) == 0.0) continue;  // Log_{R_i}(R_i) = 0
-    y += w(k) * data_log_algebra(M, R, i, k, "Algorithm 1");
+    y += w(k) * data_log(M, R, i, k, "Algorithm 1");
   }
-  return M.exp(R[i], M.from_algebra(R[i], y));
+  return M.exp(R[i], y);
 }
 
 Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width) {
@@ -128,9 +150,9 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
   for (Eigen::Index j = 0; j < win.weights.size(); ++j) {
     const int k = win.k_begin + static_cast<int>(j);
     if (k == i || win.weights(j) == 0.0) continue;
-    y += win.weights(j) * data_log_algebra(M, R, i, k, "sa-c1-local");
+    y += win.weights(j) * data_log(M, R, i, k, "sa-c1-local");
   }
-  return M.exp(R[i], M.from_algebra(R[i], y));
+  return M.exp(R[i], y);
 }
 
 }  // namespace riembez::paper

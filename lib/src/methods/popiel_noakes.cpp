@@ -51,6 +51,7 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/c2_methods.hpp"
 
 namespace riembez {
@@ -77,7 +78,10 @@ class PopielNoakes : public Method {
     const Manifold& M = *p.manifold;
     const std::vector<Mat>& R = p.points;
     const int N = p.N();
-    const PnStart start = parse_start(p.options.get_string("start", "three-point"));
+    // The three-point start inverts the end-acceleration map by dexp, which
+    // only a Lie group has: elsewhere the default is the chord start.
+    const PnStart start =
+        parse_start(p.options.get_string("start", p.manifold->is_lie_group() ? "three-point" : "natural-chord"));
     const auto [a0, b1] = popiel_noakes_first_segment(M, R, start);
     const PopielNoakesControls c = popiel_noakes_forward(M, R, a0, b1);
 
@@ -134,12 +138,12 @@ class PopielNoakes : public Method {
 std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Mat& a, const Mat& b) {
   const Mat next0 = M.symmetry(P, b);
   const Mat V = -M.dsymmetry(P, b, M.log(b, a)) - 2.0 * M.log(next0, P);
-  const double angle = algebra_angle(M, M.to_algebra(next0, V));
-  if (!(angle < so::kPi - so::kCutLocusAngleTol)) {
+  const double f = M.injectivity_fraction(next0, V);
+  if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
     std::ostringstream os;
-    os << "the Popiel-Noakes step vector has rotation angle " << angle
-       << " >= pi: beyond the injectivity radius, the geodesic between the new control points is not the one the "
-          "step assumes";
+    os << "the Popiel-Noakes step vector reaches " << f << " of the injectivity radius (on SO(n): rotation angle "
+       << f * so::kPi << " >= pi): beyond it, the geodesic between the new control points is not the one the step "
+       << "assumes";
     throw CutLocusError(os.str(), next0, M.exp(next0, V));
   }
   return {next0, M.exp(next0, V)};
@@ -169,6 +173,16 @@ PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<
 std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start) {
   const int N = static_cast<int>(R.size()) - 1;
   if (N < 2) throw MethodError("popiel_noakes_first_segment: need at least 3 data points");
+  if (!M.is_lie_group()) {
+    // Without a group structure only the chord start is available in closed
+    // form: the first two control points a third and two thirds along the
+    // geodesic R_0 -> R_1 (the three-point start needs the inverse of the
+    // end-acceleration map, which is dexp on a Lie group).
+    if (start == PnStart::ThreePoint)
+      throw MethodError("popiel-noakes: the three-point start needs a Lie group; on " + M.name() +
+                        " use start: natural-chord");
+    return {M.geodesic(R[0], R[1], 1.0 / 3.0), M.geodesic(R[0], R[1], 2.0 / 3.0)};
+  }
   auto log_alg = [&](int k) {
     try {
       return Mat(M.to_algebra(R[0], M.log(R[0], R[k])));

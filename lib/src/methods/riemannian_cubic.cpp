@@ -41,6 +41,9 @@
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 namespace {
@@ -96,7 +99,7 @@ class GridHermiteCurve final : public Taylor2Curve {
     const int Mg = static_cast<int>(g_.size()) - 1;
     if (Mg < 1) throw MethodError("grid curve: need at least 2 grid points");
     if (per_block < 1 || Mg % per_block != 0) throw MethodError("grid curve: per_block must divide the grid");
-    so_ = M_->is_special_orthogonal();
+    so_ = M_->is<SpecialOrthogonal>();
     // Velocity and covariant acceleration at every grid point (per unit
     // time, in the algebra at g_j): derivatives at 0 of the normal
     // coordinates xi(o) = log(g_j^T g_{j+o}), from a 6-point stencil (exact

@@ -8,10 +8,12 @@
 //  - C1 ties: lines 4 and 8 as printed; line 12 uses -3/2 as eq. (4) gives,
 //    not the printed -2/3 (ERRATA 9). This is the only fix in the "printed"
 //    variant.
-//  - Vectors living at different points (ERRATA 12): each tangent vector H
-//    at X is moved to so(n) by left trivialisation X^T H, the vectors are
-//    combined there, and the sum xi is applied at the new base point,
-//    Exp_{Z^+}(Z^+ xi) = Z^+ exp(xi). With
+//  - Vectors living at different points (ERRATA 12): each tangent vector is
+//    moved to the base point of the step (paper::carry): on SO(n) by left
+//    trivialisation, H at X -> Z^+ X^T H at Z^+, so that the step is
+//    Exp_{Z^+}(Z^+ xi) = Z^+ exp(xi) for the algebra sum xi; on other
+//    symmetric spaces (and with option transport: parallel) by parallel
+//    transport. In the left-trivialised form, with
 //        v1 = W^T (d phi_{R_i})_{Z_i^-}[ alpha'(1, Z_{i-1}^+, Z_i^-) ],
 //             W = phi_{R_i}(Z_i^-)  (= Z_i^+ at cubic-cubic knots),
 //        v2 = (Z_i^-)^T alpha'(0, Z_i^-, R_i) = log((Z_i^-)^T R_i),
@@ -38,6 +40,7 @@
 //    Either way R~_N is reported as a moved data point; no other point moves.
 // Whether the result is C2 on curved SO(n) is measured, not assumed
 // (tests/test_sa_methods.cpp prints the defects knot by knot).
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -67,6 +70,7 @@ class SaC2 : public Method {
     const Manifold& M = *p.manifold;
     const std::vector<Mat>& R = p.points;
     const int N = p.N();
+    const paper::VectorReading reading = paper::vector_reading(M, p.options);
     std::vector<Mat> Zminus(N - 1), Zplus(N - 1);
     // Exp_p(v) past the injectivity radius (a rotation angle of v beyond pi):
     // the curve's next segment then starts along the principal Log_p of the
@@ -75,7 +79,7 @@ class SaC2 : public Method {
     // of exactly 2 (or 3) times 2 pi sqrt 2 at that knot. Recorded, not hidden.
     std::vector<std::string> wrapped;
     auto check_wrap = [&](const Mat& base, const Mat& v, const std::string& what) {
-      if (M.is_flat()) return;
+      if (std::isinf(M.injectivity_radius())) return;
       try {
         const Mat back = M.log(base, M.exp(base, v));
         if ((back - v).norm() <= 1e-8 * (1.0 + v.norm())) return;
@@ -91,15 +95,11 @@ class SaC2 : public Method {
     Zminus[0] = paper::algorithm1_control(M, R, 1);
     Zplus[0] = tie(1);
 
-    // The left-trivialised pair (v1, v2) at knot i (1-based), from the
-    // previous segment's control points a = Z_{i-1}^+ (or R_0) and b = Z_i^-.
-    auto knot_vectors = [&](int i, const Mat& a, const Mat& b) {
+    // The pair (v1, v2) at knot i (1-based), from the previous segment's
+    // control points a = Z_{i-1}^+ (or R_0) and b = Z_i^-, at `base`.
+    auto knot_vectors = [&](int i, const Mat& a, const Mat& b, const Mat& base) {
       try {
-        const Mat vel_end = -M.log(b, a);  // alpha'(1, a, b), a vector at b
-        const Mat W = M.symmetry(R[i], b);
-        const Mat v1 = M.to_algebra(W, M.dsymmetry(R[i], b, vel_end));
-        const Mat v2 = M.to_algebra(b, M.log(b, R[i]));
-        return std::make_pair(v1, v2);
+        return paper::recursion_vectors(M, reading, R[i], a, b, base);
       } catch (const CutLocusError& e) {
         std::ostringstream os;
         os << name() << ": the recursion reached the cut locus at knot " << i
@@ -109,17 +109,15 @@ class SaC2 : public Method {
     };
 
     {
-      const auto [v1, v2] = knot_vectors(1, R[0], Zminus[0]);
-      const Mat xi = printed_ ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
-      const Mat v = M.from_algebra(Zplus[0], xi);
+      const auto [v1, v2] = knot_vectors(1, R[0], Zminus[0], Zplus[0]);
+      const Mat v = printed_ ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
       check_wrap(Zplus[0], v, "the step to Z_2^-");
       Zminus[1] = M.exp(Zplus[0], v);
     }
     for (int i = 2; i <= N - 2; ++i) {
       Zplus[i - 1] = tie(i);  // line 8
-      const auto [v1, v2] = knot_vectors(i, Zplus[i - 2], Zminus[i - 1]);
-      const Mat xi = printed_ ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
-      const Mat v = M.from_algebra(Zplus[i - 1], xi);
+      const auto [v1, v2] = knot_vectors(i, Zplus[i - 2], Zminus[i - 1], Zplus[i - 1]);
+      const Mat v = printed_ ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
       check_wrap(Zplus[i - 1], v, "the step to Z_" + std::to_string(i + 1) + "^-");
       Zminus[i] = M.exp(Zplus[i - 1], v);
     }
@@ -131,13 +129,12 @@ class SaC2 : public Method {
       const int rows = R[0].rows(), cols = R[0].cols();
       Eigen::MatrixXd Q(N + 1, rows * cols);
       for (int k = 0; k <= N; ++k)
-        Q.row(k) = k == 1 ? Eigen::RowVectorXd::Zero(rows * cols)
-                          : paper::flatten(paper::data_log_algebra(M, R, 1, k, name()));
+        Q.row(k) = k == 1 ? Eigen::RowVectorXd::Zero(rows * cols) : paper::flatten(paper::data_log(M, R, 1, k, name()));
       const flat::PaperC2 c2 = flat::c2_paper(Q);
-      Rt[N] = M.exp(R[1], M.from_algebra(R[1], paper::unflatten(c2.moved_pN, rows, cols)));
+      Rt[N] = M.exp(R[1], paper::unflatten(c2.moved_pN, rows, cols));
     } else {
-      const auto [v1, v2] = knot_vectors(N - 1, Zplus[N - 3], Zminus[N - 2]);
-      Rt[N] = M.exp(Zplus[N - 2], M.from_algebra(Zplus[N - 2], 3.0 * v1 + 4.5 * v2));
+      const auto [v1, v2] = knot_vectors(N - 1, Zplus[N - 3], Zminus[N - 2], Zplus[N - 2]);
+      Rt[N] = M.exp(Zplus[N - 2], 3.0 * v1 + 4.5 * v2);
     }
     // Re-project the moved point (it is a product of exps; keep it exactly
     // on the manifold).
@@ -147,7 +144,7 @@ class SaC2 : public Method {
     paper::fill_solution(s, p, Rt, Zminus, Zplus);
     s.moved_points.push_back({N, R[N], Rt[N]});
     for (const std::string& w : wrapped)
-      s.notes.push_back(w + " leaves the injectivity radius (a rotation angle beyond pi): the curve does not follow "
+      s.notes.push_back(w + " leaves the injectivity radius (on SO(n): a rotation angle beyond pi): the curve does not follow "
                             "it there (a C1 tie: the curve is not even C1 at that knot)");
     return s;
   }

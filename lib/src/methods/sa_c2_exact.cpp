@@ -87,6 +87,9 @@
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 namespace c2 {
@@ -281,14 +284,16 @@ class GenericLie {
   using Pt = Mat;
 
   explicit GenericLie(const Manifold& M) : M_(M) {
-    if (!M.is_special_orthogonal()) {
+    if (M.is<Euclidean>()) {
       kind_ = Kind::Rm;
       n_ = M.rows();
       d_ = n_;
-    } else {
-      n_ = M.size_parameter();
+    } else if (M.is<SpecialOrthogonal>()) {
+      n_ = M.rows();
       d_ = n_ * (n_ - 1) / 2;
       kind_ = n_ == 2 ? Kind::So2 : Kind::SOn;
+    } else {
+      throw MethodError("sa-c2-exact: the Lie-group Newton solve runs on SO(n) and R^m, not " + M.name());
     }
   }
 
@@ -411,7 +416,7 @@ class GenericLie {
 
 template <class F>
 auto with_lie(const Manifold& M, LieBackend backend, F&& f) {
-  if (backend == LieBackend::Auto && M.is_special_orthogonal() && M.size_parameter() == 3) return f(So3Lie{});
+  if (backend == LieBackend::Auto && M.is<SpecialOrthogonal>() && M.rows() == 3) return f(So3Lie{});
   return f(GenericLie(M));
 }
 

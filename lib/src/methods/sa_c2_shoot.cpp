@@ -53,6 +53,9 @@
 #include <nlopt.hpp>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/paper_composite.hpp"
 
@@ -71,8 +74,13 @@ struct Shooter {
         t_start(start) {
     // Above any squared distance on SO(n): 2 sum_j theta_j^2 <= n pi^2. R^m
     // has no cut locus (the recursion never fails there) and no bound.
-    penalty = M.is_special_orthogonal() ? 2.0 * M.size_parameter() * so::kPi * so::kPi + 1.0
-                                        : std::numeric_limits<double>::infinity();
+    // Other compact spaces: dim * r_inj^2 bounds every squared distance.
+    if (M.is<SpecialOrthogonal>())
+      penalty = 2.0 * M.rows() * so::kPi * so::kPi + 1.0;
+    else if (std::isfinite(M.injectivity_radius()))
+      penalty = M.dim() * M.injectivity_radius() * M.injectivity_radius() + 1.0;
+    else
+      penalty = std::numeric_limits<double>::infinity();
   }
 
   const Manifold& M;
@@ -88,7 +96,7 @@ struct Shooter {
   std::string last_error;
 
   Mat z1(const Eigen::VectorXd& xi) const {
-    return M.exp(R[1], M.from_algebra(R[1], algebra_from_coordinates(M, xi)));
+    return M.exp(R[1], vector_from_coordinates(M, R[1], xi));
   }
   /// R~_N for this xi; CutLocusError when the recursion breaks down or leaves
   /// the injectivity radius.
@@ -109,7 +117,7 @@ struct Shooter {
       best_xi = xi;
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - t_start).count();
-    trace.push_back({evaluations, f, 0.0, M.norm(R[1], algebra_from_coordinates(M, xi - xi0)), elapsed});
+    trace.push_back({evaluations, f, 0.0, M.norm(R[1], vector_from_coordinates(M, R[1], Eigen::VectorXd(xi - xi0))), elapsed});
     return f;
   }
   /// max_k d(R~_N(xi + h e_k), R~_N(xi - h e_k)) / 2h; 0 if unavailable.
@@ -229,7 +237,7 @@ StageResult run_stage(Shooter& sh, const ShootSettings& set) {
 /// The start xi_0 for data R: Algorithm 1's Z_1^- or sa-c2-exact's.
 Eigen::VectorXd start_coordinates(const Manifold& M, const std::vector<Mat>& R, const std::string& start) {
   const Mat z1 = start == "sa-c1" ? paper::algorithm1_control(M, R, 1) : solve_paper_c2(M, R).Zminus[0];
-  return algebra_coordinates(M, M.to_algebra(R[1], M.log(R[1], z1)));
+  return coordinates_of_vector(M, R[1], M.log(R[1], z1));
 }
 
 class SaC2Shoot : public Method {
@@ -316,7 +324,7 @@ class SaC2Shoot : public Method {
          << (continuation ? "the continuation's" : start + "'s") << " Z_1^-, sensitivity |dR~_N/dxi| ~ " << st.S0
          << " there (0: the recursion breaks down there)";
       sol.notes.push_back(os.str());
-      if (M.is_special_orthogonal() && M.size_parameter() >= 3)  // curved
+      if (!(M.is<Euclidean>() || M.dim() == 1))  // curved (every 1-dimensional space is flat)
         sol.notes.push_back(
             "C2 exactly only at the cubic-cubic knots 2..N-2: at knots 1 and N-1 (where the degree changes: "
             "Algorithm 2's line 6 and the lifted (15c)) the curve is C2 only to first order on this curved space "
@@ -342,26 +350,28 @@ class SaC2Shoot : public Method {
 }  // namespace
 
 double algebra_angle(const Manifold& M, const Mat& xi) {
-  if (!M.is_special_orthogonal()) return 0.0;
-  if (xi.rows() == 2) return std::abs(xi(1, 0));
-  if (xi.rows() == 3) return std::sqrt(xi(2, 1) * xi(2, 1) + xi(0, 2) * xi(0, 2) + xi(1, 0) * xi(1, 0));
-  Eigen::SelfAdjointEigenSolver<Mat> es(Mat(xi.transpose() * xi), Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+  return M.injectivity_fraction(M.identity(), xi) * so::kPi;
 }
 
-std::pair<Mat, Mat> algorithm2_knot_vectors(const Manifold& M, const Mat& Ri, const Mat& a, const Mat& b) {
-  const Mat vel_end = -M.log(b, a);  // alpha'(1, a, b), a vector at b
-  const Mat W = M.symmetry(Ri, b);
-  return {M.to_algebra(W, M.dsymmetry(Ri, b, vel_end)), M.to_algebra(b, M.log(b, Ri))};
+Eigen::VectorXd coordinates_of_vector(const Manifold& M, const Mat& p, const Mat& v) {
+  if (M.is_lie_group()) return algebra_coordinates(M, M.to_algebra(p, v));
+  return M.to_coordinates(p, v);
+}
+
+Mat vector_from_coordinates(const Manifold& M, const Mat& p, const Eigen::VectorXd& x) {
+  if (M.is_lie_group()) return M.from_algebra(p, algebra_from_coordinates(M, x));
+  return M.from_coordinates(p, x);
 }
 
 Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
-                                      bool check_injectivity, const std::string& who) {
+                                      bool check_injectivity, const std::string& who,
+                                      std::optional<paper::VectorReading> reading_opt) {
   const int N = static_cast<int>(R.size()) - 1;
   if (N < 3) throw MethodError(who + ": Algorithm 2 needs N >= 3");
-  auto knot_vectors = [&](int i, const Mat& a, const Mat& b) {
+  const paper::VectorReading reading = reading_opt ? *reading_opt : paper::vector_reading(M, Options());
+  auto knot_vectors = [&](int i, const Mat& a, const Mat& b, const Mat& base) {
     try {
-      return algorithm2_knot_vectors(M, R[i], a, b);
+      return paper::recursion_vectors(M, reading, R[i], a, b, base);
     } catch (const CutLocusError& e) {
       std::ostringstream os;
       os << who << ": the recursion reached the cut locus at knot " << i
@@ -370,19 +380,20 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
     }
   };
   // With check_injectivity, refuse a vector the curve's geodesics would not
-  // reproduce (rotation angle >= pi).
-  auto checked = [&](const Mat& xi, const Mat& base, int knot, const char* what) {
-    if (check_injectivity && !(algebra_angle(M, xi) < so::kPi - so::kCutLocusAngleTol)) {
+  // reproduce (beyond the injectivity radius; on SO(n) a rotation angle >= pi).
+  auto checked = [&](const Mat& v, const Mat& base, int knot, const char* what) {
+    const double f = check_injectivity ? M.injectivity_fraction(base, v) : 0.0;
+    if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
       std::ostringstream os;
-      os << who << ": the recursion left the injectivity radius at knot " << knot << ": " << what
-         << " has rotation angle " << algebra_angle(M, xi) << " >= pi (ERRATA 6, 12)";
-      throw CutLocusError(os.str(), base, M.exp(base, M.from_algebra(base, xi)));
+      os << who << ": the recursion left the injectivity radius at knot " << knot << ": " << what << " reaches "
+         << f << " of it (on SO(n): rotation angle " << f * so::kPi << " >= pi; ERRATA 6, 12)";
+      throw CutLocusError(os.str(), base, M.exp(base, v));
     }
-    return xi;
+    return v;
   };
   auto tie = [&](int j, const Mat& zminus) {
     const double c = paper::c1_tie_coefficient(j, N);
-    if (check_injectivity && c != -1.0) checked(Mat(M.to_algebra(R[j], M.log(R[j], zminus)) * c), R[j], j, "the C1 tie");
+    if (check_injectivity && c != -1.0) checked(Mat(M.log(R[j], zminus) * c), R[j], j, "the C1 tie");
     return paper::c1_plus(M, R[j], zminus, j, N);
   };
   Algorithm2Controls out;
@@ -393,18 +404,18 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
   Zm[0] = Z1minus;
   Zp[0] = tie(1, Zm[0]);
   {
-    const auto [v1, v2] = knot_vectors(1, R[0], Zm[0]);
-    Zm[1] = M.exp(Zp[0], M.from_algebra(Zp[0], checked(Mat(v1 / 3.0 + v2), Zp[0], 1, "the step")));  // line 6
+    const auto [v1, v2] = knot_vectors(1, R[0], Zm[0], Zp[0]);
+    Zm[1] = M.exp(Zp[0], checked(Mat(v1 / 3.0 + v2), Zp[0], 1, "the step"));  // line 6
   }
   for (int i = 2; i <= N - 2; ++i) {
     Zp[i - 1] = tie(i, Zm[i - 1]);  // line 8
-    const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1]);
-    Zm[i] = M.exp(Zp[i - 1], M.from_algebra(Zp[i - 1], checked(Mat(v1 + 2.0 * v2), Zp[i - 1], i, "the step")));  // line 9
+    const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1], Zp[i - 1]);
+    Zm[i] = M.exp(Zp[i - 1], checked(Mat(v1 + 2.0 * v2), Zp[i - 1], i, "the step"));  // line 9
   }
   Zp[N - 2] = tie(N - 1, Zm[N - 2]);  // line 12, with -3/2 (ERRATA 9)
-  const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2]);
-  const Mat xi = checked(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)");
-  out.moved_end = M.project_point(M.exp(Zp[N - 2], M.from_algebra(Zp[N - 2], xi)));
+  const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2], Zp[N - 2]);
+  const Mat v = checked(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)");
+  out.moved_end = M.project_point(M.exp(Zp[N - 2], v));
   return out;
 }
 

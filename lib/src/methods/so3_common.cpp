@@ -6,13 +6,16 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/methods/so3_methods.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 
 namespace so3 {
 
 void require_so3(const Manifold& M, const std::string& method) {
-  if (!(M.is_special_orthogonal() && M.size_parameter() == 3))
+  if (!(M.is<SpecialOrthogonal>() && M.rows() == 3))
     throw MethodError(method + " works on SO(3) only, got " + M.name());
 }
 

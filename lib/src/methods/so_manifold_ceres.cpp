@@ -12,6 +12,9 @@
 #include "riembez/core/error.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/ceres_methods.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 
@@ -122,8 +125,8 @@ bool SpecialOrthogonalManifold::MinusJacobian(const double* x, double* jacobian)
 }
 
 std::unique_ptr<ceres::Manifold> make_ceres_manifold(const Manifold& M) {
-  if (M.is_special_orthogonal()) return std::make_unique<SpecialOrthogonalManifold>(M.size_parameter());
-  if (M.is_flat() && M.cols() == 1)
+  if (M.is<SpecialOrthogonal>()) return std::make_unique<SpecialOrthogonalManifold>(M.rows());
+  if (M.is<Euclidean>())
     return std::make_unique<ceres::EuclideanManifold<ceres::DYNAMIC>>(M.rows());
   throw MethodError("no ceres::Manifold for " + M.name() + " (SO(n) and R^m only)");
 }

@@ -101,6 +101,19 @@ inline Taylor2 asin(const Taylor2& a) {
   const double f1 = 1.0 / std::sqrt(q);
   return taylor2_detail::chain(a, std::asin(a.v), f1, a.v * f1 / q);
 }
+inline Taylor2 sinh(const Taylor2& a) {
+  const double s = std::sinh(a.v), c = std::cosh(a.v);
+  return taylor2_detail::chain(a, s, c, s);
+}
+inline Taylor2 cosh(const Taylor2& a) {
+  const double s = std::sinh(a.v), c = std::cosh(a.v);
+  return taylor2_detail::chain(a, c, s, c);
+}
+inline Taylor2 asinh(const Taylor2& a) {
+  const double q = 1.0 + a.v * a.v;
+  const double f1 = 1.0 / std::sqrt(q);
+  return taylor2_detail::chain(a, std::asinh(a.v), f1, -a.v * f1 / q);
+}
 inline bool isfinite(const Taylor2& a) {
   return std::isfinite(a.v) && std::isfinite(a.d) && std::isfinite(a.dd);
 }

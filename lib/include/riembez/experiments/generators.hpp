@@ -30,8 +30,10 @@ GeneratedData generate_random_walk(const Manifold& M, int N, double sigma, std::
 /// Samples at t_k = k h, k = 0..N, of the known smooth curve
 ///   SO(n):  R(t) = exp(t A) exp(t^2 B)
 ///   R^m:    p(t) = a sin(t) + b t^2
+///   others: Exp_o(A sin(t) + B t^2) at the base point o
 /// with A, B (a, b) seeded random directions of Frobenius norm `speed` and
-/// `bend`. The truth curve is attached for truth_err_max.
+/// `bend`. The truth curve is attached for truth_err_max; off R^m and SO(n)
+/// it refers to M, which must outlive it.
 GeneratedData generate_smooth(const Manifold& M, int N, double h, std::uint64_t seed, double speed = 1.0,
                               double bend = 1.0);
 

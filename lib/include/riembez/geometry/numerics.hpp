@@ -86,27 +86,66 @@ S cos_sq(const S& x2) {
   return cos(sqrt(x2));
 }
 
-/// asin(s)/s as a function of s2 = s^2, for s2 <= 1/4 by its series
-/// (coefficients (2k)! / (4^k (k!)^2 (2k+1))), else closed form. With 30
-/// terms the truncation at s2 = 1/4 is below 0.25^30/61 ~ 1e-20.
+namespace detail {
+/// sum_k sign^k (2k)! / (4^k (k!)^2 (2k+1)) s2^k: asin(s)/s (sign +1) or
+/// asinh(s)/s (sign -1). With 30 terms the truncation at s2 = 1/4 is below
+/// 0.25^30/61 ~ 1e-20.
+template <typename S>
+S arcsine_series(const S& s2, double sign) {
+  constexpr int terms = 30;
+  double coef[terms];
+  double c = 1.0;  // (2k)! / (4^k (k!)^2)
+  for (int k = 0; k < terms; ++k) {
+    coef[k] = c / (2 * k + 1);
+    c *= sign * (2.0 * k + 1.0) / (2.0 * k + 2.0);
+  }
+  S acc = S(coef[terms - 1]);
+  for (int k = terms - 2; k >= 0; --k) acc = acc * s2 + S(coef[k]);
+  return acc;
+}
+}  // namespace detail
+
+/// asin(s)/s as a function of s2 = s^2, by its series for s2 <= 1/4, else
+/// the closed form.
 template <typename S>
 S asin_over_arg_sq(const S& s2) {
   using std::asin;
   using std::sqrt;
-  if (value_of(s2) <= 0.25) {
-    constexpr int terms = 30;
-    double coef[terms];
-    double c = 1.0;  // (2k)! / (4^k (k!)^2)
-    for (int k = 0; k < terms; ++k) {
-      coef[k] = c / (2 * k + 1);
-      c *= (2.0 * k + 1.0) / (2.0 * k + 2.0);
-    }
-    S acc = S(coef[terms - 1]);
-    for (int k = terms - 2; k >= 0; --k) acc = acc * s2 + S(coef[k]);
-    return acc;
-  }
+  if (value_of(s2) <= 0.25) return detail::arcsine_series(s2, 1.0);
   const S s = sqrt(s2);
   return asin(s) / s;
+}
+
+/// cosh(theta) as a function of x2 = theta^2 (hyperbolic space).
+template <typename S>
+S cosh_sq(const S& x2) {
+  using std::cosh;
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq) return horner_series(x2, [](int k) { return detail::inv_factorial(2 * k); });
+  return cosh(sqrt(x2));
+}
+
+/// sinh(theta)/theta as a function of x2 = theta^2.
+template <typename S>
+S sinhc_sq(const S& x2) {
+  using std::sinh;
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq)
+    return horner_series(x2, [](int k) { return detail::inv_factorial(2 * k + 1); });
+  const S t = sqrt(x2);
+  return sinh(t) / t;
+}
+
+/// asinh(s)/s as a function of s2 = s^2: the arcsine series with
+/// alternating signs for s2 <= 1/4, else the closed form (s >= 1/2: no small
+/// divisor).
+template <typename S>
+S asinh_over_arg_sq(const S& s2) {
+  using std::asinh;
+  using std::sqrt;
+  if (value_of(s2) <= 0.25) return detail::arcsine_series(s2, -1.0);
+  const S s = sqrt(s2);
+  return asinh(s) / s;
 }
 
 }  // namespace riembez::numerics

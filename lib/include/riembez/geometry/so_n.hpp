@@ -42,27 +42,10 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/core/taylor2.hpp"
+#include "riembez/geometry/matrix_functions.hpp"
 #include "riembez/geometry/numerics.hpp"
 
 namespace riembez {
-
-template <typename S>
-using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
-using Mat = MatX<double>;
-using MatT2 = MatX<Taylor2>;
-
-/// Value part of a matrix of any supported scalar.
-template <typename S>
-Mat value_of(const MatX<S>& m) {
-  if constexpr (std::is_same_v<S, double>) {
-    return m;
-  } else {
-    Mat out(m.rows(), m.cols());
-    for (Eigen::Index j = 0; j < m.cols(); ++j)
-      for (Eigen::Index i = 0; i < m.rows(); ++i) out(i, j) = value_of(m(i, j));
-    return out;
-  }
-}
 
 namespace so {
 
@@ -134,32 +117,11 @@ MatX<S> reorthogonalise_step(const MatX<S>& X) {
   return X * (MatX<S>::Identity(n, n) * S(3.0) - X.transpose() * X) * S(0.5);
 }
 
+/// The [8/8] Pade scaling-and-squaring exponential, then one Newton-Schulz
+/// step back onto SO(n).
 template <typename S>
 MatX<S> exp_skew_pade(const MatX<S>& W) {
-  const Eigen::Index n = W.rows();
-  // Scale so that |W / 2^s|_1 <= 1; the [8/8] Pade error there is below
-  // (8!)^2 / (16! 17!) ~ 2e-19 (Higham, Functions of Matrices, eq. 10.25).
-  const double norm1 = value_of(W).cwiseAbs().colwise().sum().maxCoeff();
-  int s = 0;
-  if (norm1 > 1.0) s = static_cast<int>(std::ceil(std::log2(norm1)));
-  const MatX<S> A = W * S(std::ldexp(1.0, -s));
-  // c_j = (2m-j)! m! / ((2m)! j! (m-j)!), m = 8.
-  static const double c[9] = {1.0,
-                              1.0 / 2.0,
-                              7.0 / 60.0,
-                              1.0 / 60.0,
-                              1.0 / 624.0,
-                              1.0 / 9360.0,
-                              1.0 / 205920.0,
-                              1.0 / 7207200.0,
-                              1.0 / 518918400.0};
-  const MatX<S> I = MatX<S>::Identity(n, n);
-  const MatX<S> A2 = A * A, A4 = A2 * A2, A6 = A4 * A2, A8 = A4 * A4;
-  const MatX<S> U = A * (I * S(c[1]) + A2 * S(c[3]) + A4 * S(c[5]) + A6 * S(c[7]));
-  const MatX<S> V = I * S(c[0]) + A2 * S(c[2]) + A4 * S(c[4]) + A6 * S(c[6]) + A8 * S(c[8]);
-  MatX<S> E = (V - U).partialPivLu().solve(V + U);
-  for (int k = 0; k < s; ++k) E = E * E;
-  return reorthogonalise_step(E);
+  return reorthogonalise_step(matfun::expm_pade(W));
 }
 
 /// exp of a skew-symmetric n x n matrix (the input is skew-symmetrised first).
@@ -228,10 +190,7 @@ MatX<S> log_cayley_series(const MatX<S>& R) {
   const Eigen::Index n = R.rows();
   const MatX<S> I = MatX<S>::Identity(n, n);
   const MatX<S> C = skew_part(MatX<S>((R + I).transpose().partialPivLu().solve((R - I).transpose()).transpose()));
-  const MatX<S> C2 = C * C;
-  MatX<S> acc = I * S(1.0 / (2 * kCayleyTerms - 1));
-  for (int k = kCayleyTerms - 2; k >= 0; --k) acc = C2 * acc + I * S(1.0 / (2 * k + 1));
-  return skew_part(MatX<S>(C * acc * S(2.0)));
+  return skew_part(matfun::gregory_series(C, kCayleyTerms));
 }
 
 /// The orthogonal polar factor of I + R, which for a rotation R with all

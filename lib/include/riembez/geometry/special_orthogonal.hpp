@@ -5,7 +5,12 @@
 // Omega skew (the paper's convention), so Exp_R(H) = R exp(R^T H) and
 // Log_R(Q) = R log(R^T Q). Scalar-generic: S = double, Taylor2, ceres::Jet.
 #include <string>
+#include <vector>
 
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include "riembez/core/random.hpp"
 #include "riembez/geometry/so_n.hpp"
 
 namespace riembez {
@@ -17,13 +22,21 @@ class SpecialOrthogonal {
   using Point = MatX<S>;
   using Tangent = MatX<S>;
 
+  static constexpr const char* kFamily = "SO";
+  static constexpr bool kPowerSpec = false;
+  static constexpr int kSizeCount = 1;
+  static constexpr bool kLieGroup = true;
+  static std::string size_problem(const std::vector<int>& s) {
+    return s[0] >= 2 ? "" : "SO(n) needs n >= 2, got n = " + std::to_string(s[0]);
+  }
+
   explicit SpecialOrthogonal(int n) : n_(n) {}
+  explicit SpecialOrthogonal(const std::vector<int>& s) : n_(s[0]) {}
   int n() const { return n_; }
   int dim() const { return n_ * (n_ - 1) / 2; }
   int rows() const { return n_; }
   int cols() const { return n_; }
   std::string name() const { return "SO(" + std::to_string(n_) + ")"; }
-  static constexpr bool kFlat = false;
 
   Point identity() const { return Point::Identity(n_, n_); }
 
@@ -64,6 +77,101 @@ class SpecialOrthogonal {
   }
   MatX<S> to_algebra(const Point& R, const Tangent& H) const { return R.transpose() * H; }
   Tangent from_algebra(const Point& R, const MatX<S>& Omega) const { return R * Omega; }
+
+  /// Parallel transport along R exp(t Omega), Omega = log(R^T Q): in the
+  /// algebra X -> exp(-Omega/2) X exp(Omega/2) (Ad of the half step), i.e.
+  /// R X -> R exp(Omega/2) X exp(Omega/2) at Q.
+  Tangent transport(const Point& R, const Point& Q, const Tangent& H) const {
+    const MatX<S> half = so::exp_skew(MatX<S>(log_algebra(R, Q) * S(0.5)));
+    return R * half * (R.transpose() * H) * half;
+  }
+  /// SO(n) is embedded in R^{n x n} with the induced (Frobenius) metric, so
+  /// the Levi-Civita acceleration is the tangential part of gamma''.
+  Tangent covariant_acceleration(const Point& R, const Tangent&, const MatX<S>& A) const {
+    return project_tangent(R, A);
+  }
+  /// A rotation by pi in one plane: |Omega|_F = sqrt(2) pi.
+  double injectivity_radius() const { return std::sqrt(2.0) * so::kPi; }
+  /// The largest rotation angle of Omega = R^T H (n = 2, 3: closed form;
+  /// else the largest singular value), over pi.
+  double injectivity_fraction(const Mat& R, const Mat& H) const {
+    const Mat xi = R.transpose() * H;
+    double angle;
+    if (n_ == 2) {
+      angle = std::abs(xi(1, 0));
+    } else if (n_ == 3) {
+      angle = std::sqrt(xi(2, 1) * xi(2, 1) + xi(0, 2) * xi(0, 2) + xi(1, 0) * xi(1, 0));
+    } else {
+      Eigen::SelfAdjointEigenSolver<Mat> es(Mat(xi.transpose() * xi), Eigen::EigenvaluesOnly);
+      angle = std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+    }
+    return angle / so::kPi;
+  }
+
+  /// Coordinates in the orthonormal basis R (e_ij - e_ji)/sqrt(2), i < j,
+  /// pairs in row-major order.
+  Eigen::VectorXd to_coordinates(const Mat& R, const Mat& H) const {
+    const Mat W = R.transpose() * H;
+    Eigen::VectorXd c(dim());
+    int k = 0;
+    for (int i = 0; i < n_; ++i)
+      for (int j = i + 1; j < n_; ++j) c(k++) = (W(i, j) - W(j, i)) / std::sqrt(2.0);
+    return c;
+  }
+  Mat from_coordinates(const Mat& R, const Eigen::VectorXd& c) const {
+    Mat W = Mat::Zero(n_, n_);
+    int k = 0;
+    for (int i = 0; i < n_; ++i)
+      for (int j = i + 1; j < n_; ++j, ++k) {
+        W(i, j) = c(k) / std::sqrt(2.0);
+        W(j, i) = -W(i, j);
+      }
+    return R * W;
+  }
+
+  /// The nearest rotation: the orthogonal polar factor, det fixed to +1.
+  Mat project_point(const Mat& x) const {
+    Eigen::JacobiSVD<Mat> svd(x, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat U = svd.matrixU();
+    const Mat V = svd.matrixV();
+    if ((U * V.transpose()).determinant() < 0) U.col(U.cols() - 1) *= -1.0;
+    return U * V.transpose();
+  }
+  std::string check_point(const Mat& p, double tol) const {
+    if (p.rows() != n_ || p.cols() != n_)
+      return "expected a " + std::to_string(n_) + "x" + std::to_string(n_) + " matrix, got " +
+             std::to_string(p.rows()) + "x" + std::to_string(p.cols());
+    if (!p.allFinite()) return "not finite (NaN or Inf)";
+    double orth, det;
+    if (n_ == 3) {  // fixed size: no allocation (every data point is checked)
+      const Eigen::Matrix3d R = p;
+      orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+      det = R.determinant();
+    } else {
+      orth = (p.transpose() * p - Mat::Identity(n_, n_)).norm();
+      det = p.determinant();
+    }
+    if (!(orth <= tol)) return "not orthogonal: |R^T R - I|_F = " + std::to_string(orth);
+    if (det < 0) return "det = " + std::to_string(det) + " (a reflection, not a rotation)";
+    return "";
+  }
+  /// Haar measure: QR of a Gaussian matrix with the signs of R's diagonal
+  /// moved into Q (Mezzadri 2007), then det fixed by flipping one column.
+  Mat random_point(Rng& rng) const {
+    const Mat G = gaussian_matrix(rng, n_, n_);
+    Eigen::HouseholderQR<Mat> qr(G);
+    Mat Q = qr.householderQ();
+    const Mat R = qr.matrixQR().triangularView<Eigen::Upper>();
+    for (int i = 0; i < n_; ++i)
+      if (R(i, i) < 0) Q.col(i) *= -1.0;
+    if (Q.determinant() < 0) Q.col(0) *= -1.0;
+    return Q;
+  }
+  Mat random_unit_tangent(const Mat& p, Rng& rng) const {
+    Mat W = so::skew_part(gaussian_matrix(rng, n_, n_));
+    W /= W.norm();
+    return p * W;
+  }
 
  private:
   int n_;

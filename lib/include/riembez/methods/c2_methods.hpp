@@ -56,12 +56,14 @@
 /// |W|_F = sqrt(2) |x|); R^m the vector itself.
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "riembez/methods/builtin.hpp"  // the factories
 #include "riembez/methods/method.hpp"
+#include "riembez/methods/paper_composite.hpp"
 
 namespace riembez {
 
@@ -174,6 +176,11 @@ std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R)
 /// spectral norm of the skew matrix; 0 on R^m, which has no cut locus).
 double algebra_angle(const Manifold& M, const Mat& xi);
 
+/// Coordinates of a vector v at p (Lie groups: of the algebra element
+/// p^-1 v, as algebra_coordinates; else Manifold::to_coordinates), and back.
+Eigen::VectorXd coordinates_of_vector(const Manifold& M, const Mat& p, const Mat& v);
+Mat vector_from_coordinates(const Manifold& M, const Mat& p, const Eigen::VectorXd& x);
+
 // ---------------------------------------------------------------------------
 // The paper's Algorithm 2, corrected (sa_c2_shoot.cpp)
 // ---------------------------------------------------------------------------
@@ -181,15 +188,6 @@ double algebra_angle(const Manifold& M, const Mat& xi);
 // ERRATA 12, lifted (15c) end point), kept here from a GIVEN Z_1^- and with
 // an optional injectivity check, for sa-c2-shoot. tests/test_c2_methods.cpp
 // checks that it reproduces the registered sa-c2 to rounding.
-
-/// The left-trivialised pair (v1, v2) of Algorithm 2 lines 6 and 9 at knot i,
-/// from the previous segment's inner control points a = Z_{i-1}^+ (R_0 at
-/// knot 1) and b = Z_i^-:
-///   v1 = W^T (d phi_{R_i})_b [ alpha'(1, a, b) ],  W = phi_{R_i}(b),
-///   v2 = b^T alpha'(0, b, R_i) = log(b^T R_i).
-/// Corrected line 6: Z_2^- = Z_1^+ exp(v1/3 + v2); line 9: Z_{i+1}^- =
-/// Z_i^+ exp(v1 + 2 v2); as printed: (v1 - 4 v2)/3 and v1 - 2 v2.
-std::pair<Mat, Mat> algorithm2_knot_vectors(const Manifold& M, const Mat& Ri, const Mat& a, const Mat& b);
 
 struct Algorithm2Controls {
   std::vector<Mat> Zminus, Zplus;  ///< indexed j - 1, j = 1..N-1
@@ -201,8 +199,11 @@ struct Algorithm2Controls {
 /// Exp (a step, a C1 tie c Log_{R_j} Z_j^-, the lifted (15c)) has rotation
 /// angle >= pi: past that the segment's geodesic is not the one the step
 /// assumed and the curve silently stops being C2 (ERRATA 12, 14).
+/// `reading`: how vectors at different points are combined
+/// (paper::vector_reading; by default the manifold's default).
 Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
-                                      bool check_injectivity, const std::string& who);
+                                      bool check_injectivity, const std::string& who,
+                                      std::optional<paper::VectorReading> reading = std::nullopt);
 
 // ---------------------------------------------------------------------------
 // Popiel & Noakes 2007 (popiel_noakes.cpp)

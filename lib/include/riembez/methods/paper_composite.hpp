@@ -43,9 +43,30 @@ void fill_solution(Solution& solution, const InterpolationProblem& problem, cons
 Eigen::RowVectorXd flatten(const Mat& m);
 Mat unflatten(const Eigen::RowVectorXd& v, int rows, int cols);
 
-/// Log_{R_i}(R_k) in the algebra (left-trivialised), with a cut-locus error
-/// that names the data indices i and k (ERRATA 14, Theorem 1's hypothesis).
-Mat data_log_algebra(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who);
+/// Log_{R_i}(R_k), a vector at R_i, with a cut-locus error that names the
+/// data indices i and k (ERRATA 14, Theorem 1's hypothesis).
+Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who);
+
+/// How the paper's sums of vectors that live at different points are read
+/// (ERRATA 12). On a Lie group the default is the left trivialisation
+/// (H at X -> X^T H in the algebra, applied at the new base Y as Y X^T H),
+/// the reading the SO(n) results use; on other spaces (and on request,
+/// option `transport: parallel`, on groups too) each vector is moved to the
+/// base by parallel transport along the minimising geodesic.
+enum class VectorReading { LeftTrivialisation, ParallelTransport };
+/// From the option `transport` ("left" or "parallel"); InputError for
+/// "left" on a space without a group structure or an unknown value.
+VectorReading vector_reading(const Manifold& M, const Options& options);
+/// The vector v at `from` moved to `to` under `reading`.
+Mat carry(const Manifold& M, VectorReading reading, const Mat& from, const Mat& v, const Mat& to);
+
+/// The two vectors of Algorithm 2's step at knot i, both moved to `base`
+/// (the point the step is applied at): with a, b the previous segment's last
+/// two inner control points (Z_{i-1}^+ or R_0, and Z_i^-),
+///   v1 = (d phi_{R_i})_b [alpha'(1, a, b)]  at W = phi_{R_i}(b),
+///   v2 = alpha'(0, b, R_i) = Log_b R_i       at b.
+std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, const Mat& Ri, const Mat& a,
+                                      const Mat& b, const Mat& base);
 
 /// Algorithm 1 at one knot i (1..N-1): Z_i^- = Exp_{R_i}(sum_k D_ik Log_{R_i} R_k),
 /// D = A^{-1} C the Euclidean MSA weights (ERRATA 3, 10).
