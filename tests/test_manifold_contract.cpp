@@ -20,15 +20,20 @@ namespace {
 
 const std::vector<std::string> kSpecs = {"R^3",    "SO(2)",  "SO(3)",   "SO(4)",   "SO(5)",   "S^1",
                                          "S^2",    "S^3",    "SPD(1)",  "SPD(2)",  "SPD(3)",  "Gr(3,1)",
-                                         "Gr(4,2)", "Gr(5,2)", "Gr(6,3)"};
+                                         "Gr(4,2)", "Gr(5,2)", "Gr(6,3)", "H^1",     "H^2",     "H^3"};
 
 /// Distance between points that must coincide (bases of one plane count as
 /// the same point on Gr).
 double gap(const Manifold& M, const Mat& a, const Mat& b) { return M.distance(a, b); }
 
+/// The norm at p of the tangential part of x (the ambient form is not
+/// positive definite on H^d, and a difference of two tangent vectors is
+/// tangent only up to rounding).
+double tn(const Manifold& M, const Mat& p, const Mat& x) { return M.norm(p, M.project_tangent(p, x)); }
+
 /// |u - v| relative to 1 + |u| in the metric at p.
 double rel(const Manifold& M, const Mat& p, const Mat& u, const Mat& v) {
-  return M.norm(p, Mat(u - v)) / (1.0 + M.norm(p, u));
+  return tn(M, p, Mat(u - v)) / (1.0 + tn(M, p, u));
 }
 
 /// Tangent lengths to test: tiny, moderate, and (compact spaces) up to just
@@ -79,7 +84,7 @@ TEST_P(ManifoldContract, ExpLogRoundTripAtEveryScale) {
       const Mat q = M->exp(p, v);
       ASSERT_EQ(M->check_point(q, 1e-10), "") << "r = " << r;
       const Mat back = M->log(p, q);
-      EXPECT_LE(M->norm(p, Mat(back - v)), 1e-10 * (1e-3 + r)) << "r = " << r << " trial " << trial;
+      EXPECT_LE(tn(*M, p, Mat(back - v)), 1e-10 * (1e-3 + r)) << "r = " << r << " trial " << trial;
       EXPECT_NEAR(M->distance(p, q), r, 1e-10 * (1e-3 + r)) << "r = " << r;
       EXPECT_NEAR(M->distance(q, p), r, 1e-10 * (1e-3 + r)) << "r = " << r;
       EXPECT_LE(gap(*M, M->exp(p, M->log(p, q)), q), 1e-10 * (1e-3 + r));
@@ -198,8 +203,8 @@ TEST_P(ManifoldContract, CovariantAccelerationEqualsSecondDerivativeInNormalCoor
     const Mat xi_p = M->log(p, curve(s0 + h)), xi_m = M->log(p, curve(s0 - h));
     const Mat vel_fd = (xi_p - xi_m) / (2 * h), acc_fd = (xi_p + xi_m) / (h * h);
     // The velocity: the ambient derivative, tangent at p (Gr: its horizontal part).
-    EXPECT_LE(M->norm(p, Mat(M->project_tangent(p, v) - vel_fd)), 1e-5) << "trial " << trial;
-    EXPECT_LE(M->norm(p, Mat(D - acc_fd)), 1e-5 * (1.0 + M->norm(p, D))) << "trial " << trial;
+    EXPECT_LE(tn(*M, p, Mat(M->project_tangent(p, v) - vel_fd)), 1e-5) << "trial " << trial;
+    EXPECT_LE(tn(*M, p, Mat(D - acc_fd)), 1e-5 * (1.0 + M->norm(p, D))) << "trial " << trial;
   }
 }
 
@@ -238,7 +243,7 @@ TEST_P(ManifoldContract, CutLocusThrowsAndJustInsideRoundTrips) {
     Rng rng(19);
     const Mat p = M->random_point(rng);
     const Mat v = M->random_unit_tangent(p, rng) * 6.0;
-    EXPECT_LE(M->norm(p, Mat(M->log(p, M->exp(p, v)) - v)), 1e-8);
+    EXPECT_LE(tn(*M, p, Mat(M->log(p, M->exp(p, v)) - v)), 1e-8);
     EXPECT_EQ(M->injectivity_fraction(p, v), 0.0);
     return;
   }
@@ -249,7 +254,7 @@ TEST_P(ManifoldContract, CutLocusThrowsAndJustInsideRoundTrips) {
     v /= M->injectivity_fraction(p, v);  // exactly on the boundary of the injectivity domain
     EXPECT_THROW(M->log(p, M->exp(p, v)), CutLocusError) << "trial " << trial;
     const Mat inside = v * (1.0 - 1e-6);
-    EXPECT_LE(M->norm(p, Mat(M->log(p, M->exp(p, inside)) - inside)), 1e-7) << "trial " << trial;
+    EXPECT_LE(tn(*M, p, Mat(M->log(p, M->exp(p, inside)) - inside)), 1e-7) << "trial " << trial;
   }
 }
 

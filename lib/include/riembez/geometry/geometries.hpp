@@ -5,6 +5,7 @@
 // here.
 #include "riembez/geometry/euclidean.hpp"
 #include "riembez/geometry/grassmann.hpp"
+#include "riembez/geometry/hyperbolic.hpp"
 #include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/geometry/spd.hpp"
 #include "riembez/geometry/sphere.hpp"
@@ -14,6 +15,7 @@ namespace riembez {
 template <template <typename> class... Geo>
 struct GeometryList {};
 
-using Geometries = GeometryList<SpecialOrthogonal, Euclidean, Sphere, SymmetricPositiveDefinite, Grassmann>;
+using Geometries = GeometryList<SpecialOrthogonal, Euclidean, Sphere, SymmetricPositiveDefinite, Grassmann,
+                                 Hyperbolic>;
 
 }  // namespace riembez

@@ -1,0 +1,142 @@
+#pragma once
+// Hyperbolic space H^d, hyperboloid model: {x in R^{d+1} : <x, x>_M = -1,
+// x_0 > 0} with <x, y>_M = -x_0 y_0 + sum_i x_i y_i, whose restriction to
+// tangent spaces is the metric. Distance arccosh(-<x, y>_M). A Hadamard
+// space: no cut locus. Points and tangent vectors are (d+1) x 1.
+//
+// Algorithms and why (the sphere's, with hyperbolic functions):
+//  exp    cosh|v| p + sinh|v|/|v| v, both as functions of |v|^2.
+//  log    w = (q - p) + <p, q - p>_M p (the tangent part of q, from the
+//         difference), s = |w|_M = sinh(theta); Log = w asinh(s)/s, a
+//         series in s^2 near 0 (smooth at q = p), the closed form beyond.
+//         asinh is well conditioned at every distance, arccosh is not near 0.
+//  symmetry s_p(q) = -2 <p, q>_M p - q, the same linear map on vectors.
+//  transport v + <q, v>_M / (1 - <p, q>_M) (p + q).
+//  acceleration the tangential part of gamma'' (Gauss formula of the
+//         spacelike hypersurface): gamma'' + <p, gamma''>_M p.
+//  coordinates the columns 1..d of the boost that maps e_0 to p.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "riembez/core/random.hpp"
+#include "riembez/geometry/matrix_functions.hpp"
+#include "riembez/geometry/numerics.hpp"
+
+namespace riembez {
+
+template <typename S>
+class Hyperbolic {
+ public:
+  using Scalar = S;
+  using Point = MatX<S>;
+  using Tangent = MatX<S>;
+  static constexpr const char* kFamily = "H";
+  static constexpr bool kPowerSpec = true;
+  static constexpr int kSizeCount = 1;
+  static constexpr bool kLieGroup = false;
+  static std::string size_problem(const std::vector<int>& s) {
+    return s[0] >= 1 ? "" : "H^d needs d >= 1, got d = " + std::to_string(s[0]);
+  }
+
+  explicit Hyperbolic(const std::vector<int>& s) : d_(s[0]) {}
+  int dim() const { return d_; }
+  int rows() const { return d_ + 1; }
+  int cols() const { return 1; }
+  std::string name() const { return "H^" + std::to_string(d_); }
+
+  Point identity() const {
+    Point e = Point::Zero(d_ + 1, 1);
+    e(0, 0) = S(1.0);
+    return e;
+  }
+  /// The Minkowski product.
+  static S mink(const MatX<S>& a, const MatX<S>& b) { return (a.transpose() * b)(0, 0) - S(2.0) * a(0, 0) * b(0, 0); }
+
+  Point exp(const Point& p, const Tangent& vin) const {
+    const Tangent v = project_tangent(p, vin);
+    const S t2 = mink(v, v);
+    return project(MatX<S>(p * numerics::cosh_sq(t2) + v * numerics::sinhc_sq(t2)));
+  }
+  Tangent log(const Point& p, const Point& q) const {
+    const MatX<S> d = q - p;
+    const Tangent w = d + p * mink(p, d);
+    return w * numerics::asinh_over_arg_sq(mink(w, w));
+  }
+  Point geodesic(const Point& a, const Point& b, const S& t) const { return exp(a, log(a, b) * t); }
+  S inner(const Point&, const Tangent& u, const Tangent& v) const { return mink(u, v); }
+  S distance(const Point& p, const Point& q) const {
+    using std::asinh;
+    using std::sqrt;
+    const MatX<S> d = q - p;
+    const Tangent w = d + p * mink(p, d);
+    return asinh(sqrt(mink(w, w)));
+  }
+  Point symmetry(const Point& p, const Point& q) const { return p * (S(-2.0) * mink(p, q)) - q; }
+  Tangent dsymmetry(const Point& p, const Point&, const Tangent& v) const { return p * (S(-2.0) * mink(p, v)) - v; }
+  Tangent project_tangent(const Point& p, const MatX<S>& x) const { return x + p * mink(p, x); }
+  Tangent transport(const Point& p, const Point& q, const Tangent& v) const {
+    return v + (p + q) * (mink(q, v) / (S(1.0) - mink(p, q)));
+  }
+  Tangent covariant_acceleration(const Point& p, const Tangent&, const MatX<S>& a) const {
+    return project_tangent(p, a);
+  }
+  double injectivity_radius() const { return std::numeric_limits<double>::infinity(); }
+  double injectivity_fraction(const Mat&, const Mat&) const { return 0.0; }
+
+  Eigen::VectorXd to_coordinates(const Mat& p, const Mat& v) const {
+    Eigen::VectorXd c(d_);
+    for (int i = 0; i < d_; ++i) c(i) = Hyperbolic<double>::mink(boost_column(p, i + 1), v);
+    return c;
+  }
+  Mat from_coordinates(const Mat& p, const Eigen::VectorXd& c) const {
+    Mat v = Mat::Zero(d_ + 1, 1);
+    for (int i = 0; i < d_; ++i) v += boost_column(p, i + 1) * c(i);
+    return v;
+  }
+
+  /// x_0 recomputed from the spatial part: the point of the upper sheet
+  /// above (x_1..x_d).
+  Mat project_point(const Mat& x) const { return Hyperbolic<double>(std::vector<int>{d_}).project(x); }
+  std::string check_point(const Mat& p, double tol) const {
+    if (p.rows() != d_ + 1 || p.cols() != 1)
+      return "expected a " + std::to_string(d_ + 1) + "-vector, got " + std::to_string(p.rows()) + "x" +
+             std::to_string(p.cols());
+    if (!p.allFinite()) return "not finite (NaN or Inf)";
+    if (!(p(0, 0) > 0.0)) return "x_0 = " + std::to_string(p(0, 0)) + " <= 0 (not the upper sheet)";
+    const double e = Hyperbolic<double>::mink(p, p) + 1.0;
+    // Relative to x_0^2: the two terms of <x, x>_M are of that size.
+    if (!(std::abs(e) <= tol * std::max(1.0, p(0, 0) * p(0, 0))))
+      return "off the hyperboloid: <x, x>_M + 1 = " + std::to_string(e);
+    return "";
+  }
+  Mat random_point(Rng& rng) const {
+    return exp(identity(), from_coordinates(identity(), gaussian_matrix(rng, d_, 1).col(0)));
+  }
+  Mat random_unit_tangent(const Mat& p, Rng& rng) const {
+    const Eigen::VectorXd c = gaussian_matrix(rng, d_, 1).col(0);
+    return from_coordinates(p, c / c.norm());
+  }
+
+ private:
+  /// x_0 = sqrt(1 + |x_spatial|^2): exactly on the upper sheet.
+  MatX<S> project(MatX<S> x) const {
+    using std::sqrt;
+    const S s2 = x.bottomRows(d_).squaredNorm();
+    x(0, 0) = sqrt(S(1.0) + s2);
+    return x;
+  }
+  /// Column j (1..d) of the boost B(p) with B e_0 = p:
+  /// (p_j, e_j + p_bar p_j / (1 + p_0)) with p_bar = (p_1..p_d).
+  static Mat boost_column(const Mat& p, int j) {
+    Mat c = p * (p(j, 0) / (1.0 + p(0, 0)));
+    c(0, 0) = p(j, 0);
+    c(j, 0) += 1.0;
+    return c;
+  }
+
+  int d_;
+};
+
+}  // namespace riembez
