@@ -497,12 +497,14 @@ GridSpec parse_grid(const CNode* n, const std::string& path, const GeneratorSpec
       }
       const std::string p = path;
       if (const CNode* v = n->find("n")) {
+        if (family.empty())
+          fail(v->loc, sub(p, "n"), "the manifold specs give the sizes: no n axis with a list of manifolds");
         grid.n = parse_axis<int>(*v, sub(p, "n"));
         const int lo = family == "SO" ? 2 : 1;
         for (std::size_t i = 0; i < grid.n.size(); ++i)
           if (grid.n[i] < lo)
             fail(value_loc(*v, i), sub(p, "n"),
-                 "must be >= " + std::to_string(lo) + " for " + (family == "SO" ? "SO(n)" : "R^n") + ", got " +
+                 "must be >= " + std::to_string(lo) + " for " + (family == "SO" ? "SO(n)" : family + " of size n") + ", got " +
                      std::to_string(grid.n[i]));
       }
       if (const CNode* v = n->find("N")) {
@@ -551,7 +553,7 @@ GridSpec parse_grid(const CNode* n, const std::string& path, const GeneratorSpec
   // Required axes and defaults (seeded: seed 1; n = 3).
   const Loc where = n && n->kind == CNode::Kind::Map ? n->loc : study_loc;
   auto has = [&](const std::string& a) { return std::find(axes.begin(), axes.end(), a) != axes.end(); };
-  if (has("n") && grid.n.empty()) grid.n = {3};
+  if (has("n") && grid.n.empty()) grid.n = {family.empty() ? 0 : 3};  // 0: a placeholder under a list of specs
   if (has("seeds") && grid.seeds.empty()) grid.seeds = {1};
   if (has("N") && grid.N.empty()) fail(where, sub(path, "N"), "missing (the number of points minus one)");
   if (has("sigma") && grid.sigma.empty()) fail(where, sub(path, "sigma"), "missing (the random-walk step)");
@@ -626,7 +628,7 @@ MethodSpec parse_method(const CNode& n, const std::string& path) {
 
 Json grid_json(const GridSpec& g) {
   Json j = Json::object();
-  if (!g.n.empty()) j["n"] = g.n;
+  if (!g.n.empty() && g.n != std::vector<int>{0}) j["n"] = g.n;  // {0}: the placeholder under a list of specs
   if (!g.N.empty()) j["N"] = g.N;
   if (!g.sigma.empty()) j["sigma"] = g.sigma;
   if (!g.h.empty()) j["h"] = g.h;
@@ -665,7 +667,11 @@ Json config_json(const SweepConfig& c, bool for_hash) {
     j["description"] = c.description;
     j["output"] = c.output;
   }
-  j["manifold"] = c.family;
+  if (c.specs.empty()) {
+    j["manifold"] = c.family;
+  } else {
+    j["manifold"] = c.specs;
+  }
   j["smoke"] = c.smoke;
   Json methods = Json::array();
   for (const MethodSpec& m : c.methods) {
@@ -756,8 +762,34 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
   }
   if (const CNode* v = root.find("description")) c.description = as_string(*v, "description");
   if (const CNode* v = root.find("manifold")) {
-    c.family = as_string(*v, "manifold");
-    if (c.family != "SO" && c.family != "R") fail(v->loc, "manifold", "expected SO or R, got '" + c.family + "'");
+    const std::vector<std::string> families = {"SO", "R", "S", "SPD", "H"};
+    auto spec_of = [&](const CNode& node, const std::string& where) {
+      const std::string text = as_string(node, where);
+      try {
+        return make_manifold(text)->name();
+      } catch (const InputError& e) {
+        fail(node.loc, where,
+             "expected a family (" + join(families) + ", sized by the grid's n) or a manifold spec (" +
+                 join(manifold_spec_forms()) + "), got '" + text + "': " + e.problem());
+      }
+      return std::string();
+    };
+    if (v->kind == CNode::Kind::Sequence) {
+      if (v->items.empty()) fail(v->loc, "manifold", "an empty list of manifolds");
+      for (std::size_t i = 0; i < v->items.size(); ++i) c.specs.push_back(spec_of(v->items[i], item("manifold", i)));
+      c.family = "";
+    } else {
+      const std::string text = as_string(*v, "manifold");
+      if (std::find(families.begin(), families.end(), text) != families.end()) {
+        c.family = text;
+      } else {
+        c.specs.push_back(spec_of(*v, "manifold"));
+        c.family = "";
+      }
+    }
+    for (std::size_t i = 0; i < c.specs.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (c.specs[i] == c.specs[j]) fail(v->loc, "manifold", "'" + c.specs[i] + "' is listed twice");
   }
   if (const CNode* v = root.find("output")) c.output = as_string(*v, "output");
 
@@ -858,10 +890,25 @@ std::string config_hash(const SweepConfig& config) {
   return "fnv1a64:" + fnv1a64_hex(config_json(config, true).dump());
 }
 
+std::string SweepConfig::family_spec(int n) const {
+  const std::string s = std::to_string(n);
+  return family == "SO" || family == "SPD" ? family + "(" + s + ")" : family + "^" + s;
+}
+
+namespace {
+/// The first size of a canonical spec: the n column of the tables.
+int first_size(const std::string& spec) {
+  const std::size_t i = spec.find_first_of("0123456789");
+  return i == std::string::npos ? 0 : std::stoi(spec.substr(i));
+}
+}  // namespace
+
 std::vector<Cell> expand_grid(const SweepConfig& config) {
   std::vector<Cell> cells;
-  auto manifold_name = [&](int n) {
-    return config.family == "SO" ? "SO(" + std::to_string(n) + ")" : "R^" + std::to_string(n);
+  auto manifold_name = [&](int n) { return config.family_spec(n); };
+  // The manifold axis: the family sized by n, or the listed specs (no n).
+  auto spaces = [&](int n) {
+    return config.specs.empty() ? std::vector<std::string>{manifold_name(n)} : config.specs;
   };
   for (std::size_t si = 0; si < config.studies.size(); ++si) {
     const StudySpec& s = config.studies[si];
@@ -890,14 +937,15 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
         break;
       }
       case GeneratorKind::RandomWalk:
-        for (int n : g.n)
+        for (int n0 : g.n)
+          for (const std::string& spec : spaces(n0))
           for (int N : g.N)
             for (double sigma : g.sigma)
               for (std::uint64_t seed : g.seeds) {
                 Cell c;
-                c.n = n;
+                c.n = config.specs.empty() ? n0 : first_size(spec);
                 c.N = N;
-                c.manifold = manifold_name(n);
+                c.manifold = spec;
                 c.sigma = sigma;
                 c.seed = seed;
                 push(c);
@@ -905,14 +953,15 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
         break;
       case GeneratorKind::Smooth: {
         const std::vector<int> Ns = s.generator.span ? std::vector<int>{0} : g.N;
-        for (int n : g.n)
+        for (int n0 : g.n)
+          for (const std::string& spec : spaces(n0))
           for (int N : Ns)
             for (double h : g.h)
               for (std::uint64_t seed : g.seeds) {
                 Cell c;
-                c.n = n;
+                c.n = config.specs.empty() ? n0 : first_size(spec);
                 c.N = s.generator.span ? static_cast<int>(std::lround(*s.generator.span / h)) : N;
-                c.manifold = manifold_name(n);
+                c.manifold = spec;
                 c.h = h;
                 c.seed = seed;
                 push(c);

@@ -200,9 +200,7 @@ struct CellOutput {
   bool failed = false;
 };
 
-ManifoldPtr manifold_of(const SweepConfig& config, const Cell& cell) {
-  return config.family == "SO" ? make_special_orthogonal(cell.n) : make_euclidean(cell.n);
-}
+ManifoldPtr manifold_of(const SweepConfig&, const Cell& cell) { return make_manifold(cell.manifold); }
 
 GeneratedData generate(const SweepConfig& config, const Cell& cell, const Manifold& M) {
   const GeneratorSpec& g = config.studies[static_cast<std::size_t>(cell.study)].generator;

@@ -959,6 +959,13 @@ class SaC2Exact : public Method {
            "kept, one square nonlinear system solved by Newton (block-tridiagonal analytic Jacobian)";
   }
   int min_N() const override { return flat::kMinSegments; }
+  // The Newton solve's Jacobians are written with the Lie-group formulas
+  // (dexp, Ad); the other symmetric spaces need them from the generic
+  // geometry, which is not built yet: their rows are `unsupported`.
+  void check_manifold(const Manifold& M) const override {
+    if (!(M.is<SpecialOrthogonal>() || M.is<Euclidean>()))
+      throw MethodError("sa-c2-exact runs on SO(n) and R^m, not " + M.name());
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

@@ -13,15 +13,21 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
   std::vector<KnotDefect> out;
   for (std::size_t i = 1; i + 1 < b.size(); ++i) {
     const CurveJet l = curve.jet(b[i], Side::Left);
-    const CurveJet r = curve.jet(b[i], Side::Right);
+    CurveJet r = curve.jet(b[i], Side::Right);
+    const Manifold& M = curve.manifold();
+    // Both jets are centred at gamma(t_i), the same point to rounding, but
+    // possibly in another representation (two bases of one plane on Gr):
+    // the right jet's vectors are moved to the left one's point (a
+    // zero-length transport, the identity up to rounding elsewhere), and all
+    // norms are taken in the metric at that point.
+    r.velocity = M.transport(r.value, l.value, r.velocity);
+    r.acceleration = M.transport(r.value, l.value, r.acceleration);
     KnotDefect d;
     d.t = b[i];
-    // Both jets are centred at gamma(t_i) (the same point to rounding), so the
-    // ambient vectors are directly comparable.
-    d.velocity_jump = (r.velocity - l.velocity).norm();
-    d.acceleration_jump = (r.acceleration - l.acceleration).norm();
-    d.acceleration_left = l.acceleration.norm();
-    d.acceleration_right = r.acceleration.norm();
+    d.velocity_jump = M.norm(l.value, Mat(r.velocity - l.velocity));
+    d.acceleration_jump = M.norm(l.value, Mat(r.acceleration - l.acceleration));
+    d.acceleration_left = M.norm(l.value, l.acceleration);
+    d.acceleration_right = M.norm(l.value, r.acceleration);
     out.push_back(d);
   }
   return out;
@@ -55,7 +61,8 @@ Quad gauss(const Curve& c, double a, double b, int& evals) {
   Quad q;
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
   for (int k = 0; k < kMsaGaussPoints; ++k) {
-    const double n = c.jet(mid + half * kGLx[k], Side::Right).acceleration.norm();
+    const CurveJet j = c.jet(mid + half * kGLx[k], Side::Right);
+    const double n = c.manifold().norm(j.value, j.acceleration);
     q.sq += kGLw[k] * n * n;
     q.abs += kGLw[k] * n;
   }

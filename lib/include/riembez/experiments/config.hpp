@@ -87,7 +87,14 @@ struct SweepConfig {
   std::string description;
   std::string source;       ///< the config file
   std::vector<std::string> files;  ///< the config file, then its bases
-  std::string family = "SO";       ///< manifold family: "SO" (SO(n)) or "R" (R^n)
+  /// `manifold:` either a family sized by the grid's n axis ("SO", "R",
+  /// "S", "SPD", "H": SO(n), R^n, S^n, SPD(n), H^n), or one spec or a list
+  /// of specs ("S^2", "Gr(4,2)", ...), each a value of the manifold axis
+  /// (then the grid has no n axis, and `specs` holds them, canonical).
+  std::string family = "SO";
+  std::vector<std::string> specs;
+  /// The spec of family sized n ("SO(3)", "S^2").
+  std::string family_spec(int n) const;
   std::vector<MethodSpec> methods;
   std::vector<StudySpec> studies;
   /// The metrics to report (default: all), in metric_columns() order; the
