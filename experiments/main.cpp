@@ -13,6 +13,7 @@
 // failing on valid data, e.g. a CutLocusError between non-consecutive points
 // deep inside sa-c1, or any other exception).
 #include <algorithm>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <iomanip>
@@ -27,6 +28,7 @@
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/experiments/sweep.hpp"
+#include "riembez/geometry/manifold.hpp"
 #include "riembez/methods/method.hpp"
 
 #ifndef RIEMBEZ_VERSION
@@ -87,10 +89,12 @@ Command add_methods(CLI::App& app) {
 // ------------------------------------------------------------ interpolate --
 
 struct InterpolateArgs {
-  std::string method, input, output, json, jets, format = "matrix";
+  std::string method, input, output, json, jets, format = "matrix", manifold;
   double t0 = 0.0, dt = 1.0;
-  bool t0_given = false, dt_given = false;
+  bool t0_given = false, dt_given = false, manifold_given = false;
   int samples = 0;  // 0: io::default_sample_count(N)
+  std::uint64_t max_input_bytes = riembez::io::kDefaultMaxInputBytes;
+  int max_n = riembez::io::kDefaultMaxN;
 };
 
 int interpolate(const InterpolateArgs& a) {
@@ -99,6 +103,15 @@ int interpolate(const InterpolateArgs& a) {
   const riembez::Method& method = riembez::MethodRegistry::builtin().get(a.method);
   io::DataReadOptions read_options;
   read_options.format = io::parse_data_format(a.format);
+  if (a.manifold_given) {
+    try {
+      read_options.manifold = riembez::make_manifold(a.manifold);
+    } catch (const riembez::InputError& e) {
+      throw riembez::InputError("--manifold", e.problem());
+    }
+  }
+  read_options.max_input_bytes = a.max_input_bytes;
+  read_options.max_n = a.max_n;
   if (a.t0_given) read_options.t0 = a.t0;
   if (a.dt_given) read_options.dt = a.dt;
   if (!a.json.empty() && a.json == a.output)
@@ -166,16 +179,29 @@ int interpolate(const InterpolateArgs& a) {
 Command add_interpolate(CLI::App& app) {
   auto args = std::make_shared<InterpolateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "interpolate", "Interpolate the rotations of a data CSV with one method; write the sampled curve (and a JSON summary)");
+      "interpolate", "Interpolate the points of a data CSV with one method; write the sampled curve (and a JSON summary)");
   cmd->footer(
-      "Data CSV: one point per line, an optional header line (a line with no numeric field), n*n numbers (a\n"
-      "row-major n x n rotation) or 1 + n*n (time first; times strictly increasing and uniformly spaced).\n"
-      "With --format quat: w,x,y,z or t,w,x,y,z (SO(3)). Outputs are written atomically: on bad input nothing\n"
-      "is written; if the method fails on valid data only the --json summary is written, with status \"error\".\n"
+      "Data CSV: one point per line, an optional header line (a line with no numeric field), the point's D numbers\n"
+      "or 1 + D (time first; times strictly increasing and uniformly spaced). Without --manifold the points are\n"
+      "rotations: D = n*n (a row-major n x n matrix, n read from the row length). With --manifold SPEC the point\n"
+      "matrix of SPEC row-major: D = m for R^m, n*n for SO(n). With --format quat: w,x,y,z or t,w,x,y,z (SO(3)).\n"
+      "--input - reads standard input. Outputs are written atomically: on bad input nothing is written; if the\n"
+      "method fails on valid data only the --json summary is written, with status \"error\".\n"
       "Exit codes: 0 success, 2 bad input or usage, 1 internal failure.");
   cmd->add_option("--method,-m", args->method, "Method name (see `riembez methods`)")->required();
-  cmd->add_option("--input,-i", args->input, "Data CSV")->required();
-  cmd->add_option("--output,-o", args->output, "Curve CSV to write: header t,m11,...,mnn, then K rows")->required();
+  cmd->add_option("--input,-i", args->input, "Data CSV ('-': standard input)")->required();
+  cmd->add_option("--output,-o", args->output,
+                  "Curve CSV to write: header t,x1,...,xD (vectors) or t,m11,...,mnn (square matrices), then K rows")
+      ->required();
+  cmd->add_option("--manifold", args->manifold,
+                  "The space of the data, e.g. SO(3), R^2 (default: SO(n), n read from the row length)")
+      ->each([args](const std::string&) { args->manifold_given = true; });
+  cmd->add_option("--max-input-bytes", args->max_input_bytes,
+                  "Refuse a data file (or stream) larger than this (default 1073741824, 1 GiB)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-n", args->max_n,
+                  "Refuse points with more rows or columns than this, e.g. SO(n) with n above it (default 64)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--json", args->json, "Summary JSON to write (method, n, N, status, control points, metrics, ...)");
   cmd->add_option("--jets", args->jets,
                   "CSV to write: t,side,speed,acceleration (exact one-sided jets) at the K sample times, and both "

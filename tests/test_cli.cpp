@@ -19,6 +19,7 @@
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
+#include "riembez/core/error.hpp"
 #include "riembez/geometry/manifold.hpp"
 #include "riembez/methods/method.hpp"
 #include "test_support.hpp"
@@ -113,6 +114,19 @@ class Cli : public ::testing::Test {
     const std::string out = (root / "log" / "stdout").string(), err = (root / "log" / "stderr").string();
     const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutSeconds) + " " + quote(RIEMBEZ_CLI) + " " +
                             args + " > " + quote(out) + " 2> " + quote(err);
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (r.code == 124) ADD_FAILURE() << "timed out after " << kTimeoutSeconds << " s: " << cmd;
+    r.out = read_file(out);
+    r.err = read_file(err);
+    return r;
+  }
+  /// Runs a bash command line (pipes, <(...)) under the same timeout.
+  RunResult run_bash(const std::string& script) {
+    const std::string out = (root / "log" / "stdout").string(), err = (root / "log" / "stderr").string();
+    const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutSeconds) + " bash -c " + quote(script) + " > " +
+                            quote(out) + " 2> " + quote(err);
     const int status = std::system(cmd.c_str());
     RunResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -437,6 +451,281 @@ TEST_F(Cli, MethodFailureOnValidDataExitsOneAndRecordsTheError) {
   EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("cut locus"));
   EXPECT_EQ(j["N"], 3);
   EXPECT_TRUE(j["control_points"].empty());
+}
+
+// ------------------------------------------------------- named spaces -----
+
+std::string numbers_line(const std::vector<double>& v, std::optional<double> t = std::nullopt) {
+  std::string s = t ? g17(*t) : "";
+  for (double x : v) s += (s.empty() ? "" : ",") + g17(x);
+  return s + "\n";
+}
+
+/// Splits a CSV text into its header and rows of numbers.
+std::pair<std::string, std::vector<std::vector<double>>> read_numbers(const std::string& text) {
+  std::istringstream in(text);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string l; std::getline(in, l);) {
+    std::vector<double> v;
+    std::stringstream ss(l);
+    for (std::string f; std::getline(ss, f, ',');) v.push_back(std::strtod(f.c_str(), nullptr));
+    rows.push_back(v);
+  }
+  return {header, rows};
+}
+
+TEST_F(Cli, InterpolatesR3DataNamedWithManifold) {
+  // Points of R^3 along a curve that is not a straight line.
+  std::vector<std::vector<double>> x;
+  for (int k = 0; k < 5; ++k) x.push_back({std::cos(0.7 * k), std::sin(0.7 * k), 0.3 * k * k});
+  std::string text = "t,x,y,z\n";
+  for (int k = 0; k < 5; ++k) text += numbers_line(x[static_cast<std::size_t>(k)], 1.0 + 0.5 * k);
+  write_file(input, text);
+  const RunResult r = interpolate("sa-c1", "--manifold 'R^3' --samples 9");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto [header, rows] = read_numbers(read_file(curve));
+  EXPECT_EQ(header, "t,x1,x2,x3");
+  ASSERT_EQ(rows.size(), 9u);
+  for (std::size_t j = 0; j < 9; ++j) {
+    ASSERT_EQ(rows[j].size(), 4u);
+    EXPECT_NEAR(rows[j][0], 1.0 + 0.25 * static_cast<double>(j), 1e-15);
+    if (j % 2 == 0) {
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(rows[j][1 + i], x[j / 2][static_cast<std::size_t>(i)], 1e-12) << j;
+    }
+  }
+  // Between knots the curve is not the chord (a nontrivial interpolant).
+  double off = 0.0;
+  for (int i = 0; i < 3; ++i) off += std::abs(rows[1][1 + i] - 0.5 * (x[0][i] + x[1][i]));
+  EXPECT_GT(off, 1e-3);
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(j["manifold"], "R^3");
+  EXPECT_TRUE(j["n"].is_null()) << "n is SO(n)'s";
+  EXPECT_EQ(j["N"], 4);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["control_points"][0]["matrix"].size(), 3u) << "3 x 1";
+  EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
+}
+
+TEST_F(Cli, So3NamedEqualsTheDefault) {
+  const auto R = smooth_data(5);
+  std::string text = header();
+  for (int k = 0; k < 5; ++k) text += data_line(R[static_cast<std::size_t>(k)], 0.5 * k);
+  write_file(input, text);
+  ASSERT_EQ(interpolate("sa-c2-exact", "--samples 21").code, 0);
+  const std::string curve_default = read_file(curve);
+  const nlohmann::json json_default = nlohmann::json::parse(read_file(summary));
+  const RunResult r = interpolate("sa-c2-exact", "--samples 21 --manifold 'SO(3)'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_file(curve), curve_default) << "bit-identical curve";
+  nlohmann::json json_named = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(json_named["manifold"], "SO(3)");
+  EXPECT_EQ(json_named["n"], 3);
+  for (nlohmann::json* j : {&json_named, const_cast<nlohmann::json*>(&json_default)}) {
+    (*j)["construct_s"] = nullptr;  // timings differ between runs
+    (*j)["metrics"].erase("construct_s");
+    (*j)["metrics"].erase("eval_ns");
+  }
+  EXPECT_EQ(json_named, json_default);
+}
+
+TEST_F(Cli, NamedSpaceBadInputExitsTwoAndWritesNothing) {
+  struct Case {
+    std::string spec, text;
+    int line;
+    std::string problem;
+  };
+  const std::vector<Case> cases = {
+      {"R^3", "x,y,z\n1,2,3\n1,2\n", 3, "wrong number of fields"},
+      {"R^3", "x,y,z\n1,2\n", 2, "expected 3 or 4 fields for R^3, got 2"},
+      {"R^3", "1,2,3\n1,nan,3\n", 2, "field 2 is NaN"},
+      {"SO(3)", "1,0,0,0,1,0,0,0,1\n1,0,0,0,1.01,0,0,0,1\n", 2, "not a point of SO(3)"},
+      {"SO(3)", "1,0,0,0\n", 1, "expected 9 or 10 fields for SO(3), got 4"},
+      {"SO(3)", "1,0,0,0,1,0,0,0,1\n1,0,0,0,-1,0,0,0,-1\n", 2, "cut locus"},
+  };
+  for (const Case& c : cases) {
+    write_file(input, c.text);
+    const RunResult r = interpolate("sa-c1", "--manifold " + quote(c.spec));
+    EXPECT_EQ(r.code, 2) << c.spec << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(input + ":" + std::to_string(c.line) + ": ")) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.problem)) << r.err;
+    EXPECT_TRUE(outputs().empty()) << c.spec << " " << c.problem;
+  }
+}
+
+TEST_F(Cli, UnknownManifoldExitsTwo) {
+  write_file(input, data_line(Mat::Identity(3, 3)));
+  for (const std::string spec : {"Q(3)", "SO(x)", "R^", ""}) {
+    const RunResult r = interpolate("sa-c1", "--manifold " + quote(spec));
+    EXPECT_EQ(r.code, 2) << spec << ": " << r.err;
+    EXPECT_THAT(r.err, AllOf(StartsWith("riembez: error: --manifold: "), HasSubstr(spec))) << r.err;
+    EXPECT_TRUE(outputs().empty());
+  }
+  const RunResult r = interpolate("sa-c1", "--manifold 'R^4' --format quat");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--format: quaternions are SO(3) data"));
+}
+
+// The spaces of the geometry redesign, end to end; each case skips until
+// make_manifold knows its space. SO(3) runs today, so the test is known to work.
+struct SpaceBadInput {
+  const char* name;
+  const char* spec;
+  std::vector<double> good, bad;  // row-major point matrices
+};
+
+void PrintTo(const SpaceBadInput& c, std::ostream* os) { *os << c.name; }
+
+std::vector<SpaceBadInput> space_bad_inputs() {
+  const double c = std::cos(0.3), s = std::sin(0.3), ch = std::cosh(0.4), sh = std::sinh(0.4);
+  return {
+      {"So3NotOrthogonal", "SO(3)", {1, 0, 0, 0, c, -s, 0, s, c}, {1, 0, 0, 0, 1, 1e-6, 0, 0, 1}},
+      {"SphereNotUnit", "S^2", {c, s, 0}, {1, 1e-4, 0}},
+      {"SpdNotSymmetric", "SPD(3)", {2, 0.5, 0, 0.5, 1, 0.1, 0, 0.1, 3}, {2, 0.5, 0, 0.4, 1, 0.1, 0, 0.1, 3}},
+      {"SpdNotPositiveDefinite", "SPD(3)", {2, 0.5, 0, 0.5, 1, 0.1, 0, 0.1, 3}, {1, 2, 0, 2, 1, 0, 0, 0, 1}},
+      {"GrassmannNotOrthonormal", "Gr(4,2)", {c, 0, 0, 1, s, 0, 0, 0}, {1, 0.1, 0, 1, 0, 0, 0, 0}},
+      {"HyperbolicOffTheHyperboloid", "H^2", {ch, sh, 0}, {ch + 1e-4, sh, 0}},
+      {"HyperbolicLowerSheet", "H^2", {ch, sh, 0}, {-ch, sh, 0}},
+  };
+}
+
+class CliSpaceBadInput : public Cli, public ::testing::WithParamInterface<SpaceBadInput> {};
+
+TEST_P(CliSpaceBadInput, BadPointAndWrongFieldCountExitTwoNamingTheLine) {
+  const SpaceBadInput& c = GetParam();
+  try {
+    (void)make_manifold(c.spec);
+  } catch (const InputError&) {
+    GTEST_SKIP() << "make_manifold does not know " << c.spec << " yet";
+  }
+  std::vector<double> short_point = c.good;
+  short_point.pop_back();
+  const std::string D = std::to_string(c.good.size()), D1 = std::to_string(c.good.size() + 1);
+  const std::vector<std::pair<std::string, std::string>> texts = {
+      {"header\n" + numbers_line(c.good, 0) + numbers_line(c.good, 1) + numbers_line(c.bad, 2), "4: not a point of " + std::string(c.spec)},
+      {"header\n" + numbers_line(short_point), "2: expected " + D + " or " + D1 + " fields for " + c.spec},
+      {numbers_line(c.good) + numbers_line(short_point), "2: wrong number of fields"},
+  };
+  for (const auto& [text, problem] : texts) {
+    write_file(input, text);
+    const RunResult r = interpolate("sa-c1", "--manifold " + quote(c.spec));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(input + ":" + problem)) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(outputs().empty());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, CliSpaceBadInput, ::testing::ValuesIn(space_bad_inputs()),
+                         [](const ::testing::TestParamInfo<SpaceBadInput>& info) { return std::string(info.param.name); });
+
+// ------------------------------------------------------- hostile input -----
+
+TEST_F(Cli, StandardInputAndProcessSubstitution) {
+  const auto R = smooth_data(5);
+  std::string text = header();
+  for (int k = 0; k < 5; ++k) text += data_line(R[static_cast<std::size_t>(k)], 0.5 * k);
+  write_file(input, text);
+  ASSERT_EQ(interpolate("sa-c1", "--samples 9").code, 0);
+  const std::string expected = read_file(curve);
+  fs::remove(curve);
+  fs::remove(summary);
+  const std::string cli = quote(RIEMBEZ_CLI);
+  for (const std::string& how : {
+           "cat " + quote(input) + " | " + cli + " interpolate -m sa-c1 -i - -o " + quote(curve) + " -K 9",
+           cli + " interpolate -m sa-c1 -i - -o " + quote(curve) + " -K 9 < " + quote(input),
+           cli + " interpolate -m sa-c1 -i <(cat " + quote(input) + ") -o " + quote(curve) + " -K 9",
+       }) {
+    const RunResult r = run_bash(how);
+    EXPECT_EQ(r.code, 0) << how << "\n" << r.err;
+    EXPECT_EQ(read_file(curve), expected) << how;
+    fs::remove(curve);
+  }
+  // A bad line read from a pipe is named as standard input's.
+  const RunResult r = run_bash("printf '1,0,0,0,1,0,0,0,1\\n1,0\\n' | " + cli + " interpolate -m sa-c1 -i - -o " + quote(curve));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("<stdin>:2: "));
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(Cli, UnboundedAndOversizedInputStopAtTheCap) {
+  const std::string cli = quote(RIEMBEZ_CLI), out = " -o " + quote(curve);
+  // A device, not a file: refused without reading.
+  RunResult r = run(std::string("interpolate -m sa-c1 -i /dev/zero") + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("/dev/zero: cannot read the data file: it is a character device"));
+  // Zeros through a pipe: not text.
+  r = run_bash("head -c 100000000 /dev/zero | " + cli + " interpolate -m sa-c1 -i -" + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("<stdin>:1: a NUL byte"));
+  // An endless stream of valid points: cut off at the cap.
+  r = run_bash("yes 1,0,0,0,1,0,0,0,1 | " + cli + " interpolate -m sa-c1 -i - --max-input-bytes 1000000" + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, AllOf(HasSubstr("<stdin>: more than 1000000 bytes of input"), HasSubstr("--max-input-bytes")));
+  // A regular file over the cap: refused before reading; a pipe exactly at the cap is fine.
+  std::string text;
+  for (const Mat& m : smooth_data(5)) text += data_line(m);
+  write_file(input, text);
+  r = interpolate("sa-c1", "--max-input-bytes " + std::to_string(text.size() - 1));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(input + ": the file has " + std::to_string(text.size()) + " bytes"));
+  EXPECT_TRUE(outputs().empty());
+  r = run_bash("cat " + quote(input) + " | " + cli + " interpolate -m sa-c1 -i - --max-input-bytes " +
+               std::to_string(text.size()) + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove(curve);
+  r = run_bash("cat " + quote(input) + " | " + cli + " interpolate -m sa-c1 -i - --max-input-bytes " +
+               std::to_string(text.size() - 1) + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(outputs().empty());
+}
+
+TEST_F(Cli, DirectoryAndSizeCapOptions) {
+  RunResult r = run("interpolate -m sa-c1 -i " + quote((root / "in").string()) + " -o " + quote(curve));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("it is a directory"));
+  // 65 x 65 fields: above the default --max-n of 64, accepted with --max-n 65.
+  std::string text;
+  for (int k = 0; k < 4; ++k) text += data_line(Mat::Identity(65, 65));
+  write_file(input, text);
+  r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, AllOf(HasSubstr(input + ":1: 4225 fields imply SO(65)"), HasSubstr("--max-n")));
+  EXPECT_TRUE(outputs().empty());
+  // Three points are too few for sa-c1: that message shows the reader accepted
+  // them (running a method on SO(65) would take long).
+  write_file(input, text.substr(0, text.size() / 4 * 3));
+  r = interpolate("sa-c1", "--max-n 65");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(input + ": method 'sa-c1' needs at least 4 data points")) << r.err;
+  for (const char* bad : {"--max-n 0", "--max-n x", "--max-input-bytes 0", "--max-input-bytes -5"})
+    EXPECT_EQ(interpolate("sa-c1", bad).code, 2) << bad;
+}
+
+TEST_F(Cli, LoneCrLineEndsAndOverflowingTimes) {
+  const auto R = smooth_data(5);
+  std::string text = header();
+  for (int k = 0; k < 5; ++k) {
+    std::string l = data_line(R[static_cast<std::size_t>(k)], 0.5 * k);
+    l.back() = '\r';
+    text += l;
+  }
+  write_file(input, text);
+  RunResult r = interpolate("sa-c1", "--samples 9");
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove(curve);
+  fs::remove(summary);
+  text.insert(text.rfind('\r', text.size() - 2) + 1, "1,2,3\r");  // a short line 6
+  write_file(input, text);
+  r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(input + ":6: wrong number of fields")) << r.err;
+  write_file(input, data_line(R[0], -1e308) + data_line(R[1], 0) + data_line(R[2], 1e308) + data_line(R[3], 1.5e308));
+  r = interpolate("sa-c1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(input + ":4: the times span")) << r.err;
+  EXPECT_TRUE(outputs().empty());
 }
 
 // ------------------------------------------------------- other commands ----

@@ -407,6 +407,352 @@ TEST(IoCheckDataForMethod, TooFewPointsNamesMethodAndMinimum) {
   EXPECT_NO_THROW(io::check_data_for_method(enough, m));
 }
 
+// ------------------------------------------------------- named spaces -----
+
+io::DataReadOptions on(const std::string& spec) {
+  io::DataReadOptions opt;
+  opt.manifold = make_manifold(spec);
+  return opt;
+}
+
+/// One data line of numbers (17 digits), the time first if given.
+std::string numbers_line(const std::vector<double>& v, std::optional<double> t = std::nullopt) {
+  std::string s = t ? io::format_double(*t) : "";
+  for (double x : v) s += (s.empty() ? "" : ",") + io::format_double(x);
+  return s + "\n";
+}
+
+TEST(IoReadDataCsvNamed, EuclideanPointsAreColumnVectors) {
+  const std::string text = "t,x,y,z\n" + numbers_line({1, 2, 3}, 0.0) + numbers_line({2, 2, 3}, 0.5) +
+                           numbers_line({-1, 0.25, 1e-3}, 1.0);
+  const io::DataSet d = io::parse_data_csv(text, "r3.csv", on("R^3"));
+  ASSERT_TRUE(d.manifold);
+  EXPECT_EQ(d.manifold->name(), "R^3");
+  EXPECT_EQ(d.n, 0) << "n is SO(n)'s";
+  EXPECT_TRUE(d.has_time_column);
+  EXPECT_EQ(d.lines, (std::vector<int>{2, 3, 4}));
+  EXPECT_EQ(d.dt, 0.5);
+  ASSERT_EQ(d.points.size(), 3u);
+  EXPECT_EQ(d.points[2], (Mat(3, 1) << -1, 0.25, 1e-3).finished());
+  const InterpolationProblem p = io::make_problem(d);
+  EXPECT_EQ(p.manifold->name(), "R^3");
+  EXPECT_EQ(p.points, d.points);
+  // Without the time column.
+  const io::DataSet e = io::parse_data_csv(numbers_line({1, 2}) + numbers_line({3, 4}), "r2.csv", on("R^2"));
+  EXPECT_FALSE(e.has_time_column);
+  EXPECT_EQ(e.points[1], (Mat(2, 1) << 3, 4).finished());
+}
+
+TEST(IoReadDataCsvNamed, So3NamedEqualsTheDefault) {
+  for (const std::string& text : {data_text(sample_rotations(5)), "h\n" + data_text(sample_rotations(5), 2.0, 0.5)}) {
+    const io::DataSet a = io::parse_data_csv(text, "d.csv");
+    const io::DataSet b = io::parse_data_csv(text, "d.csv", on("SO(3)"));
+    EXPECT_EQ(b.manifold->name(), "SO(3)");
+    EXPECT_EQ(a.manifold->name(), "SO(3)");
+    EXPECT_EQ(b.n, 3);
+    EXPECT_EQ(a.n, 3);
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.times, b.times);
+    EXPECT_EQ(a.lines, b.lines);
+    EXPECT_EQ(a.t0, b.t0);
+    EXPECT_EQ(a.dt, b.dt);
+    EXPECT_EQ(a.has_time_column, b.has_time_column);
+  }
+  // A named SO(2) takes 4 fields, as the default does.
+  EXPECT_EQ(io::parse_data_csv(line(Mat::Identity(2, 2)), "d.csv", on("SO(2)")).n, 2);
+}
+
+TEST(IoReadDataCsvNamed, WrongFieldCountNamesTheSpace) {
+  InputError e = parse_error("h\n" + numbers_line({1, 2}), on("R^3"));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("expected 3 or 4 fields for R^3"), HasSubstr("got 2")));
+  e = parse_error(numbers_line({1, 2, 3, 4, 5}), on("R^3"));
+  EXPECT_THAT(e.problem(), HasSubstr("got 5"));
+  // SO(3) named: 9 or 10, never a guess from the row length.
+  e = parse_error(line(Mat::Identity(2, 2)), on("SO(3)"));
+  EXPECT_EQ(e.where(), "data.csv:1");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("expected 9 or 10 fields for SO(3)"), HasSubstr("got 4")));
+  // A later line with another width.
+  e = parse_error(numbers_line({1, 2, 3}) + "\n" + numbers_line({1, 2, 3}, 1.0), on("R^3"));
+  EXPECT_EQ(e.where(), "data.csv:3");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("wrong number of fields"), HasSubstr("expected 3"), HasSubstr("R^3"),
+                                 HasSubstr("line 1"), HasSubstr("got 4")));
+}
+
+TEST(IoReadDataCsvNamed, BadPointsNameLineAndSpace) {
+  InputError e = parse_error(numbers_line({1, 2, 3}) + "1,nan,3\n", on("R^3"));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("field 2"), HasSubstr("NaN")));
+  e = parse_error(line(Mat::Identity(3, 3)) + "1,0,0,0,1.01,0,0,0,1\n", on("SO(3)"));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("not a point of SO(3)"), HasSubstr("orthogonal")));
+  e = parse_error(line(Mat::Identity(3, 3)) + "1,0,0,0,1,0,0,0,-1\n", on("SO(3)"));
+  EXPECT_THAT(e.problem(), HasSubstr("not a point of SO(3)"));
+  // check_point's tolerance is 1e-9: 1e-8 off is refused, 1e-11 accepted.
+  EXPECT_THAT(parse_error("1,0,0,0,1.00000001,0,0,0,1\n", on("SO(3)")).problem(), HasSubstr("not a point of SO(3)"));
+  EXPECT_NO_THROW((void)io::parse_data_csv("1,0,0,0,1.00000000001,0,0,0,1\n", "d.csv", on("SO(3)")));
+}
+
+TEST(IoReadDataCsvNamed, ConsecutiveCutLocusPointsNameBothLines) {
+  const Mat Rx = (Mat(3, 3) << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();  // pi about x
+  const InputError e = parse_error(line(Mat::Identity(3, 3)) + "\n" + line(Rx), on("SO(3)"));
+  EXPECT_EQ(e.where(), "data.csv:3");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("lines 1 and 3"), HasSubstr("cut locus"), HasSubstr("SO(3)")));
+}
+
+TEST(IoReadDataCsvNamed, QuaternionsOnlyForSo3) {
+  io::DataReadOptions opt = on("SO(3)");
+  opt.format = io::DataFormat::Quaternion;
+  const io::DataSet d = io::parse_data_csv("1,0,0,0\n" + numbers_line({std::cos(0.3), 0, 0, std::sin(0.3)}), "q.csv", opt);
+  EXPECT_EQ(d.n, 3);
+  EXPECT_MAT_NEAR(d.points[1], rot(0.6, Eigen::Vector3d(0, 0, 1)), 1e-15);
+  EXPECT_EQ(d.manifold->name(), "SO(3)");
+  opt = on("R^4");
+  opt.format = io::DataFormat::Quaternion;
+  const InputError e = parse_error("1,0,0,0\n", opt);
+  EXPECT_EQ(e.where(), "--format");
+  EXPECT_THAT(e.problem(), HasSubstr("R^4"));
+}
+
+TEST(IoReadDataCsvNamed, SpacesAboveTheSizeCapAreRefused) {
+  InputError e = parse_error("1\n", on("SO(65)"));
+  EXPECT_EQ(e.where(), "--manifold");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("SO(65)"), HasSubstr("64"), HasSubstr("--max-n")));
+  EXPECT_EQ(parse_error("1\n", on("R^100")).where(), "--manifold");
+  io::DataReadOptions opt = on("R^100");
+  opt.max_n = 100;
+  EXPECT_EQ(io::parse_data_csv(numbers_line(std::vector<double>(100, 0.5)), "d.csv", opt).points[0].rows(), 100);
+}
+
+// The spaces of the geometry redesign: the reader is generic, so these run
+// as soon as make_manifold knows the space (each test skips until then).
+
+ManifoldPtr known_manifold(const std::string& spec) {
+  try {
+    return make_manifold(spec);
+  } catch (const InputError&) {
+    return nullptr;
+  }
+}
+
+#define REQUIRE_MANIFOLD(spec)                                                                  \
+  if (!known_manifold(spec)) GTEST_SKIP() << "make_manifold does not know " << (spec) << " yet"; \
+  static_assert(true)
+
+/// The row-major numbers of a point matrix.
+std::vector<double> row_major(const Mat& P) {
+  std::vector<double> v;
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    for (Eigen::Index j = 0; j < P.cols(); ++j) v.push_back(P(i, j));
+  return v;
+}
+
+struct SpaceCase {
+  const char* name;
+  const char* spec;
+  std::vector<Mat> good;  // valid consecutive points
+  Mat bad;                // not a point of the space
+};
+
+void PrintTo(const SpaceCase& c, std::ostream* os) { *os << c.name; }
+
+Mat column(std::initializer_list<double> v) {
+  Mat m(static_cast<Eigen::Index>(v.size()), 1);
+  Eigen::Index i = 0;
+  for (double x : v) m(i++, 0) = x;
+  return m;
+}
+
+std::vector<SpaceCase> space_cases() {
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  const double ch = std::cosh(0.4), sh = std::sinh(0.4);
+  const Mat spd1 = (Mat(3, 3) << 2, 0.5, 0, 0.5, 1, 0.1, 0, 0.1, 3).finished();
+  const Mat spd2 = (Mat(3, 3) << 1, 0, 0, 0, 2, 0, 0, 0, 0.5).finished();
+  Mat gr1 = Mat::Zero(4, 2), gr2 = Mat::Zero(4, 2);
+  gr1(0, 0) = gr1(1, 1) = 1;
+  gr2(0, 0) = c, gr2(2, 0) = s, gr2(1, 1) = 1;
+  Mat gr_bad = gr1;
+  gr_bad(0, 1) = 0.1;  // columns not orthogonal
+  Mat gr_long = gr1;
+  gr_long(1, 1) = 1.1;  // a column not of unit length
+  // SO(3) runs today, so the test bodies are known to work before the others land.
+  return {
+      {"So3NotOrthogonal", "SO(3)", {rot(0.1, Eigen::Vector3d(0, 0, 1)), rot(0.4, Eigen::Vector3d(1, 0, 0))},
+       (Mat(3, 3) << 1, 0, 0, 0, 1, 1e-6, 0, 0, 1).finished()},
+      {"SphereNotUnit", "S^2", {column({1, 0, 0}), column({c, s, 0})}, column({1, 1e-4, 0})},
+      {"SphereZero", "S^2", {column({1, 0, 0}), column({c, s, 0})}, column({0, 0, 0})},
+      {"SpdNotSymmetric", "SPD(3)", {spd1, spd2}, (Mat(3, 3) << 2, 0.5, 0, 0.4, 1, 0.1, 0, 0.1, 3).finished()},
+      {"SpdNotPositiveDefinite", "SPD(3)", {spd1, spd2}, (Mat(3, 3) << 1, 2, 0, 2, 1, 0, 0, 0, 1).finished()},
+      {"GrassmannNotOrthogonal", "Gr(4,2)", {gr1, gr2}, gr_bad},
+      {"GrassmannNotUnit", "Gr(4,2)", {gr1, gr2}, gr_long},
+      {"HyperbolicOffTheHyperboloid", "H^2", {column({1, 0, 0}), column({ch, sh, 0})}, column({ch + 1e-4, sh, 0})},
+      {"HyperbolicLowerSheet", "H^2", {column({1, 0, 0}), column({ch, sh, 0})}, column({-ch, sh, 0})},
+  };
+}
+
+class IoReadDataCsvSpaces : public ::testing::TestWithParam<SpaceCase> {};
+
+TEST_P(IoReadDataCsvSpaces, GoodPointsReadBadPointNamesItsLine) {
+  const SpaceCase& c = GetParam();
+  REQUIRE_MANIFOLD(c.spec);
+  const io::DataReadOptions opt = on(c.spec);
+  const std::string good = numbers_line(row_major(c.good[0]), 0.0) + numbers_line(row_major(c.good[1]), 1.0);
+  const io::DataSet d = io::parse_data_csv("header\n" + good, "d.csv", opt);
+  EXPECT_EQ(d.manifold->name(), c.spec);
+  ASSERT_EQ(d.points.size(), 2u);
+  EXPECT_EQ(d.points[1], c.good[1]) << "row-major, 17 digits";
+  const InputError e = parse_error("header\n" + good + "\n" + numbers_line(row_major(c.bad), 2.0), opt);
+  EXPECT_EQ(e.where(), "data.csv:5");
+  EXPECT_THAT(e.problem(), HasSubstr(std::string("not a point of ") + c.spec));
+}
+
+TEST_P(IoReadDataCsvSpaces, WrongFieldCount) {
+  const SpaceCase& c = GetParam();
+  REQUIRE_MANIFOLD(c.spec);
+  const std::size_t D = static_cast<std::size_t>(c.good[0].size());
+  std::vector<double> short_line = row_major(c.good[0]);
+  short_line.pop_back();
+  InputError e = parse_error("header\n" + numbers_line(short_line), on(c.spec));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("expected " + std::to_string(D) + " or " + std::to_string(D + 1) +
+                                           " fields for " + c.spec),
+                                 HasSubstr("got " + std::to_string(D - 1))));
+  std::vector<double> long_line = row_major(c.good[0]);
+  long_line.push_back(0.0);
+  long_line.push_back(0.0);
+  EXPECT_THAT(parse_error(numbers_line(long_line), on(c.spec)).problem(), HasSubstr("got " + std::to_string(D + 2)));
+}
+
+INSTANTIATE_TEST_SUITE_P(All, IoReadDataCsvSpaces, ::testing::ValuesIn(space_cases()),
+                         [](const ::testing::TestParamInfo<SpaceCase>& info) { return std::string(info.param.name); });
+
+TEST(IoReadDataCsvSpacesCutLocus, AntipodesOnTheSphereAndPerpendicularPlanes) {
+  REQUIRE_MANIFOLD("S^2");
+  InputError e = parse_error(numbers_line({0, 0, 1}) + numbers_line({0, 0, -1}), on("S^2"));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("lines 1 and 2"), HasSubstr("cut locus")));
+  REQUIRE_MANIFOLD("Gr(4,2)");
+  // span(e1, e2) and span(e3, e4): both principal angles are pi/2.
+  e = parse_error(numbers_line({1, 0, 0, 1, 0, 0, 0, 0}) + numbers_line({0, 0, 0, 0, 1, 0, 0, 1}), on("Gr(4,2)"));
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), HasSubstr("cut locus"));
+}
+
+// --------------------------------------------------- hostile input ---------
+
+TEST(IoReadDataCsvHostile, LoneCrEndsALineAndLinesCountIt) {
+  const auto R = sample_rotations();
+  std::string text = "t,a,b,c,d,e,f,g,h,i\r";
+  for (std::size_t k = 0; k < R.size(); ++k) {
+    std::string l = line(R[k], static_cast<double>(k));
+    l.back() = '\r';  // old Mac line ends
+    text += l;
+  }
+  const io::DataSet d = io::parse_data_csv(text, "cr.csv");
+  EXPECT_EQ(d.N(), 3);
+  EXPECT_EQ(d.lines, (std::vector<int>{2, 3, 4, 5}));
+  // Mixed ends: "\r\n" is one break, "\r" and "\n" one each, "\r\r" two (a blank line).
+  const std::string mixed = line(R[0]).substr(0, line(R[0]).size() - 1) + "\r\n" +
+                            line(R[1]).substr(0, line(R[1]).size() - 1) + "\r\r" + line(R[2]) + "1,0,0\r";
+  const InputError e = parse_error(mixed);
+  EXPECT_EQ(e.where(), "data.csv:5") << "the short line is the fifth";
+}
+
+TEST(IoReadDataCsvHostile, CrlfAcrossTheReadChunkIsOneLineBreak) {
+  // The file reader reads 64 KiB chunks; put a "\r" last in the first chunk
+  // and its "\n" first in the second: still one line break.
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  const auto R = sample_rotations(4);
+  std::string body;
+  for (int k = 0; k < 700; ++k) {
+    std::string l = line(R[static_cast<std::size_t>(k % 4)]);
+    l.insert(l.size() - 1, "\r");
+    body += l;
+  }
+  const std::string head = "header";
+  std::size_t cr = std::string::npos;
+  for (std::size_t p = body.find('\r'); p != std::string::npos && head.size() + 2 + p <= kChunk - 1; p = body.find('\r', p + 1))
+    cr = p;
+  ASSERT_NE(cr, std::string::npos);
+  const std::string text = head + std::string(kChunk - 1 - (head.size() + 2 + cr), ' ') + "\r\n" + body;
+  ASSERT_EQ(text[kChunk - 1], '\r');
+  ASSERT_EQ(text[kChunk], '\n');
+  const testing::TempDir tmp("riembez-test-io-chunk");
+  const io::DataSet d = io::read_data_csv(tmp.write("d.csv", text));
+  EXPECT_EQ(d.N(), 699);
+  EXPECT_EQ(d.lines.back(), 701) << "no extra line at the chunk boundary";
+  EXPECT_EQ(d.lines, io::parse_data_csv(text, "d.csv").lines);
+}
+
+TEST(IoReadDataCsvHostile, FieldCountAboveTheSizeCap) {
+  // 65 x 65 = 4225 fields: SO(65), above the default cap of 64.
+  std::string l = "1";
+  for (int i = 1; i < 65 * 65; ++i) l += ",0";
+  InputError e = parse_error(l + "\n");
+  EXPECT_EQ(e.where(), "data.csv:1");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("4225 fields imply SO(65)"), HasSubstr("--max-n")));
+  io::DataReadOptions opt;
+  opt.max_n = 65;
+  EXPECT_THAT(parse_error(l + "\n", opt).problem(), HasSubstr("not a rotation")) << "the cap raised, the count is read";
+  // A million fields: refused from the count alone, without splitting them.
+  std::string huge = "0";
+  for (int i = 1; i < 1000 * 1000; ++i) huge += ",0";
+  EXPECT_THAT(parse_error(huge + "\n").problem(), HasSubstr("imply SO(1000)"));
+  EXPECT_THAT(parse_error(huge + ",0,0\n").problem(), HasSubstr("cannot infer n"));
+}
+
+TEST(IoReadDataCsvHostile, TimesWhoseSpanOverflows) {
+  const auto R = sample_rotations(3);
+  InputError e = parse_error(line(R[0], -1e308) + line(R[1], 0.0) + line(R[2], 1e308));
+  EXPECT_EQ(e.where(), "data.csv:3");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("overflows"), HasSubstr("line 1")));
+  io::DataReadOptions opt;
+  opt.t0 = 1e308;
+  opt.dt = 1e308;
+  e = parse_error(data_text(R), opt);
+  EXPECT_EQ(e.where(), "--dt");
+  EXPECT_THAT(e.problem(), HasSubstr("overflows"));
+  // dt below the rounding of t0: the knots would coincide.
+  opt.t0 = 1e20;
+  opt.dt = 1e-10;
+  EXPECT_THAT(parse_error(data_text(R), opt).problem(), HasSubstr("not distinct"));
+  // Large but finite spans are fine.
+  EXPECT_NO_THROW((void)io::parse_data_csv(line(R[0], -1e307) + line(R[1], 0.0) + line(R[2], 1e307), "d.csv"));
+}
+
+TEST(IoReadDataCsvHostile, NulBytesAndLongFieldsInMessages) {
+  const auto R = sample_rotations(2);
+  std::string text = line(R[0]) + "1,0";
+  text += std::string(1, '\0');
+  text += "0,0\n";
+  InputError e = parse_error(text);
+  EXPECT_EQ(e.where(), "data.csv:2");
+  EXPECT_THAT(e.problem(), HasSubstr("NUL byte"));
+  // A field of junk is quoted short and escaped.
+  const std::string junk = "\x1b[2J" + std::string(5000, 'x');
+  e = parse_error(junk + ",0,0,0,1,0,0,0,1\n");
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr("'\\x1b[2Jxxx"), HasSubstr("(5004 bytes, first 40 shown)")));
+  EXPECT_LT(e.problem().size(), 200u);
+}
+
+TEST(IoReadDataCsvHostile, OversizedFilesAndNonFiles) {
+  const testing::TempDir tmp("riembez-test-io-cap");
+  const std::string text = data_text(sample_rotations(4));
+  const std::string path = tmp.write("d.csv", text);
+  io::DataReadOptions opt;
+  opt.max_input_bytes = text.size();
+  EXPECT_EQ(io::read_data_csv(path, opt).N(), 3) << "exactly at the cap is fine";
+  opt.max_input_bytes = text.size() - 1;
+  InputError e = input_error_of([&] { (void)io::read_data_csv(path, opt); });
+  EXPECT_EQ(e.where(), path);
+  EXPECT_THAT(e.problem(), AllOf(HasSubstr(std::to_string(text.size()) + " bytes"), HasSubstr("--max-input-bytes")));
+  e = input_error_of([&] { (void)io::read_data_csv("/dev/zero"); });
+  EXPECT_EQ(e.where(), "/dev/zero");
+  EXPECT_THAT(e.problem(), HasSubstr("character device, not a regular file or a pipe"));
+  e = input_error_of([&] { (void)io::read_data_csv(tmp.path()); });
+  EXPECT_THAT(e.problem(), HasSubstr("directory"));
+}
+
 // ---------------------------------------------------------------- curve CSV
 
 /// gamma(t) = R0 exp((t - a) W): a known smooth curve on [a, b].
@@ -480,6 +826,15 @@ TEST(IoCurveCsv, HeaderIsExact) {
   const std::string h10 = io::curve_csv_header(10, 10);
   EXPECT_THAT(h10, StartsWith("t,m1_1,m1_2,"));
   EXPECT_THAT(h10, ::testing::EndsWith(",m10_9,m10_10"));
+  // Vectors (R^m, S^d, H^d): one index.
+  EXPECT_EQ(io::curve_csv_header(3, 1), "t,x1,x2,x3");
+  EXPECT_EQ(io::curve_csv_header(1, 1), "t,x1");
+  EXPECT_THAT(io::curve_csv_header(12, 1), ::testing::EndsWith(",x9,x10,x11,x12"));
+  // An n x k basis (Gr(n,k)): y, the same two-index rule.
+  EXPECT_EQ(io::curve_csv_header(4, 2), "t,y11,y12,y21,y22,y31,y32,y41,y42");
+  EXPECT_THAT(io::curve_csv_header(10, 2), AllOf(StartsWith("t,y1_1,y1_2,y2_1,"), ::testing::EndsWith(",y10_2")));
+  EXPECT_EQ(io::curve_csv_header(*make_manifold("R^2")), "t,x1,x2");
+  EXPECT_EQ(io::curve_csv_header(*make_manifold("SO(2)")), "t,m11,m12,m21,m22");
 }
 
 TEST(IoCurveCsv, SampleTimesAndDefaultCount) {

@@ -15,10 +15,13 @@
 #include <clocale>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -34,23 +37,57 @@
 namespace riembez::io {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string_view trim(std::string_view s) {
   const char* ws = " \t\r\n\v\f";
   const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
+  if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(ws);
   return s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string::size_type start = 0;
+std::size_t count_fields(std::string_view line) {
+  return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+}
+
+/// Calls f(field) for each trimmed comma-separated field until f returns false.
+template <typename F>
+void for_each_field(std::string_view line, F&& f) {
+  std::string_view::size_type start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
+    if (!f(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)))) return;
+    if (comma == std::string_view::npos) return;
     start = comma + 1;
   }
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> out;
+  out.reserve(count_fields(line));
+  for_each_field(line, [&](std::string_view f) {
+    out.push_back(f);
+    return true;
+  });
+  return out;
+}
+
+/// A field quoted for a message: control bytes escaped, and cut short, so
+/// that a hostile field cannot flood the terminal.
+std::string quote_field(std::string_view f) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < f.size() && i < kMaxShown; ++i) {
+    const auto c = static_cast<unsigned char>(f[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  out += "'";
+  if (f.size() > kMaxShown) out += " (" + std::to_string(f.size()) + " bytes, first " + std::to_string(kMaxShown) + " shown)";
   return out;
 }
 
@@ -64,55 +101,45 @@ std::string short_number(double x) {
 std::string at_line(const std::string& source, int line) { return source + ":" + std::to_string(line); }
 
 /// Integer square root if k is a perfect square, else -1.
-int exact_sqrt(std::size_t k) {
+long long exact_sqrt(std::size_t k) {
   auto r = static_cast<std::size_t>(std::llround(std::sqrt(static_cast<double>(k))));
   while (r * r > k) --r;
   while ((r + 1) * (r + 1) <= k) ++r;
-  return r * r == k ? static_cast<int>(r) : -1;
+  return r * r == k ? static_cast<long long>(r) : -1;
 }
 
 std::string describe_nonfinite(double v) { return std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"); }
 
+std::string fmt_time(double t) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, t);  // shortest round trip
+  return std::string(buf, r.ptr);
+}
+
+std::string shape_text(int rows, int cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
+
+/// The data are SO(n) with this n (the JSON's and DataSet's `n`), or 0. The
+/// canonical name is the only thing the interface promises to say.
+int special_orthogonal_n(const Manifold& M) {
+  return M.rows() == M.cols() && M.name() == "SO(" + std::to_string(M.rows()) + ")" ? M.rows() : 0;
+}
+
 /// How one data line is laid out; fixed by the first data line.
 struct Layout {
   bool has_time = false;
-  int n = 0;
+  int rows = 0, cols = 0;
   std::size_t fields = 0;
   int first_line = 0;
-  std::string describe(DataFormat f) const {
-    std::string what = f == DataFormat::Quaternion ? "a quaternion w,x,y,z"
-                                                   : "a row-major " + std::to_string(n) + "x" + std::to_string(n) + " matrix";
+  std::string describe(DataFormat f, const Manifold* named) const {
+    std::string what;
+    if (f == DataFormat::Quaternion) what = "a quaternion w,x,y,z";
+    else if (named && cols == 1) what = "the " + std::to_string(rows) + " coordinates of a point of " + named->name();
+    else if (named) what = "a row-major " + shape_text(rows, cols) + " matrix, a point of " + named->name();
+    else what = "a row-major " + shape_text(rows, cols) + " matrix";
     return std::to_string(fields) + " fields (" + (has_time ? "time, then " : "") + what + ", as on line " +
            std::to_string(first_line) + ")";
   }
 };
-
-Layout infer_layout(std::size_t k, DataFormat format, const std::string& where) {
-  Layout L;
-  L.fields = k;
-  if (format == DataFormat::Quaternion) {
-    if (k != 4 && k != 5)
-      throw InputError(where, "expected 4 fields (w,x,y,z) or 5 (t,w,x,y,z) for quaternion data, got " +
-                                  std::to_string(k));
-    L.has_time = k == 5;
-    L.n = 3;
-    return L;
-  }
-  // k = n*n: no time; k = 1 + n*n: time first. For n >= 2 at most one holds.
-  const int a = exact_sqrt(k), b = k >= 1 ? exact_sqrt(k - 1) : -1;
-  if (a >= 2) {
-    L.n = a;
-    L.has_time = false;
-  } else if (b >= 2) {
-    L.n = b;
-    L.has_time = true;
-  } else {
-    throw InputError(where, "cannot infer n from " + std::to_string(k) +
-                                " field(s): a data line holds n*n numbers (a row-major n x n matrix) or 1 + n*n "
-                                "(time first), n >= 2 (4, 5, 9, 10, 16, 17, ...; quaternions need --format quat)");
-  }
-  return L;
-}
 
 Mat quaternion_to_rotation(double w, double x, double y, double z) {
   Mat R(3, 3);
@@ -120,12 +147,6 @@ Mat quaternion_to_rotation(double w, double x, double y, double z) {
       2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
   return R;
-}
-
-std::string fmt_time(double t) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, t);  // shortest round trip
-  return std::string(buf, r.ptr);
 }
 
 // Keys in the documented order (humans read these files too).
@@ -147,10 +168,12 @@ Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr
 
 // ---------------------------------------------------------------- numbers --
 
-std::optional<double> parse_number(const std::string& field) {
-  std::string s = trim(field);
+namespace {
+
+std::optional<double> parse_number_view(std::string_view field) {
+  std::string_view s = trim(field);
   if (!s.empty() && s[0] == '+') {
-    s.erase(0, 1);
+    s.remove_prefix(1);
     if (s.empty() || s[0] == '+' || s[0] == '-') return std::nullopt;  // "+-1", "++1"
   }
   if (s.empty()) return std::nullopt;
@@ -164,11 +187,15 @@ std::optional<double> parse_number(const std::string& field) {
     // finiteness check then reports, or the underflowed denormal/zero.
     if (r.ptr != e) return std::nullopt;
     static const locale_t c_locale = ::newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(nullptr));
-    return ::strtod_l(s.c_str(), nullptr, c_locale);
+    return ::strtod_l(std::string(s).c_str(), nullptr, c_locale);
   }
   if (r.ec != std::errc() || r.ptr != e) return std::nullopt;
   return v;
 }
+
+}  // namespace
+
+std::optional<double> parse_number(const std::string& field) { return parse_number_view(field); }
 
 std::string format_double(double x) {
   char buf[64];
@@ -184,164 +211,400 @@ DataFormat parse_data_format(const std::string& text) {
 
 // ---------------------------------------------------------------- reader ---
 
-DataSet read_data_csv(const std::string& path, const DataReadOptions& options) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw InputError(path, std::string("cannot open the data file: ") + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "cannot read the data file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, std::string("cannot open the data file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, "read error");
-  return parse_data_csv(text.str(), path, options);
-}
+namespace {
 
-DataSet parse_data_csv(const std::string& text_in, const std::string& source, const DataReadOptions& options) {
-  if (options.t0 && !std::isfinite(*options.t0))
-    throw InputError("--t0", "must be a finite number, got " + format_double(*options.t0));
-  if (options.dt && !(std::isfinite(*options.dt) && *options.dt > 0.0))
-    throw InputError("--dt", "must be a finite number > 0, got " + format_double(*options.dt));
+/// Splits a byte stream into lines: "\n", "\r\n" and a lone "\r" each end
+/// one line (a "\r\n" split across two chunks too). Lines inside a chunk are
+/// passed on as views into it; only a line that crosses a chunk boundary is
+/// copied. A NUL byte is an error at once: the input is not text.
+class LineSplitter {
+ public:
+  using Sink = std::function<void(std::string_view line, int line_no)>;
+  LineSplitter(std::string source, Sink sink) : source_(std::move(source)), sink_(std::move(sink)) {}
 
-  std::string text = text_in;
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM (spreadsheet exports)
-
-  DataSet data;
-  data.source = source;
-  std::optional<Layout> layout;
-  bool seen_first_line = false;
-  ManifoldPtr so;
-
-  std::istringstream lines(text);
-  std::string raw;
-  int line_no = 0;
-  while (std::getline(lines, raw)) {
-    ++line_no;
-    const std::string line = trim(raw);
-    if (line.empty()) continue;
-    const std::string where = at_line(source, line_no);
-    const std::vector<std::string> fields = split_fields(line);
-
-    std::vector<std::optional<double>> values;
-    values.reserve(fields.size());
-    for (const auto& f : fields) values.push_back(parse_number(f));
-
-    if (!seen_first_line) {
-      seen_first_line = true;
-      // Header iff no field is a number (see io.hpp for why not "any").
-      if (std::none_of(values.begin(), values.end(), [](const auto& v) { return v.has_value(); })) continue;
+  void feed(std::string_view chunk) {
+    std::size_t pos = 0;
+    if (pending_cr_ && !chunk.empty()) {
+      pending_cr_ = false;
+      if (chunk[0] == '\n') pos = 1;  // the rest of a "\r\n"
     }
-
-    if (!layout) {
-      layout = infer_layout(fields.size(), options.format, where);
-      layout->first_line = line_no;
-      data.n = layout->n;
-      data.has_time_column = layout->has_time;
-      so = make_special_orthogonal(layout->n);
-    } else if (fields.size() != layout->fields) {
-      throw InputError(where, "wrong number of fields: expected " + layout->describe(options.format) + ", got " +
-                                  std::to_string(fields.size()));
-    }
-
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const std::string name = "field " + std::to_string(i + 1) + (layout->has_time && i == 0 ? " (the time)" : "");
-      if (!values[i]) {
-        if (fields[i].empty()) throw InputError(where, name + " is empty");
-        throw InputError(where, name + " is not a number: '" + fields[i] + "'");
+    while (pos < chunk.size()) {
+      const auto end = chunk.find_first_of(std::string_view("\r\n\0", 3), pos);
+      if (end == std::string_view::npos) {
+        partial_.append(chunk.substr(pos));
+        return;
       }
-      if (!std::isfinite(*values[i])) throw InputError(where, name + " is " + describe_nonfinite(*values[i]) + " (not a finite number)");
+      if (chunk[end] == '\0')
+        throw InputError(at_line(source_, line_no_ + 1), "a NUL byte: this is not a text (CSV) file");
+      emit(chunk.substr(pos, end - pos));
+      pos = end + 1;
+      if (chunk[end] == '\r') {
+        if (pos < chunk.size()) {
+          if (chunk[pos] == '\n') ++pos;
+        } else {
+          pending_cr_ = true;
+        }
+      }
     }
+  }
+  /// The last line, if the input does not end with a line break.
+  void finish() {
+    if (!partial_.empty()) emit({});
+  }
 
-    const std::size_t off = layout->has_time ? 1 : 0;
-    if (layout->has_time) {
-      const double t = *values[0];
-      if (!data.times.empty() && !(t > data.times.back()))
-        throw InputError(where, "times must be strictly increasing: " + fmt_time(t) + " follows " +
-                                    fmt_time(data.times.back()) + " (line " + std::to_string(data.lines.back()) + ")");
-      data.times.push_back(t);
-    }
-
-    Mat R;
-    if (options.format == DataFormat::Quaternion) {
-      const double w = *values[off], x = *values[off + 1], y = *values[off + 2], z = *values[off + 3];
-      const double norm = std::sqrt(w * w + x * x + y * y + z * z);
-      if (!(std::abs(norm - 1.0) <= kQuaternionNormTol))
-        throw InputError(where, "quaternion (w,x,y,z) has norm " + format_double(norm) + ", not 1 (tolerance " +
-                                    short_number(kQuaternionNormTol) + ")");
-      R = quaternion_to_rotation(w / norm, x / norm, y / norm, z / norm);
+ private:
+  void emit(std::string_view tail) {
+    ++line_no_;
+    if (partial_.empty()) {
+      sink_(tail, line_no_);
     } else {
-      const int n = layout->n;
-      R.resize(n, n);
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) R(i, j) = *values[off + static_cast<std::size_t>(i * n + j)];
+      partial_.append(tail);
+      sink_(partial_, line_no_);
+      partial_.clear();
     }
-    const int n = layout->n;
+  }
+  std::string source_;
+  Sink sink_;
+  std::string partial_;
+  bool pending_cr_ = false;
+  int line_no_ = 0;
+};
+
+/// The rules of io.hpp "Data CSV", one line at a time.
+class DataParser {
+ public:
+  DataParser(const std::string& source, const DataReadOptions& options) : options_(options) {
+    if (options.t0 && !std::isfinite(*options.t0))
+      throw InputError("--t0", "must be a finite number, got " + format_double(*options.t0));
+    if (options.dt && !(std::isfinite(*options.dt) && *options.dt > 0.0))
+      throw InputError("--dt", "must be a finite number > 0, got " + format_double(*options.dt));
+    if (options.max_n < 1) throw InputError("--max-n", "must be >= 1, got " + std::to_string(options.max_n));
+    named_ = options.manifold.get();
+    if (named_) {
+      if (named_->rows() > options.max_n || named_->cols() > options.max_n)
+        throw InputError("--manifold", named_->name() + " has " + shape_text(named_->rows(), named_->cols()) +
+                                           " points, above the cap of " + std::to_string(options.max_n) +
+                                           " rows and columns (--max-n raises it)");
+      if (options.format == DataFormat::Quaternion && special_orthogonal_n(*named_) != 3)
+        throw InputError("--format", "quaternions are SO(3) data, but the space is " + named_->name());
+    }
+    data_.source = source;
+    if (named_) set_manifold(options.manifold);
+  }
+
+  void line(std::string_view raw, int line_no) {
+    if (line_no == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3);  // UTF-8 BOM (spreadsheet exports)
+    const std::string_view text = trim(raw);
+    if (text.empty()) return;
+    const std::string where = at_line(data_.source, line_no);
+    // The count first: a line is never split into more fields than a point can have.
+    const std::size_t k = count_fields(text);
+
+    if (!seen_first_line_) {
+      seen_first_line_ = true;
+      // Header iff no field is a number (see io.hpp for why not "any").
+      bool any_number = false;
+      for_each_field(text, [&](std::string_view f) {
+        any_number = parse_number_view(f).has_value();
+        return !any_number;
+      });
+      if (!any_number) return;
+    }
+
+    if (!layout_) {
+      layout_ = make_layout(k, where);
+      layout_->first_line = line_no;
+      data_.has_time_column = layout_->has_time;
+    } else if (k != layout_->fields) {
+      throw InputError(where, "wrong number of fields: expected " + layout_->describe(options_.format, named_) +
+                                  ", got " + std::to_string(k));
+    }
+
+    const std::vector<std::string_view> fields = split_fields(text);
+    values_.resize(fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const std::string name = "field " + std::to_string(i + 1) + (layout_->has_time && i == 0 ? " (the time)" : "");
+      const std::optional<double> v = parse_number_view(fields[i]);
+      if (!v) {
+        if (fields[i].empty()) throw InputError(where, name + " is empty");
+        throw InputError(where, name + " is not a number: " + quote_field(fields[i]));
+      }
+      if (!std::isfinite(*v)) throw InputError(where, name + " is " + describe_nonfinite(*v) + " (not a finite number)");
+      values_[i] = *v;
+    }
+
+    const std::size_t off = layout_->has_time ? 1 : 0;
+    if (layout_->has_time) {
+      const double t = values_[0];
+      if (!data_.times.empty() && !(t > data_.times.back()))
+        throw InputError(where, "times must be strictly increasing: " + fmt_time(t) + " follows " +
+                                    fmt_time(data_.times.back()) + " (line " + std::to_string(data_.lines.back()) + ")");
+      data_.times.push_back(t);
+    }
+
+    Mat P = options_.format == DataFormat::Quaternion ? quaternion_point(off, where) : matrix_point(off);
+    if (named_) check_named_point(P, where, line_no);
+    else check_rotation(P, where, line_no);
+    data_.points.push_back(std::move(P));
+    data_.lines.push_back(line_no);
+  }
+
+  DataSet finish() {
+    DataSet& data = data_;
+    const std::string& source = data.source;
+    if (data.points.empty())
+      throw InputError(source, seen_first_line_ ? "no data points (only a header line)" : "no data points (the file is empty)");
+
+    const int N = data.N();
+    if (data.has_time_column) {
+      if (options_.t0 || options_.dt)
+        throw InputError(at_line(source, data.lines.front()),
+                         "the file has a time column, so --t0/--dt must not be given (two sources for the times)");
+      data.t0 = data.times.front();
+      const double span = data.times.back() - data.times.front();
+      if (!std::isfinite(span))
+        throw InputError(at_line(source, data.lines.back()),
+                         "the times span from " + fmt_time(data.times.front()) + " (line " +
+                             std::to_string(data.lines.front()) + ") to " + fmt_time(data.times.back()) +
+                             ", which overflows a double (t_last - t_first is not finite)");
+      data.dt = N > 0 ? span / N : 1.0;
+      double tmax = 0.0;
+      for (double t : data.times) tmax = std::max(tmax, std::abs(t));
+      const double tol = kUniformTimeRelTol * data.dt + 8.0 * std::numeric_limits<double>::epsilon() * tmax;
+      for (int i = 1; i < N; ++i) {
+        const double expected = data.t0 + data.dt * i;
+        const double off = data.times[static_cast<std::size_t>(i)] - expected;
+        if (!(std::abs(off) <= tol))
+          throw InputError(at_line(source, data.lines[static_cast<std::size_t>(i)]),
+                           "times must be uniformly spaced (the methods use knots t_i = t0 + i dt): time " +
+                               fmt_time(data.times[static_cast<std::size_t>(i)]) + " of point " + std::to_string(i) +
+                               " should be " + fmt_time(expected) + " (t0 = " + fmt_time(data.t0) +
+                               ", dt = " + fmt_time(data.dt) + " from lines " + std::to_string(data.lines.front()) +
+                               " and " + std::to_string(data.lines.back()) + "), off by " + short_number(off) +
+                               " > tolerance " + short_number(tol));
+      }
+    } else {
+      data.t0 = options_.t0.value_or(0.0);
+      data.dt = options_.dt.value_or(1.0);
+      const double t_end = data.t0 + data.dt * N;
+      if (!std::isfinite(t_end))
+        throw InputError(options_.dt ? "--dt" : "--t0",
+                         "the last knot t0 + N dt = " + fmt_time(data.t0) + " + " + std::to_string(N) + " * " +
+                             fmt_time(data.dt) + " overflows a double");
+      data.times.clear();
+      for (int i = 0; i <= N; ++i) data.times.push_back(data.t0 + data.dt * i);
+    }
+    // The methods locate t in [t0 + i dt, t0 + (i + 1) dt]: every knot must
+    // be a distinct double (not so when dt is below the rounding of t0).
+    for (int i = 1; i <= N; ++i)
+      if (!(data.t0 + data.dt * i > data.t0 + data.dt * (i - 1)))
+        throw InputError(source, "the knots t0 + i dt are not distinct doubles (t0 = " + fmt_time(data.t0) +
+                                     ", dt = " + fmt_time(data.dt) + ": dt is below the rounding of the times)");
+    return std::move(data_);
+  }
+
+ private:
+  Layout make_layout(std::size_t k, const std::string& where) {
+    Layout L;
+    L.fields = k;
+    if (options_.format == DataFormat::Quaternion) {
+      if (k != 4 && k != 5)
+        throw InputError(where, "expected 4 fields (w,x,y,z) or 5 (t,w,x,y,z) for quaternion data, got " +
+                                    std::to_string(k));
+      L.has_time = k == 5;
+      L.rows = L.cols = 3;
+      if (!named_) set_manifold(make_special_orthogonal(3));
+      return L;
+    }
+    if (named_) {
+      L.rows = named_->rows();
+      L.cols = named_->cols();
+      const std::size_t D = static_cast<std::size_t>(L.rows) * static_cast<std::size_t>(L.cols);
+      if (k != D && k != D + 1) {
+        const std::string layout = L.cols == 1 ? "coordinates" : "numbers of the row-major " + shape_text(L.rows, L.cols) + " matrix";
+        throw InputError(where, "expected " + std::to_string(D) + " or " + std::to_string(D + 1) + " fields for " +
+                                    named_->name() + ", got " + std::to_string(k) + " (a point is its " +
+                                    std::to_string(D) + " " + layout + ", optionally after the time)");
+      }
+      L.has_time = k == D + 1;
+      return L;
+    }
+    // k = n*n: no time; k = 1 + n*n: time first. For n >= 2 at most one holds.
+    const long long a = exact_sqrt(k), b = k >= 1 ? exact_sqrt(k - 1) : -1;
+    long long n = 0;
+    if (a >= 2) {
+      n = a;
+      L.has_time = false;
+    } else if (b >= 2) {
+      n = b;
+      L.has_time = true;
+    } else {
+      throw InputError(where, "cannot infer n from " + std::to_string(k) +
+                                  " field(s): a data line holds n*n numbers (a row-major n x n matrix) or 1 + n*n "
+                                  "(time first), n >= 2 (4, 5, 9, 10, 16, 17, ...; quaternions need --format quat)");
+    }
+    if (n > options_.max_n)
+      throw InputError(where, std::to_string(k) + " fields imply SO(" + std::to_string(n) + "), above the cap of n <= " +
+                                  std::to_string(options_.max_n) + " (--max-n raises it)");
+    L.rows = L.cols = static_cast<int>(n);
+    set_manifold(make_special_orthogonal(L.rows));
+    return L;
+  }
+
+  void set_manifold(ManifoldPtr M) {
+    data_.n = special_orthogonal_n(*M);
+    data_.manifold = std::move(M);
+  }
+
+  Mat matrix_point(std::size_t off) const {
+    const int rows = layout_->rows, cols = layout_->cols;
+    Mat P(rows, cols);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) P(i, j) = values_[off + static_cast<std::size_t>(i) * cols + j];
+    return P;
+  }
+
+  Mat quaternion_point(std::size_t off, const std::string& where) const {
+    const double w = values_[off], x = values_[off + 1], y = values_[off + 2], z = values_[off + 3];
+    const double norm = std::sqrt(w * w + x * x + y * y + z * z);
+    if (!(std::abs(norm - 1.0) <= kQuaternionNormTol))
+      throw InputError(where, "quaternion (w,x,y,z) has norm " + format_double(norm) + ", not 1 (tolerance " +
+                                  short_number(kQuaternionNormTol) + ")");
+    return quaternion_to_rotation(w / norm, x / norm, y / norm, z / norm);
+  }
+
+  /// SO(n) read from the row length: the rotation-specific messages.
+  void check_rotation(const Mat& R, const std::string& where, int line_no) const {
+    const int n = layout_->rows;
     const double orth = (R.transpose() * R - Mat::Identity(n, n)).norm();
     if (!(orth <= kOrthogonalityTol))
       throw InputError(where, "not a rotation matrix: |R^T R - I|_F = " + short_number(orth) + " exceeds " +
                                   short_number(kOrthogonalityTol) +
                                   " (write the data with 17 significant digits)");
     const double det = R.determinant();
-    if (!(det > 0.0))
-      throw InputError(where, "det R = " + short_number(det) + ": a reflection, not a rotation");
+    if (!(det > 0.0)) throw InputError(where, "det R = " + short_number(det) + ": a reflection, not a rotation");
 
     // Consecutive points on each other's cut locus: the geodesic between
     // them, and so every geodesic-based interpolant, is not unique (ERRATA 14).
-    if (!data.points.empty()) {
+    if (!data_.points.empty()) {
       try {
-        (void)so->log(data.points.back(), R);
+        (void)data_.manifold->log(data_.points.back(), R);
       } catch (const CutLocusError&) {
-        throw InputError(where, "consecutive points (lines " + std::to_string(data.lines.back()) + " and " +
+        throw InputError(where, "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
                                     std::to_string(line_no) +
                                     ") are on each other's cut locus: the rotation angle of R_k^T R_{k+1} is "
                                     "within " + short_number(so::kCutLocusAngleTol) +
                                     " of pi, so the geodesic between them is not unique");
       }
     }
-    data.points.push_back(std::move(R));
-    data.lines.push_back(line_no);
   }
 
-  if (data.points.empty())
-    throw InputError(source, seen_first_line ? "no data points (only a header line)" : "no data points (the file is empty)");
-
-  const int N = data.N();
-  if (data.has_time_column) {
-    if (options.t0 || options.dt)
-      throw InputError(at_line(source, data.lines.front()),
-                       "the file has a time column, so --t0/--dt must not be given (two sources for the times)");
-    data.t0 = data.times.front();
-    data.dt = N > 0 ? (data.times.back() - data.times.front()) / N : 1.0;
-    double tmax = 0.0;
-    for (double t : data.times) tmax = std::max(tmax, std::abs(t));
-    const double tol = kUniformTimeRelTol * data.dt + 8.0 * std::numeric_limits<double>::epsilon() * tmax;
-    for (int i = 1; i < N; ++i) {
-      const double expected = data.t0 + data.dt * i;
-      const double off = data.times[static_cast<std::size_t>(i)] - expected;
-      if (!(std::abs(off) <= tol))
-        throw InputError(at_line(source, data.lines[static_cast<std::size_t>(i)]),
-                         "times must be uniformly spaced (the methods use knots t_i = t0 + i dt): time " +
-                             fmt_time(data.times[static_cast<std::size_t>(i)]) + " of point " + std::to_string(i) +
-                             " should be " + fmt_time(expected) + " (t0 = " + fmt_time(data.t0) +
-                             ", dt = " + fmt_time(data.dt) + " from lines " + std::to_string(data.lines.front()) +
-                             " and " + std::to_string(data.lines.back()) + "), off by " + short_number(off) +
-                             " > tolerance " + short_number(tol));
+  /// A named space: its own check_point and cut locus.
+  void check_named_point(const Mat& P, const std::string& where, int line_no) {
+    const std::string why = named_->check_point(P, kPointTol);
+    if (!why.empty()) throw InputError(where, "not a point of " + named_->name() + ": " + why);
+    if (!data_.points.empty()) {
+      try {
+        (void)named_->log(data_.points.back(), P);
+      } catch (const CutLocusError& e) {
+        throw InputError(where, "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
+                                    std::to_string(line_no) + ") are on each other's cut locus in " + named_->name() +
+                                    ", so the geodesic between them is not unique (" + e.what() + ")");
+      }
     }
-  } else {
-    data.t0 = options.t0.value_or(0.0);
-    data.dt = options.dt.value_or(1.0);
-    for (int i = 0; i <= N; ++i) data.times.push_back(data.t0 + data.dt * i);
   }
 
-  return data;
+  const DataReadOptions& options_;
+  const Manifold* named_ = nullptr;
+  DataSet data_;
+  std::optional<Layout> layout_;
+  std::vector<double> values_;
+  bool seen_first_line_ = false;
+};
+
+/// What kind of file a stat() says, for messages.
+std::string file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+}  // namespace
+
+DataSet read_data_csv(const std::string& path, const DataReadOptions& options) {
+  const bool is_stdin = path == "-";
+  const std::string source = is_stdin ? "<stdin>" : path;
+  DataParser parser(source, options);  // option errors before any I/O
+  int fd = 0;
+  if (!is_stdin) {
+    do fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    while (fd < 0 && errno == EINTR);
+    if (fd < 0) throw InputError(source, std::string("cannot open the data file: ") + std::strerror(errno));
+  }
+  // Closes what we opened (never standard input) on every path.
+  struct Closer {
+    int fd;
+    bool own;
+    ~Closer() {
+      if (own) ::close(fd);
+    }
+  } closer{fd, !is_stdin};
+
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(source, std::string("cannot read the data file: ") + std::strerror(errno));
+  // Regular files and pipes (a shell pipe, <(...), a FIFO); a terminal on
+  // standard input is a person typing. Anything else (a directory, /dev/zero)
+  // is not a data file.
+  const bool tty = is_stdin && ::isatty(fd);
+  if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode) && !tty)
+    throw InputError(source, "cannot read the data file: it is " + file_kind(st.st_mode) +
+                                 ", not a regular file or a pipe");
+  const std::uint64_t cap = options.max_input_bytes;
+  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > cap)
+    throw InputError(source, "the file has " + std::to_string(st.st_size) + " bytes, more than the input cap of " +
+                                 std::to_string(cap) + " (--max-input-bytes raises it)");
+
+  LineSplitter lines(source, [&](std::string_view l, int no) { parser.line(l, no); });
+  std::vector<char> buf(std::size_t{1} << 16);
+  std::uint64_t total = 0;
+  while (true) {
+    // Never more than cap + 1 bytes: one past the cap proves the input is over it.
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), cap + 1 - total));
+    const ssize_t got = ::read(fd, buf.data(), want);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(source, std::string("read error: ") + std::strerror(errno));
+    }
+    if (got == 0) break;
+    total += static_cast<std::uint64_t>(got);
+    if (total > cap) {
+      lines.feed(std::string_view(buf.data(), static_cast<std::size_t>(got) - 1));  // a bad line before the cap is the first problem
+      throw InputError(source, "more than " + std::to_string(cap) +
+                                   " bytes of input, the input cap (--max-input-bytes raises it); stopped reading there");
+    }
+    lines.feed(std::string_view(buf.data(), static_cast<std::size_t>(got)));
+  }
+  lines.finish();
+  return parser.finish();
+}
+
+DataSet parse_data_csv(const std::string& text, const std::string& source, const DataReadOptions& options) {
+  DataParser parser(source, options);
+  LineSplitter lines(source, [&](std::string_view l, int no) { parser.line(l, no); });
+  lines.feed(text);
+  lines.finish();
+  return parser.finish();
 }
 
 void check_data_for_method(const DataSet& data, const Method& method) {
-  const ManifoldPtr M = make_special_orthogonal(data.n);
+  if (!data.manifold) throw Error(data.source + ": data set without a manifold");
+  const Manifold& M = *data.manifold;
   try {
-    method.check_manifold(*M);
+    method.check_manifold(M);
   } catch (const MethodError& e) {
-    throw InputError(data.source, "method '" + method.name() + "' cannot run on " + M->name() + " data: " + e.what());
+    throw InputError(data.source, "method '" + method.name() + "' cannot run on " + M.name() + " data: " + e.what());
   }
   if (data.N() < method.min_N()) {
     std::ostringstream os;
@@ -353,8 +616,9 @@ void check_data_for_method(const DataSet& data, const Method& method) {
 }
 
 InterpolationProblem make_problem(const DataSet& data) {
+  if (!data.manifold) throw Error(data.source + ": data set without a manifold");
   InterpolationProblem p;
-  p.manifold = make_special_orthogonal(data.n);
+  p.manifold = data.manifold;
   p.points = data.points;
   p.t0 = data.t0;
   p.dt = data.dt;
@@ -380,19 +644,27 @@ std::vector<double> sample_times(double t_begin, double t_end, int K) {
 }
 
 std::string curve_csv_header(int rows, int cols) {
-  // m<i><j> as in DESIGN.md; with 10 or more rows/columns "m111" would be
-  // ambiguous, so the indices are then separated: m<i>_<j>.
-  const bool sep = rows >= 10 || cols >= 10;
   std::string h = "t";
+  if (cols == 1) {  // a vector: R^m, S^d, H^d (DESIGN.md "Beyond SO(n)")
+    for (int i = 1; i <= rows; ++i) h += ",x" + std::to_string(i);
+    return h;
+  }
+  // m<i><j> for square matrices, y<i><j> for an n x k basis (Gr(n,k)); with
+  // 10 or more rows/columns "m111" would be ambiguous, so the indices are
+  // then separated: m<i>_<j>.
+  const char letter = rows == cols ? 'm' : 'y';
+  const bool sep = rows >= 10 || cols >= 10;
   for (int i = 1; i <= rows; ++i)
-    for (int j = 1; j <= cols; ++j) h += ",m" + std::to_string(i) + (sep ? "_" : "") + std::to_string(j);
+    for (int j = 1; j <= cols; ++j) h += std::string(",") + letter + std::to_string(i) + (sep ? "_" : "") + std::to_string(j);
   return h;
 }
+
+std::string curve_csv_header(const Manifold& manifold) { return curve_csv_header(manifold.rows(), manifold.cols()); }
 
 void write_curve_csv(std::ostream& out, const Curve& curve, int K) {
   const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
   const Manifold& M = curve.manifold();
-  out << curve_csv_header(M.rows(), M.cols()) << '\n';
+  out << curve_csv_header(M) << '\n';
   const std::vector<Mat> values = curve.evaluate_batch(ts);  // equals evaluate(t) per time
   for (std::size_t k = 0; k < ts.size(); ++k) {
     const double t = ts[k];
@@ -451,8 +723,8 @@ std::string summary_json(const RunSummary& s) {
   j["version"] = RIEMBEZ_VERSION;
   j["method"] = s.method;
   if (s.data) {
-    j["manifold"] = "SO(" + std::to_string(s.data->n) + ")";
-    j["n"] = s.data->n;
+    j["manifold"] = s.data->manifold ? Json(s.data->manifold->name()) : Json(nullptr);
+    j["n"] = s.data->n > 0 ? Json(s.data->n) : Json(nullptr);
     j["N"] = s.data->N();
     j["t0"] = s.data->t0;
     j["dt"] = s.data->dt;

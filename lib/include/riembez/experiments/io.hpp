@@ -11,7 +11,9 @@
 //
 // ---- Data CSV (input) ----
 // One data point per line, comma-separated; surrounding whitespace, blank
-// lines, CRLF line ends and a UTF-8 byte-order mark are tolerated.
+// lines, a UTF-8 byte-order mark and every common line end are tolerated:
+// "\n", "\r\n" and a lone "\r" (old Mac exports) each end one line, and line
+// numbers count them so.
 //
 //  Header: the first non-blank line is a header iff NONE of its fields is a
 //    number (e.g. "t,m11,m12,..."). A line with some numeric and some
@@ -19,38 +21,59 @@
 //    header would silently drop a data point. ("nan" and "inf" count as
 //    numbers, so a first line with a NaN is reported as NaN, not skipped.)
 //
-//  Width (format matrix): the first data line has k fields.
+//  The space. With DataReadOptions::manifold (the CLI's --manifold SPEC) the
+//    points are points of that space, D = rows() * cols() numbers each (the
+//    rows() x cols() point matrix in row-major order: the D coordinates of a
+//    vector for R^m, S^d, H^d; the n x n matrix for SO(n), SPD(n); the n x k
+//    basis for Gr(n,k)). A line holds D numbers, or 1 + D with the time
+//    first. Every point must pass the space's check_point(p, 1e-9).
+//    Without it the data are SO(n) with n read from the row length:
+//
+//  Width (format matrix, no space named): the first data line has k fields.
 //    k == n*n with n >= 2    -> a row-major n x n matrix, no time column;
 //    k == 1 + n*n, n >= 2    -> time first, then the matrix;
 //    anything else (k = 1, 2, 3, 6, 7, ...) is an error.
 //    Both readings can never apply at once for n >= 2 (the only squares one
 //    apart are 0 and 1), so the rule is unambiguous. SO(2) data therefore has
 //    4 (or 5) fields; quaternions need --format quat.
-//  Width (format quat, SO(3)): k == 4 -> (w, x, y, z), k == 5 -> (t, w, x, y, z).
-//    Scalar first (Hamilton convention: q = (cos(a/2), sin(a/2) u) is the
-//    rotation by angle a about the unit axis u, R = the usual active
-//    rotation matrix). q and -q give the same R. |q| must be within 1e-6 of
-//    1; it is then normalised.
+//  Width (format quat, SO(3) only): k == 4 -> (w, x, y, z), k == 5 ->
+//    (t, w, x, y, z). Scalar first (Hamilton convention: q = (cos(a/2),
+//    sin(a/2) u) is the rotation by angle a about the unit axis u, R = the
+//    usual active rotation matrix). q and -q give the same R. |q| must be
+//    within 1e-6 of 1; it is then normalised.
 //  Every later data line must have the same number of fields.
+//  Size caps: a point matrix may have at most max_n rows and columns (SO(n):
+//    n <= max_n); a line with more fields than that allows is refused before
+//    its fields are split.
 //
-//  Points: finite, |R^T R - I|_F <= 1e-9 and det R > 0 (no re-projection:
-//    data that are only approximately orthogonal are rejected, not silently
-//    changed; print them with 17 significant digits).
+//  Points (SO(n) read from the row length): finite, |R^T R - I|_F <= 1e-9
+//    and det R > 0 (no re-projection: data that are only approximately
+//    orthogonal are rejected, not silently changed; print them with 17
+//    significant digits).
 //  Times: with a time column the times must be strictly increasing and
 //    uniform (the methods use the knots t_i = t0 + i dt): t0 = t_first,
 //    dt = (t_last - t_first) / N, and every |t_i - (t0 + i dt)| must be at
 //    most 1e-9 dt + 8 eps max_i |t_i| (the second term is the rounding of
-//    the time values themselves). Without a time column t0 and dt come from
-//    the options (default 0 and 1); giving --t0/--dt for a file WITH a time
-//    column is an error (two sources of truth).
-//  Consecutive points R_k, R_{k+1} whose relative rotation R_k^T R_{k+1} has
-//    an angle within 1e-10 of pi (so::kCutLocusAngleTol) are rejected: the
-//    geodesic between them is not unique. Both line numbers are named.
+//    the time values themselves). The span t_last - t_first must be a finite
+//    double. Without a time column t0 and dt come from the options (default
+//    0 and 1), and t0 + N dt must be finite; giving --t0/--dt for a file
+//    WITH a time column is an error (two sources of truth).
+//  Consecutive points p_k, p_{k+1} on each other's cut locus (the space's
+//    log throws CutLocusError; for SO(n) a relative rotation angle within
+//    1e-10 of pi, so::kCutLocusAngleTol) are rejected: the geodesic between
+//    them is not unique. Both line numbers are named.
+//
+// The file reader (read_data_csv) reads "-" as standard input, and any
+// regular file or pipe (so process substitution, <(...), works); it refuses
+// directories and devices, and reads in one streaming pass of at most
+// max_input_bytes bytes (a larger file is refused before it is read, an
+// endless pipe is cut off at the cap). A NUL byte is refused at once: the
+// input is not text.
 //
 // ---- Curve CSV (output) ----
-// Header "t,m11,m12,...,mnn", then K >= 2 rows at the K equally spaced times
+// Header "t," and the value columns (curve_csv_header), then K >= 2 rows at the K equally spaced times
 // t_begin + j (t_end - t_begin) / (K - 1), j = 0..K-1 (the last row exactly
-// t_end), each the time and the row-major matrix, every number printed with
+// t_end), each the time and the row-major point matrix, every number printed with
 // 17 significant digits ("%.17g", locale independent), so it reads back to
 // the same double. The CLI's default K is default_sample_count(N): at least
 // 101 rows and always a multiple of N plus one, so that every knot t_i is a
@@ -60,6 +83,7 @@
 // See summary_json(): method, manifold, n, N, t0, dt, status, error,
 // control_points, moved_points, construct_s, metrics (and input, samples,
 // notes, version).
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -76,22 +100,35 @@ enum class DataFormat { Matrix, Quaternion };
 /// "matrix" or "quat" (also "quaternion"); throws InputError otherwise.
 DataFormat parse_data_format(const std::string& text);
 
+/// Defaults of the reader's size caps (DataReadOptions).
+inline constexpr std::uint64_t kDefaultMaxInputBytes = std::uint64_t{1} << 30;  // 1 GiB
+inline constexpr int kDefaultMaxN = 64;
+
 struct DataReadOptions {
   DataFormat format = DataFormat::Matrix;
+  /// The space of the points; null: SO(n) with n read from the row length.
+  ManifoldPtr manifold;
   /// Times for a file without a time column: t_i = t0 + i dt. Must be unset
   /// for a file with a time column.
   std::optional<double> t0;
   std::optional<double> dt;
+  /// read_data_csv refuses more input than this many bytes.
+  std::uint64_t max_input_bytes = kDefaultMaxInputBytes;
+  /// Largest number of rows or columns of a point matrix (SO(n): n).
+  int max_n = kDefaultMaxN;
 };
 
 /// Tolerances of the reader (documented above).
 inline constexpr double kOrthogonalityTol = 1e-9;
+/// check_point tolerance for the points of a named space.
+inline constexpr double kPointTol = 1e-9;
 inline constexpr double kQuaternionNormTol = 1e-6;
 inline constexpr double kUniformTimeRelTol = 1e-9;
 
 struct DataSet {
   std::string source;           ///< the file name used in messages
-  int n = 0;                    ///< SO(n)
+  ManifoldPtr manifold;         ///< the space of the points
+  int n = 0;                    ///< the n of SO(n) data; 0 for any other space
   bool has_time_column = false;
   std::vector<Mat> points;      ///< R_0 .. R_N
   std::vector<int> lines;       ///< 1-based line of each point
@@ -102,7 +139,8 @@ struct DataSet {
   int N() const { return static_cast<int>(points.size()) - 1; }
 };
 
-/// Reads and validates a data CSV (rules above). Throws InputError.
+/// Reads and validates a data CSV (rules above); "-" is standard input.
+/// Throws InputError.
 DataSet read_data_csv(const std::string& path, const DataReadOptions& options = {});
 /// The same from already-read text; `source` names it in messages.
 DataSet parse_data_csv(const std::string& text, const std::string& source, const DataReadOptions& options = {});
@@ -112,7 +150,7 @@ DataSet parse_data_csv(const std::string& text, const std::string& source, const
 /// method does not handle.
 void check_data_for_method(const DataSet& data, const Method& method);
 
-/// The problem for the methods: SO(n), the points, t0 and dt.
+/// The problem for the methods: the data's manifold, the points, t0 and dt.
 InterpolationProblem make_problem(const DataSet& data);
 
 // ---- numbers ----
@@ -131,8 +169,15 @@ std::string format_double(double x);
 int default_sample_count(int N);
 /// The K sample times on [t_begin, t_end] (first and last exact).
 std::vector<double> sample_times(double t_begin, double t_end, int K);
-/// Header "t,m11,...,mnn" for n x n points.
+/// The curve CSV's header for points of rows x cols (the one place that
+/// decides the column names): "t," then
+///   cols == 1 (R^m, S^d, H^d):        x1,...,xD;
+///   rows == cols > 1 (SO(n), SPD(n)): m11,...,mnn;
+///   otherwise (Gr(n,k)):              y11,...,ynk.
+/// With 10 or more rows or columns "m111" would be ambiguous, so the two
+/// indices are then separated: m10_10, y1_10.
 std::string curve_csv_header(int rows, int cols);
+std::string curve_csv_header(const Manifold& manifold);
 /// Header plus K rows. Throws InputError if K < 2.
 void write_curve_csv(std::ostream& out, const Curve& curve, int K);
 std::string curve_csv(const Curve& curve, int K);
@@ -158,7 +203,8 @@ struct RunSummary {
 };
 
 /// Pretty-printed JSON (2-space indent, trailing newline) with keys:
-/// version, method, manifold ("SO(3)"), n, N, t0, dt, input, status, error
+/// version, method, manifold (its name(): "SO(3)", "R^2"), n (SO(n)'s n,
+/// null for other spaces), N, t0, dt, input, status, error
 /// (null when ok), control_points [{label, matrix}], moved_points [{index,
 /// original, moved}], notes, construct_s (null if the method failed),
 /// samples, metrics {name: value}. Matrices are row-major nested lists.
