@@ -728,6 +728,22 @@ TEST_F(Cli, LoneCrLineEndsAndOverflowingTimes) {
   EXPECT_TRUE(outputs().empty());
 }
 
+TEST_F(Cli, OutputNamesUpToNameMaxWork) {
+  std::string text;
+  for (const Mat& m : smooth_data(5)) text += data_line(m);
+  write_file(input, text);
+  const std::string name = std::string(251, 'c') + ".csv";  // 255 bytes
+  const std::string path = (root / "out" / name).string();
+  RunResult r = run("interpolate -m sa-c1 -i " + quote(input) + " -o " + quote(path) + " -K 5");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(outputs(), std::vector<std::string>{name});
+  const std::string too_long = (root / "out" / (std::string(252, 'c') + ".csv")).string();
+  r = run("interpolate -m sa-c1 -i " + quote(input) + " -o " + quote(too_long));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("more than the 255"));
+  EXPECT_EQ(outputs(), std::vector<std::string>{name});
+}
+
 // ------------------------------------------------------- other commands ----
 
 TEST_F(Cli, MethodsListsEveryRegisteredMethod) {

@@ -5,7 +5,11 @@
 #include "riembez/experiments/io.hpp"
 
 #include <stdlib.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -23,6 +27,20 @@
 #include "riembez/core/error.hpp"
 #include "riembez/methods/method.hpp"
 #include "test_support.hpp"
+
+// Failing fsync on demand: this definition takes the place of libc's for the
+// whole test binary (the library is linked statically into it), so that
+// AtomicFile::commit's failure path can be driven. Otherwise it is fsync.
+namespace {
+std::atomic<bool> g_fail_fsync{false};
+}  // namespace
+extern "C" int fsync(int fd) {
+  if (g_fail_fsync.load()) {
+    errno = EIO;
+    return -1;
+  }
+  return static_cast<int>(::syscall(SYS_fsync, fd));
+}
 
 namespace riembez {
 namespace {
@@ -1009,6 +1027,65 @@ TEST_F(IoAtomicFile, UncommittedLeavesNothingAndKeepsTheOldFile) {
   EXPECT_FALSE(fs::exists(fresh));
   EXPECT_EQ(read(old), "keep me\n");
   EXPECT_EQ(listing(), std::vector<std::string>{"old.csv"});
+}
+
+TEST_F(IoAtomicFile, ALongLegalNameGetsAShortTemporary) {
+  const std::string name = std::string(251, 'a') + ".csv";  // 255 bytes: NAME_MAX on Linux file systems
+  const std::string p = (dir / name).string();
+  {
+    io::AtomicFile f(p);
+    const std::string temp = fs::path(f.temp_path()).filename().string();
+    EXPECT_LE(temp.size(), 255u) << temp;
+    EXPECT_EQ(fs::path(f.temp_path()).parent_path(), dir);
+    EXPECT_EQ(temp[0], '.');
+    EXPECT_THAT(temp, HasSubstr(".tmp.")) << "the mark the sweep's clean-up looks for";
+    f.write("long\n");
+    f.commit();
+  }
+  EXPECT_EQ(read(p), "long\n");
+  EXPECT_EQ(listing(), std::vector<std::string>{name});
+  // One byte more is not a legal name: refused before anything is written.
+  const std::string too_long = (dir / (std::string(252, 'b') + ".csv")).string();
+  const InputError e = input_error_of([&] { io::AtomicFile f(too_long); });
+  EXPECT_EQ(e.where(), too_long);
+  EXPECT_THAT(e.problem(), HasSubstr("256 bytes, more than the 255"));
+  EXPECT_EQ(listing(), std::vector<std::string>{name});
+}
+
+/// Open descriptors of this process.
+int open_fds() {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
+TEST_F(IoAtomicFile, FailedFsyncClosesTheFileAndRemovesTheTemporary) {
+  const std::string p = (dir / "out.csv").string();
+  io::write_file_atomic(p, "old\n");
+  const int before = open_fds();
+  {
+    io::AtomicFile f(p);
+    f.write("new\n");
+    const std::string temp = f.temp_path();
+    EXPECT_TRUE(fs::exists(temp));
+    EXPECT_EQ(open_fds(), before + 1);
+    g_fail_fsync = true;
+    try {
+      f.commit();
+      ADD_FAILURE() << "commit succeeded although fsync failed";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), AllOf(HasSubstr(p), HasSubstr("Input/output error")));
+    }
+    g_fail_fsync = false;
+    EXPECT_EQ(open_fds(), before) << "the descriptor leaked";
+    EXPECT_FALSE(fs::exists(temp));
+  }
+  EXPECT_EQ(open_fds(), before);
+  EXPECT_EQ(read(p), "old\n");
+  EXPECT_EQ(listing(), std::vector<std::string>{"out.csv"});
 }
 
 TEST_F(IoAtomicFile, UnwritableTargetsAreInputErrors) {

@@ -3,6 +3,7 @@
 #include "riembez/experiments/io.hpp"
 
 #include <fcntl.h>
+#include <limits.h>
 #include <locale.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -766,12 +767,23 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const auto slash = path_.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
   const std::string base = slash == std::string::npos ? path_ : path_.substr(slash + 1);
+  // The longest name the directory takes: a legal long NAME must not fail
+  // because its temporary's name is longer still.
+  long name_max = ::pathconf(dir.empty() ? "." : dir.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = NAME_MAX;
+  if (base.size() > static_cast<std::size_t>(name_max))
+    throw InputError(path_, "cannot create the output file: its name has " + std::to_string(base.size()) +
+                                " bytes, more than the " + std::to_string(name_max) + " the directory allows");
   // A unique sibling name; O_EXCL makes the creation race-free, and a plain
   // open() (rather than mkstemp's 0600) gives the file the usual
-  // 0666 & ~umask permissions.
+  // 0666 & ~umask permissions. The ".tmp." marks it for the sweep's clean-up
+  // of a killed run's leftovers; the base is shortened to fit.
   static std::atomic<unsigned> counter{0};
   for (int attempt = 0; attempt < 100; ++attempt) {
-    temp_path_ = dir + "." + base + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    const std::string suffix = ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    const std::size_t fixed = 1 + suffix.size(), limit = static_cast<std::size_t>(name_max);
+    const std::size_t room = limit > fixed ? limit - fixed : 0;
+    temp_path_ = dir + "." + base.substr(0, room) + suffix;
     fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd_ >= 0) return;
     if (errno != EEXIST) break;
@@ -812,14 +824,18 @@ void AtomicFile::write(const std::string& data) {
 void AtomicFile::commit() {
   if (fd_ < 0) throw Error(path_ + ": commit after commit or failure");
   // fsync before rename: otherwise a crash can leave the new name pointing
-  // at an empty file on some file systems.
-  if (::fsync(fd_) != 0 || ::close(fd_) != 0) {
-    fd_ = -1;
-    const std::string why = std::strerror(errno);
+  // at an empty file on some file systems. The descriptor is closed whether
+  // or not fsync succeeds.
+  const int synced = ::fsync(fd_);
+  const int sync_errno = errno;
+  const int closed = ::close(fd_);
+  const int close_errno = errno;
+  fd_ = -1;
+  if (synced != 0 || closed != 0) {
+    const std::string why = std::strerror(synced != 0 ? sync_errno : close_errno);
     discard();
     throw Error(path_ + ": cannot write the output file: " + why);
   }
-  fd_ = -1;
   if (::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     discard();

@@ -217,15 +217,16 @@ std::map<std::string, double> solution_metrics(const Solution& solution, const I
 
 // ---- atomic output ----
 
-/// A file written to a temporary sibling ".NAME.tmp.XXXXXX" in the same
-/// directory and renamed onto NAME only by commit(). If it is destroyed
+/// A file written to a temporary sibling ".NAME.tmp.PID.K" in the same
+/// directory (NAME shortened so that the temporary's name fits the
+/// directory's NAME_MAX) and renamed onto NAME only by commit(). If it is destroyed
 /// uncommitted (an exception, a rejected input) the temporary is removed and
 /// an existing NAME is left untouched. Several AtomicFiles can be written
 /// first and committed last, so that either all outputs appear or none.
 class AtomicFile {
  public:
   /// Creates the temporary. Throws InputError naming `path` if its directory
-  /// is not writable or does not exist.
+  /// is not writable or does not exist, or its name is over NAME_MAX.
   explicit AtomicFile(std::string path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -234,7 +235,7 @@ class AtomicFile {
   /// Appends to the temporary. Throws Error on an I/O failure.
   void write(const std::string& data);
   /// Flushes, closes and renames into place. Throws Error on failure (the
-  /// temporary is then removed).
+  /// descriptor is closed and the temporary removed on every path).
   void commit();
   const std::string& path() const { return path_; }
   const std::string& temp_path() const { return temp_path_; }
