@@ -377,6 +377,52 @@ TEST(MsaCeres, CoarseDiscretisationFallsBackToTheStartWhenWorse) {
   EXPECT_GT(fallbacks, 0);  // the branch is exercised
 }
 
+TEST(MsaCeres, AnIterationCapIsNotConvergedNeverOk) {
+  auto M = make_special_orthogonal(3);
+  auto method = make_msa_ceres();
+  InterpolationProblem p = make_problem(M, generate_random_walk(*M, 6, 1.2, 11).points);
+  p.options.set("start", "local");  // far from the optimum: one step cannot converge
+  const Solution full = method->solve(p);
+  ASSERT_EQ(full.status, "ok") << (full.notes.empty() ? "" : full.notes.front());
+  ASSERT_GT(full.extra.at("iterations"), 1.0);
+  p.options.set("max_iterations", "1");
+  const Solution capped = method->solve(p);
+  EXPECT_EQ(capped.status, "not_converged");
+  EXPECT_EQ(capped.extra.at("converged"), 0.0);
+  EXPECT_GE(capped.extra.at("iterations"), 1.0);  // successful + unsuccessful steps
+  EXPECT_LE(capped.extra.at("iterations"), 2.0);
+  bool noted = false;
+  for (const std::string& n : capped.notes) noted = noted || n.find("Ceres did not converge") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(MsaCeres, ACutLocusThatStopsCeresIsACutLocusError) {
+  // Z_1^- exactly a half turn from R_0: the first segment's geodesic from R_0
+  // has no unique log, so Ceres cannot evaluate its start. That is the typed
+  // failure of the solve (CutLocusError), not a silent return of the start.
+  auto M = make_special_orthogonal(3);
+  const std::vector<Mat> R = generate_random_walk(*M, 4, 0.3, 3).points;
+  std::vector<Mat> Z;
+  for (int i = 1; i <= 3; ++i) Z.push_back(paper::algorithm1_control_local(*M, R, i, 8));
+  const Mat half_turn = (Mat(3, 3) << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();
+  Z[0] = R[0] * half_turn;
+  const ceres_detail::SolverSettings settings;
+  for (auto mode : {ceres_detail::MsaDiscretisation::Gauss, ceres_detail::MsaDiscretisation::FiniteDifference}) {
+    try {
+      (void)ceres_detail::optimise_composite(*M, R, Z, 8, 1.0, mode, settings);
+      ADD_FAILURE() << "no error";
+    } catch (const CutLocusError& e) {
+      EXPECT_THAT(e.what(), ::testing::AllOf(::testing::HasSubstr("msa-ceres: Ceres failed"),
+                                              ::testing::HasSubstr("cut locus")));
+    }
+    EXPECT_THROW((void)ceres_detail::composite_discrete_energy_gradient(*M, R, Z, 8, 1.0, mode, nullptr),
+                 CutLocusError);
+  }
+  // riemannian-cubic's grid energy: neighbouring grid points a half turn apart.
+  const std::vector<Mat> grid = {Mat::Identity(3, 3), half_turn, Mat::Identity(3, 3)};
+  EXPECT_THROW((void)ceres_detail::grid_discrete_energy(*M, grid, 0.5), CutLocusError);
+}
+
 TEST(MsaCeres, WorksOnSO4AndRejectsBadOptions) {
   auto M = make_special_orthogonal(4);
   InterpolationProblem p = make_problem(M, generate_random_walk(*M, 4, 0.6, 9).points, 1.0, 2.0);

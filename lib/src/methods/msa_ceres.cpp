@@ -50,6 +50,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <sstream>
 
 #include <ceres/cost_function.h>
@@ -532,17 +534,89 @@ std::vector<Mat> map_blocks(const BlockGeom& g, double const* const* parameters,
   return X;
 }
 
+// ------------------------------------------------ failures inside Ceres ---
+
+/// What went wrong in one cost function's evaluations. Ceres hears only
+/// "false" (the point is outside the domain: at a trial step it rejects the
+/// step and shrinks the trust region). No exception may cross Ceres (in a
+/// worker thread it would terminate the process), so the cost function keeps
+/// it, and the code that ran the solve reads it afterwards (check_evaluations):
+/// a CutLocusError is the expected failure of a trial step across the cut
+/// locus, anything else is a bug and is rethrown as it was thrown.
+class EvaluationLog {
+ public:
+  template <class F>
+  bool run(F&& f) const noexcept {
+    try {
+      return f();
+    } catch (const CutLocusError&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (cut_locus_count_++ == 0) first_cut_locus_ = std::current_exception();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!internal_) internal_ = std::current_exception();
+    }
+    return false;
+  }
+  std::exception_ptr internal() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return internal_;
+  }
+  std::exception_ptr first_cut_locus() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return first_cut_locus_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable int cut_locus_count_ = 0;
+  mutable std::exception_ptr first_cut_locus_, internal_;
+};
+
+/// A cost function that runs its evaluations through an EvaluationLog.
+class LoggedCost : public ceres::CostFunction {
+ public:
+  const EvaluationLog& evaluation_log() const { return log_; }
+
+ protected:
+  EvaluationLog log_;
+};
+
+/// After a Ceres solve or evaluation: rethrows the first bug a cost function
+/// kept; returns the first CutLocusError one kept (null if none).
+std::exception_ptr check_evaluations(const ceres::Problem& problem) {
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  std::exception_ptr cut_locus;
+  for (const ceres::ResidualBlockId id : ids) {
+    const auto* cost = dynamic_cast<const LoggedCost*>(problem.GetCostFunctionForResidualBlock(id));
+    if (!cost) continue;
+    if (const std::exception_ptr bug = cost->evaluation_log().internal()) std::rethrow_exception(bug);
+    if (!cut_locus) cut_locus = cost->evaluation_log().first_cut_locus();
+  }
+  return cut_locus;
+}
+
+/// Rethrows a kept CutLocusError with `context` in front of its message.
+[[noreturn]] void rethrow_cut_locus(const std::exception_ptr& e, const std::string& context) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const CutLocusError& c) {
+    throw CutLocusError(context + c.what(), c.a(), c.b());
+  }
+}
+
 /// A cost function whose residuals are f of its point blocks, with exact
 /// Jacobians by evaluate_local.
 template <class F>
-class LocalJetCost final : public ceres::CostFunction {
+class LocalJetCost final : public LoggedCost {
  public:
   LocalJetCost(F f, const BlockGeom& g, int num_blocks, int num_residuals) : f_(std::move(f)), g_(g) {
     for (int b = 0; b < num_blocks; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
     set_num_residuals(num_residuals);
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    try {
+    return log_.run([&] {
       const int nb = static_cast<int>(parameter_block_sizes().size());
       const std::vector<Mat> X = map_blocks(g_, parameters, nb);
       std::vector<bool> want(nb, false);
@@ -552,9 +626,7 @@ class LocalJetCost final : public ceres::CostFunction {
       for (int b = 0; b < nb; ++b)
         if (want[b]) write_ambient_jacobian(g_, X[b], J[b], jacobians[b]);
       return true;
-    } catch (const std::exception&) {
-      return false;  // e.g. a cut locus inside a trial step: Ceres shrinks the step
-    }
+    });
   }
 
  private:
@@ -565,7 +637,7 @@ class LocalJetCost final : public ceres::CostFunction {
 /// riemannian-cubic's residual at g_j from g_{j-1}, g_j, g_{j+1}:
 /// sqrt(w h) vee(e_j - e_{j-1}) / h^2 with the two edge increments each
 /// differentiated once (2 blocks each) instead of the whole stencil (3).
-class GridAccelerationCost final : public ceres::CostFunction {
+class GridAccelerationCost final : public LoggedCost {
  public:
   GridAccelerationCost(const BlockGeom& g, double h, double weight)
       : g_(g), scale_(std::sqrt(weight * h) / (h * h)) {
@@ -573,7 +645,7 @@ class GridAccelerationCost final : public ceres::CostFunction {
     set_num_residuals(g.dim);
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    try {
+    return log_.run([&] {
       const std::vector<Mat> X = map_blocks(g_, parameters, 3);
       auto want = [&](int b) { return jacobians != nullptr && jacobians[b] != nullptr; };
       const EdgeFunctor f{g_};
@@ -586,9 +658,7 @@ class GridAccelerationCost final : public ceres::CostFunction {
       if (want(1)) write_ambient_jacobian(g_, X[1], Mat(scale_ * (Jb[0] - Ja[1])), jacobians[1]);
       if (want(2)) write_ambient_jacobian(g_, X[2], Mat(scale_ * Jb[1]), jacobians[2]);
       return true;
-    } catch (const std::exception&) {
-      return false;
-    }
+    });
   }
 
  private:
@@ -674,8 +744,12 @@ double composite_discrete_energy_gradient(const Manifold& M, const std::vector<M
   for (Mat& z : Z) eo.parameter_blocks.push_back(z.data());
   double cost = 0.0;
   std::vector<double> grad;
-  if (!problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr))
+  const bool evaluated = problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr);
+  const std::exception_ptr cut_locus = check_evaluations(problem);
+  if (!evaluated) {
+    if (cut_locus) rethrow_cut_locus(cut_locus, "composite_discrete_energy_gradient: ");
     throw MethodError("composite_discrete_energy_gradient: evaluation failed");
+  }
   if (gradient)
     *gradient = 2.0 * Eigen::Map<const Eigen::VectorXd>(grad.data(), static_cast<Eigen::Index>(grad.size()));
   return 2.0 * cost;
@@ -699,6 +773,11 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
     problem.AddResidualBlock(make_segment_cost(M, R, s, K, dt, mode), nullptr, blocks);
   }
   const SolveReport rep = solve_least_squares(problem, settings, trace);
+  // A bug inside a cost function is rethrown here. A cut locus at a trial
+  // step is routine (the step is rejected); one that made Ceres fail (at the
+  // start, or with no step left) is the failure of the solve.
+  const std::exception_ptr cut_locus = check_evaluations(problem);
+  if (!rep.usable && cut_locus) rethrow_cut_locus(cut_locus, "msa-ceres: Ceres failed (" + rep.message + ") on the cut locus: ");
   if (report) *report = rep;
   for (Mat& z : Z) z = M.project_point(z);  // remove the rounding drift of the many Plus steps
   return Z;
@@ -720,8 +799,12 @@ double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, dou
   for (Mat& x : G) eo.parameter_blocks.push_back(x.data());
   double cost = 0.0;
   std::vector<double> grad;
-  if (!problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr))
-    throw MethodError("grid_discrete_energy: evaluation failed (cut locus between neighbouring grid points?)");
+  const bool evaluated = problem.Evaluate(eo, &cost, nullptr, gradient ? &grad : nullptr, nullptr);
+  const std::exception_ptr cut_locus = check_evaluations(problem);
+  if (!evaluated) {
+    if (cut_locus) rethrow_cut_locus(cut_locus, "grid_discrete_energy: ");
+    throw MethodError("grid_discrete_energy: evaluation failed");
+  }
   if (gradient)
     *gradient = 2.0 * Eigen::Map<const Eigen::VectorXd>(grad.data(), static_cast<Eigen::Index>(grad.size()));
   return 2.0 * cost;
@@ -801,6 +884,11 @@ class MsaCeres : public Method {
     ceres_detail::SolveReport rep;
     std::vector<Mat> Z = ceres_detail::optimise_composite(M, p.points, Z0, K, p.dt, mode, settings, &sol.trace, &rep);
 
+    // Statuses: "ok" when Ceres converged and the method returns the better
+    // of its optimum and its start (the start only when the optimum's true
+    // msa is higher: returned_start = 1, with a note); "not_converged" when
+    // Ceres failed, hit its iteration cap, or gave controls whose curve
+    // cannot be measured. A failure is never reported as "ok".
     const double msa_start = mean_square_acceleration(*start.curve).value;
     double msa_final = msa_start;
     bool use_result = rep.usable;
@@ -809,12 +897,20 @@ class MsaCeres : public Method {
         paper::fill_solution(sol, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z));
         msa_final = mean_square_acceleration(*sol.curve).value;
         sol.extra["msa_optimised"] = msa_final;
-      } catch (const Error& e) {
+      } catch (const CutLocusError& e) {
         use_result = false;
-        sol.notes.push_back(std::string("the optimised curve could not be measured: ") + e.what());
+        sol.status = "not_converged";
+        sol.notes.push_back(std::string("the optimised curve could not be measured: ") + e.what() +
+                            "; returned the start");
+      } catch (const MethodError& e) {
+        use_result = false;
+        sol.status = "not_converged";
+        sol.notes.push_back(std::string("the optimised curve could not be measured: ") + e.what() +
+                            "; returned the start");
       }
     } else {
-      sol.notes.push_back("Ceres failed: " + rep.message);
+      sol.status = "not_converged";
+      sol.notes.push_back("Ceres failed: " + rep.message + "; returned the start");
     }
     if (use_result && !(msa_final <= msa_start)) {
       use_result = false;
@@ -831,7 +927,10 @@ class MsaCeres : public Method {
       sol.control_points = start.control_points;
       msa_final = msa_start;
     }
-    if (!rep.converged && rep.usable) sol.notes.push_back("Ceres did not converge: " + rep.message);
+    if (!rep.converged && rep.usable) {
+      sol.status = "not_converged";
+      sol.notes.push_back("Ceres did not converge: " + rep.message);
+    }
     sol.notes.push_back("linear solver: " + rep.linear_solver);
 
     const double E = ceres_detail::composite_discrete_energy(M, p.points, Z, K, p.dt, mode);
