@@ -270,6 +270,57 @@ studies:
   EXPECT_EQ(traced, (std::set<std::string>{"msa-ceres", "riemannian-cubic"}));
 }
 
+// notes, iterations and returned_start: what each method says about its run.
+TEST(Sweep, NotesIterationsAndReturnedStartColumns) {
+  TempDir dir;
+  const SweepConfig c = sweep_config(R"(name: unit3
+methods:
+  - sa-c1
+  - sa-c2-exact
+  - {name: msa-ceres, label: msa-ceres-capped, options: {max_iterations: 1, start: local}}
+metric_options: {eval_samples: 5}
+studies:
+  - name: walk
+    generator: random-walk
+    grid:
+      N: [6]
+      sigma: [1.2]
+      seeds: 1
+)");
+  const SweepReport r = run_sweep(c, quiet(dir.path()));
+  EXPECT_TRUE(r.complete);
+  const std::vector<std::string> h = table_columns();
+  ASSERT_GE(h.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(h.end() - 4, h.end()),
+            (std::vector<std::string>{"error", "notes", "iterations", "returned_start"}));
+  Rows t = read_csv(dir / "table.csv");
+  t.erase(t.begin());
+  ASSERT_EQ(t.size(), 3u);
+  for (const auto& row : t) ASSERT_EQ(row.size(), h.size()) << "notes are CSV-quoted";
+  const auto& sa_c1 = t[0];
+  EXPECT_EQ(sa_c1[col("status")], "ok");
+  EXPECT_EQ(sa_c1[col("iterations")], "") << "sa-c1 reports no iterations";
+  EXPECT_EQ(sa_c1[col("returned_start")], "");
+  const auto& exact = t[1];
+  EXPECT_EQ(exact[col("status")], "ok") << exact[col("error")];
+  ASSERT_NE(exact[col("iterations")], "");
+  EXPECT_GE(*io::parse_number(exact[col("iterations")]), 1.0);
+  EXPECT_EQ(exact[col("returned_start")], "");
+  const auto& capped = t[2];
+  EXPECT_EQ(capped[col("method")], "msa-ceres-capped");
+  EXPECT_EQ(capped[col("status")], "not_converged") << "an iteration cap is never ok";
+  // Ceres counts successful and unsuccessful steps: a cap of one iteration
+  // leaves at most one rejected step before the accepted one.
+  ASSERT_NE(capped[col("iterations")], "");
+  EXPECT_GE(*io::parse_number(capped[col("iterations")]), 1.0);
+  EXPECT_LE(*io::parse_number(capped[col("iterations")]), 2.0);
+  EXPECT_TRUE(capped[col("returned_start")] == "0" || capped[col("returned_start")] == "1")
+      << capped[col("returned_start")];
+  EXPECT_THAT(capped[col("notes")], HasSubstr("Ceres did not converge"));
+  EXPECT_THAT(capped[col("notes")], HasSubstr("; linear solver: ")) << "notes joined by '; '";
+  EXPECT_EQ(r.rows_failed, 1);
+}
+
 TEST(Sweep, MetaJsonRecordsConfigVersionsAndMachine) {
   TempDir dir;
   const SweepConfig c = sweep_config();

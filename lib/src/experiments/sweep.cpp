@@ -289,6 +289,8 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
   struct Result {
     std::string status = "ok", error;
     std::map<std::string, double> values;
+    // What the method says about its own run (empty where it says nothing).
+    std::string notes, iterations, returned_start;
   };
   std::vector<Result> results;
   for (const MethodSpec& spec : config.methods) {
@@ -322,6 +324,9 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
         r.values["moved_dist_max"] = d;
       }
       r.status = sol.status;
+      for (const std::string& note : sol.notes) r.notes += (r.notes.empty() ? "" : "; ") + note;
+      if (const auto it = sol.extra.find("iterations"); it != sol.extra.end()) r.iterations = num(it->second);
+      if (const auto it = sol.extra.find("returned_start"); it != sol.extra.end()) r.returned_start = num(it->second);
       for (const IterationRecord& it : sol.trace)
         out.trace.push_back({config.name, grid[1], cell.id, spec.label, std::to_string(it.iteration), num(it.cost),
                              num(it.gradient_norm), num(it.step_norm), num(it.elapsed_s)});
@@ -357,6 +362,9 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
       row.push_back(it != r.values.end() && config.wants(m) ? num(it->second) : "");
     }
     row.push_back(r.error);
+    row.push_back(r.notes);
+    row.push_back(r.iterations);
+    row.push_back(r.returned_start);
     if (status_failed(r.status)) out.failed = true;
     out.rows.push_back(std::move(row));
   }
@@ -787,7 +795,10 @@ const std::vector<std::string>& table_columns() {
     std::vector<std::string> c = {"config", "study", "cell", "generator",     "manifold", "n",     "N",
                                   "sigma",  "h",     "seed", "data_diameter", "method",   "status"};
     for (const std::string& m : metric_columns()) c.push_back(m);
-    c.push_back("error");
+    // The method's own account of its run: its notes joined by "; ", and
+    // where it reports them its iteration count and whether it returned its
+    // start (1) rather than its result (0).
+    for (const char* extra : {"error", "notes", "iterations", "returned_start"}) c.push_back(extra);
     return c;
   }();
   return v;

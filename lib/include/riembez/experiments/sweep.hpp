@@ -109,7 +109,9 @@ std::pair<int, int> parse_shard(const std::string& text);
 
 /// table.csv: config, study, cell, generator, manifold, n, N, sigma, h, seed,
 /// data_diameter (max_{i<j} d(R_i, R_j) of the cell's data), method, status,
-/// then metric_columns() in order, then error. Numbers with 17
+/// then metric_columns() in order, then error, notes (the Solution's notes
+/// joined by "; "), iterations and returned_start (from Solution::extra,
+/// empty for methods that do not report them). Numbers with 17
 /// significant digits; an empty field where a value does not apply.
 const std::vector<std::string>& table_columns();
 /// convergence.csv: config, study, cell, method, iteration, cost,
