@@ -14,6 +14,6 @@ grid:
   sigma: [0.1, 0.5, 1.0, 1.5]
   seeds: 3
 smoke:
-  N: [8]
+  N: [4]
   sigma: [0.5]
   seeds: [1]

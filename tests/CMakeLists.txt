@@ -26,3 +26,8 @@ endforeach()
 # results folder made by the real binary: Debian's python3 (matplotlib).
 add_test(NAME scripts.SmokeOnASmallResultsFolder
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})
+
+# riembez against the independent Python reference of scripts/reference/
+# (sa-c1 on S^2 and SPD(3)).
+add_test(NAME reference.SaC1OnSphereAndSpdAgreesWithIndependentPython
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_symspace.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})

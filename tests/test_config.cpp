@@ -144,7 +144,10 @@ TEST(ConfigErrors, ImpossibleValues) {
   EXPECT_NO_THROW(parse_config("name: t\nmanifold: R\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  n: 1\n  N: 4\n"
                                "  sigma: 1\n",
                                "cfg.yaml"));
-  expect_error("name: t\nmanifold: S\nmethods: sa-c1\ngenerator: paper-fig1\n", 2, {"manifold", "SO or R"});
+  expect_error("name: t\nmanifold: Q\nmethods: sa-c1\ngenerator: paper-fig1\n", 2, {"manifold", "expected a family", "Gr(n,k)"});
+  expect_error("name: t\nmanifold: [S^2, S^2]\nmethods: sa-c1\ngenerator: paper-fig1\n", 2, {"manifold", "twice"});
+  expect_error("name: t\nmanifold: [S^2]\nmethods: sa-c1\ngenerator: {kind: random-walk}\ngrid: {n: [2], N: [4], sigma: [0.1]}\n",
+               5, {"no n axis"});
   expect_error("name: a b\nmethods: sa-c1\ngenerator: paper-fig1\n", 1, {"name", "not a valid name"});
 }
 
