@@ -831,7 +831,7 @@ std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R) {
                    paper::data_log(M, R, i, i - 1, "msa-ceres local start")) *
                   0.5;
     const double degree = i == 1 ? 2.0 : 3.0;
-    Z.push_back(M.exp(R[i], Mat(-v / degree)));
+    Z.push_back(M.exp(R[i], paper::from_frame(M, R[i], Mat(-v / degree))));
   }
   return Z;
 }

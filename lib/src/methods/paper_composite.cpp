@@ -98,9 +98,14 @@ Mat unflatten(const Eigen::RowVectorXd& v, int rows, int cols) {
   return Eigen::Map<const Mat>(v.data(), rows, cols);
 }
 
+Mat to_frame(const Manifold& M, const Mat& p, const Mat& v) { return M.is_lie_group() ? M.to_algebra(p, v) : v; }
+Mat from_frame(const Manifold& M, const Mat& p, const Mat& xi) {
+  return M.is_lie_group() ? M.from_algebra(p, xi) : xi;
+}
+
 Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who) {
   try {
-    return M.log(R[i], R[k]);
+    return to_frame(M, R[i], M.log(R[i], R[k]));
   } catch (const CutLocusError& e) {
     std::ostringstream os;
     os << who << ": data points " << i << " and " << k << " are on each other's cut locus, so Log_{R_" << i
@@ -129,7 +134,9 @@ std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, 
                                       const Mat& b, const Mat& base) {
   const Mat vel_end = -M.log(b, a);  // alpha'(1, a, b), a vector at b
   const Mat W = M.symmetry(Ri, b);
-  return {carry(M, reading, W, M.dsymmetry(Ri, b, vel_end), base), carry(M, reading, b, M.log(b, Ri), base)};
+  const Mat v1 = M.dsymmetry(Ri, b, vel_end), v2 = M.log(b, Ri);
+  if (reading == VectorReading::LeftTrivialisation) return {M.to_algebra(W, v1), M.to_algebra(b, v2)};
+  return {to_frame(M, base, M.transport(W, base, v1)), to_frame(M, base, M.transport(b, base, v2))};
 }
 
 Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
@@ -140,7 +147,7 @@ Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
     if (k == i || w(k) == 0.0) continue;  // Log_{R_i}(R_i) = 0
     y += w(k) * data_log(M, R, i, k, "Algorithm 1");
   }
-  return M.exp(R[i], y);
+  return M.exp(R[i], from_frame(M, R[i], y));
 }
 
 Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width) {
@@ -152,7 +159,7 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
     if (k == i || win.weights(j) == 0.0) continue;
     y += win.weights(j) * data_log(M, R, i, k, "sa-c1-local");
   }
-  return M.exp(R[i], y);
+  return M.exp(R[i], from_frame(M, R[i], y));
 }
 
 }  // namespace riembez::paper

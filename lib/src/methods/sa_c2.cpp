@@ -110,14 +110,16 @@ class SaC2 : public Method {
 
     {
       const auto [v1, v2] = knot_vectors(1, R[0], Zminus[0], Zplus[0]);
-      const Mat v = printed_ ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
+      const Mat xi = printed_ ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
+      const Mat v = paper::from_frame(M, Zplus[0], xi);
       check_wrap(Zplus[0], v, "the step to Z_2^-");
       Zminus[1] = M.exp(Zplus[0], v);
     }
     for (int i = 2; i <= N - 2; ++i) {
       Zplus[i - 1] = tie(i);  // line 8
       const auto [v1, v2] = knot_vectors(i, Zplus[i - 2], Zminus[i - 1], Zplus[i - 1]);
-      const Mat v = printed_ ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
+      const Mat xi = printed_ ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
+      const Mat v = paper::from_frame(M, Zplus[i - 1], xi);
       check_wrap(Zplus[i - 1], v, "the step to Z_" + std::to_string(i + 1) + "^-");
       Zminus[i] = M.exp(Zplus[i - 1], v);
     }
@@ -131,10 +133,10 @@ class SaC2 : public Method {
       for (int k = 0; k <= N; ++k)
         Q.row(k) = k == 1 ? Eigen::RowVectorXd::Zero(rows * cols) : paper::flatten(paper::data_log(M, R, 1, k, name()));
       const flat::PaperC2 c2 = flat::c2_paper(Q);
-      Rt[N] = M.exp(R[1], paper::unflatten(c2.moved_pN, rows, cols));
+      Rt[N] = M.exp(R[1], paper::from_frame(M, R[1], paper::unflatten(c2.moved_pN, rows, cols)));
     } else {
       const auto [v1, v2] = knot_vectors(N - 1, Zplus[N - 3], Zminus[N - 2], Zplus[N - 2]);
-      Rt[N] = M.exp(Zplus[N - 2], 3.0 * v1 + 4.5 * v2);
+      Rt[N] = M.exp(Zplus[N - 2], paper::from_frame(M, Zplus[N - 2], Mat(3.0 * v1 + 4.5 * v2)));
     }
     // Re-project the moved point (it is a product of exps; keep it exactly
     // on the manifold).

@@ -381,7 +381,9 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
   };
   // With check_injectivity, refuse a vector the curve's geodesics would not
   // reproduce (beyond the injectivity radius; on SO(n) a rotation angle >= pi).
-  auto checked = [&](const Mat& v, const Mat& base, int knot, const char* what) {
+  // xi is in the frame at base (paper::to_frame); the check sees the vector.
+  auto checked = [&](const Mat& xi, const Mat& base, int knot, const char* what) {
+    const Mat v = paper::from_frame(M, base, xi);
     const double f = check_injectivity ? M.injectivity_fraction(base, v) : 0.0;
     if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
       std::ostringstream os;
@@ -389,11 +391,12 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
          << f << " of it (on SO(n): rotation angle " << f * so::kPi << " >= pi; ERRATA 6, 12)";
       throw CutLocusError(os.str(), base, M.exp(base, v));
     }
-    return v;
+    return v;  // the vector at base
   };
   auto tie = [&](int j, const Mat& zminus) {
     const double c = paper::c1_tie_coefficient(j, N);
-    if (check_injectivity && c != -1.0) checked(Mat(M.log(R[j], zminus) * c), R[j], j, "the C1 tie");
+    if (check_injectivity && c != -1.0)
+      checked(paper::to_frame(M, R[j], Mat(M.log(R[j], zminus) * c)), R[j], j, "the C1 tie");
     return paper::c1_plus(M, R[j], zminus, j, N);
   };
   Algorithm2Controls out;

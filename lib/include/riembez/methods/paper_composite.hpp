@@ -43,7 +43,15 @@ void fill_solution(Solution& solution, const InterpolationProblem& problem, cons
 Eigen::RowVectorXd flatten(const Mat& m);
 Mat unflatten(const Eigen::RowVectorXd& v, int rows, int cols);
 
-/// Log_{R_i}(R_k), a vector at R_i, with a cut-locus error that names the
+/// The frame the paper's vectors are added in: on a Lie group the algebra
+/// (v at p -> p^-1 v), elsewhere the ambient tangent space at p itself.
+/// Keeping the algebra on groups keeps the SO(n) results bit for bit what
+/// they were (the forward recursions amplify any rounding change by
+/// 2 + sqrt 3 per knot).
+Mat to_frame(const Manifold& M, const Mat& p, const Mat& v);
+Mat from_frame(const Manifold& M, const Mat& p, const Mat& xi);
+
+/// Log_{R_i}(R_k) in the frame at R_i, with a cut-locus error that names the
 /// data indices i and k (ERRATA 14, Theorem 1's hypothesis).
 Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who);
 
@@ -61,8 +69,10 @@ VectorReading vector_reading(const Manifold& M, const Options& options);
 Mat carry(const Manifold& M, VectorReading reading, const Mat& from, const Mat& v, const Mat& to);
 
 /// The two vectors of Algorithm 2's step at knot i, both moved to `base`
-/// (the point the step is applied at): with a, b the previous segment's last
-/// two inner control points (Z_{i-1}^+ or R_0, and Z_i^-),
+/// (the point the step is applied at) and given in the frame there (apply
+/// the step as Exp_base(from_frame(base, combination))): with a, b the
+/// previous segment's last two inner control points (Z_{i-1}^+ or R_0, and
+/// Z_i^-),
 ///   v1 = (d phi_{R_i})_b [alpha'(1, a, b)]  at W = phi_{R_i}(b),
 ///   v2 = alpha'(0, b, R_i) = Log_b R_i       at b.
 std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, const Mat& Ri, const Mat& a,
