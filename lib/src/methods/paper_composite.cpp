@@ -136,7 +136,7 @@ std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, 
   const Mat W = M.symmetry(Ri, b);
   const Mat v1 = M.dsymmetry(Ri, b, vel_end), v2 = M.log(b, Ri);
   if (reading == VectorReading::LeftTrivialisation) return {M.to_algebra(W, v1), M.to_algebra(b, v2)};
-  return {to_frame(M, base, M.transport(W, base, v1)), to_frame(M, base, M.transport(b, base, v2))};
+  return {to_frame(M, base, carry(M, reading, W, v1, base)), to_frame(M, base, carry(M, reading, b, v2, base))};
 }
 
 Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
