@@ -58,8 +58,6 @@
 #include <ceres/problem.h>
 
 #include "riembez/core/error.hpp"
-#include "riembez/geometry/euclidean.hpp"
-#include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
@@ -74,140 +72,9 @@ namespace {
 // ------------------------------------------------- T2: d/du to 2nd order ----
 
 /// Second-order forward-mode differentiation in one variable u over a
-/// scalar S (double or ceres::Jet): (f, f', f''). The same arithmetic as
-/// riembez::Taylor2 (core/taylor2.hpp), which is double-only; comparisons
-/// look at the value only.
+/// scalar S (double or ceres::Jet): core/taylor2.hpp's Taylor2T.
 template <typename S>
-struct T2 {
-  S v, d, dd;
-  T2() : v(0.0), d(0.0), dd(0.0) {}
-  T2(double x) : v(x), d(0.0), dd(0.0) {}  // NOLINT: implicit from constants, as Taylor2
-  T2(const S& a, const S& b, const S& c) : v(a), d(b), dd(c) {}
-  static T2 lift(const S& x) { return T2(x, S(0.0), S(0.0)); }
-
-  T2& operator+=(const T2& o) { v += o.v; d += o.d; dd += o.dd; return *this; }
-  T2& operator-=(const T2& o) { v -= o.v; d -= o.d; dd -= o.dd; return *this; }
-  T2& operator*=(const T2& o) { return *this = *this * o; }
-  T2& operator/=(const T2& o) { return *this = *this / o; }
-  friend T2 operator+(const T2& a, const T2& b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
-  friend T2 operator-(const T2& a, const T2& b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
-  friend T2 operator-(const T2& a) { return {-a.v, -a.d, -a.dd}; }
-  friend T2 operator+(const T2& a) { return a; }
-  friend T2 operator*(const T2& a, const T2& b) {
-    return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
-  }
-  friend T2 operator/(const T2& a, const T2& b) {
-    const S w = a.v / b.v;
-    const S w1 = (a.d - w * b.d) / b.v;
-    const S w2 = (a.dd - 2.0 * (w1 * b.d) - w * b.dd) / b.v;
-    return {w, w1, w2};
-  }
-  friend bool operator<(const T2& a, const T2& b) { return a.v < b.v; }
-  friend bool operator>(const T2& a, const T2& b) { return a.v > b.v; }
-  friend bool operator<=(const T2& a, const T2& b) { return a.v <= b.v; }
-  friend bool operator>=(const T2& a, const T2& b) { return a.v >= b.v; }
-  friend bool operator==(const T2& a, const T2& b) { return a.v == b.v; }
-  friend bool operator!=(const T2& a, const T2& b) { return a.v != b.v; }
-};
-
-/// f(a) from f, f', f'' at a.v (chain rule to second order).
-template <typename S>
-T2<S> t2_chain(const T2<S>& a, const S& f0, const S& f1, const S& f2) {
-  return {f0, f1 * a.d, f2 * (a.d * a.d) + f1 * a.dd};
-}
-template <typename S>
-T2<S> sqrt(const T2<S>& a) {
-  using std::sqrt;
-  const S s = sqrt(a.v);
-  return t2_chain(a, s, S(0.5) / s, S(-0.25) / (s * a.v));
-}
-template <typename S>
-T2<S> sin(const T2<S>& a) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(a.v), c = cos(a.v);
-  return t2_chain(a, s, c, S(-s));
-}
-template <typename S>
-T2<S> cos(const T2<S>& a) {
-  using std::cos;
-  using std::sin;
-  const S s = sin(a.v), c = cos(a.v);
-  return t2_chain(a, c, S(-s), S(-c));
-}
-template <typename S>
-T2<S> exp(const T2<S>& a) {
-  using std::exp;
-  const S e = exp(a.v);
-  return t2_chain(a, e, e, e);
-}
-template <typename S>
-T2<S> log(const T2<S>& a) {
-  using std::log;
-  return t2_chain(a, S(log(a.v)), S(1.0 / a.v), S(-1.0 / (a.v * a.v)));
-}
-template <typename S>
-T2<S> abs(const T2<S>& a) {
-  return a.v < 0.0 ? -a : a;
-}
-template <typename S>
-T2<S> asin(const T2<S>& a) {
-  using std::asin;
-  using std::sqrt;
-  const S q = 1.0 - a.v * a.v;
-  const S f1 = 1.0 / sqrt(q);
-  return t2_chain(a, S(asin(a.v)), f1, S(a.v * f1 / q));
-}
-template <typename S>
-T2<S> atan2(const T2<S>& y, const T2<S>& x) {
-  using std::atan2;
-  const S r2 = x.v * x.v + y.v * y.v;
-  const S t1 = (x.v * y.d - y.v * x.d) / r2;
-  const S num2 = x.v * y.dd - y.v * x.dd;
-  const S r2d = 2.0 * (x.v * x.d + y.v * y.d);
-  return {S(atan2(y.v, x.v)), t1, S((num2 - t1 * r2d) / r2)};
-}
-template <typename S>
-bool isfinite(const T2<S>& a) {
-  using std::isfinite;
-  return isfinite(a.v) && isfinite(a.d) && isfinite(a.dd);
-}
-
-}  // namespace
-
-template <typename S>
-struct ScalarValue<T2<S>> {
-  static double get(const T2<S>& x) { return ScalarValue<S>::get(x.v); }
-};
-
-}  // namespace riembez
-
-namespace Eigen {
-template <typename S>
-struct NumTraits<riembez::T2<S>> : NumTraits<double> {
-  using Real = riembez::T2<S>;
-  using NonInteger = riembez::T2<S>;
-  using Nested = riembez::T2<S>;
-  using Literal = riembez::T2<S>;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 3 * NumTraits<S>::ReadCost,
-    AddCost = 3 * NumTraits<S>::AddCost,
-    MulCost = 9 * NumTraits<S>::MulCost
-  };
-  static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
-  static inline Real dummy_precision() { return Real(1e-12); }
-  static inline Real highest() { return Real(std::numeric_limits<double>::max()); }
-  static inline Real lowest() { return Real(-std::numeric_limits<double>::max()); }
-  static inline int digits10() { return std::numeric_limits<double>::digits10; }
-};
-}  // namespace Eigen
-
-namespace riembez {
-namespace {
+using T2 = Taylor2T<S>;
 
 // ------------------------------------------------------------ geometry ----
 
