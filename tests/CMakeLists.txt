@@ -28,6 +28,6 @@ add_test(NAME scripts.SmokeOnASmallResultsFolder
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})
 
 # riembez against the independent Python reference of scripts/reference/
-# (sa-c1 on S^2 and SPD(3)).
-add_test(NAME reference.SaC1OnSphereAndSpdAgreesWithIndependentPython
+# (sa-c1 and the exact C2 curve on S^2 and SPD(3)).
+add_test(NAME reference.SaC1AndExactC2OnSphereAndSpdAgreeWithIndependentPython
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_symspace.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """riembez against the independent Python reference (scripts/reference/symref.py,
-written without reading the C++): sa-c1 and sa-c1-local on S^2 and SPD(3)
-random walks must give the same curve to 1e-9 at every sample, knots and
-points between them. Usage: test_reference_symspace.py RIEMBEZ_CLI SOURCE_DIR"""
+written without reading the C++): sa-c1, sa-c1-local and sa-c2-exact (the
+exact C2 curve) on S^2 and SPD(3) random walks must give the same curve to
+1e-9 at every sample, knots and points between them. Usage: test_reference_symspace.py RIEMBEZ_CLI SOURCE_DIR"""
 import os
 import subprocess
 import sys
@@ -65,11 +65,14 @@ def main():
                     f.write(",".join("%.17g" % x for x in p) + "\n")
             N = len(pts) - 1
             K = 20 * N + 1
-            ours_ref = os.path.join(tmp, f"ref{k}.csv")
-            subprocess.run([ref, "--manifold", spec, "--method", "sa-c1", "--input", data, "--samples", str(K),
-                            "--output", ours_ref], check=True)
-            href, cref = read_curve(ours_ref)
-            for method in ["sa-c1", "sa-c1-local"]:
+            refs = {}
+            for ref_method in ["sa-c1", "sa-c2-exact"]:
+                path = os.path.join(tmp, f"ref{k}{ref_method}.csv")
+                subprocess.run([ref, "--manifold", spec, "--method", ref_method, "--input", data, "--samples", str(K),
+                                "--output", path], check=True)
+                refs[ref_method] = read_curve(path)
+            for method in ["sa-c1", "sa-c1-local", "sa-c2-exact"]:
+                href, cref = refs["sa-c2-exact" if method == "sa-c2-exact" else "sa-c1"]
                 out = os.path.join(tmp, f"cpp{k}{method}.csv")
                 subprocess.run([cli, "interpolate", "--manifold", spec, "--method", method, "--input", data,
                                 "--samples", str(K), "--output", out], check=True)
@@ -83,8 +86,8 @@ def main():
                 if not err <= 1e-9:
                     print("FAIL: above 1e-9")
                     return 1
-    if ran != 12:
-        print(f"FAIL: {ran} comparisons ran, expected 12")
+    if ran != 18:
+        print(f"FAIL: {ran} comparisons ran, expected 18")
         return 1
     print(f"all {ran} comparisons within 1e-9 (worst {worst:.2e})")
     return 0

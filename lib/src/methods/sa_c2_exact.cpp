@@ -420,6 +420,37 @@ auto with_lie(const Manifold& M, LieBackend backend, F&& f) {
   return f(GenericLie(M));
 }
 
+/// Any other geometry (S^d, SPD(n), Gr(n,k), H^d, ...): coordinates in the
+/// orthonormal basis of T_{R_j}, Z = Exp_R(B x). Its system is
+/// GenericC2System (exact Jacobians by Taylor2T<Jet>, sa_c2_exact_generic.cpp).
+class GeoCoords {
+ public:
+  using Vec = Eigen::VectorXd;
+  using Blk = Eigen::MatrixXd;
+  using Pt = Mat;
+  explicit GeoCoords(const Manifold& M) : M_(M), d_(M.dim()) {}
+  const Manifold& manifold() const { return M_; }
+  int dim() const { return d_; }
+  Vec zero() const { return Vec::Zero(d_); }
+  Blk identity() const { return Blk::Identity(d_, d_); }
+  Blk zero_block() const { return Blk::Zero(d_, d_); }
+  Pt point(const Mat& m) const { return m; }
+  Mat to_mat(const Pt& p) const { return p; }
+  Pt exp_at(const Pt& P, const Vec& x) const { return M_.exp(P, M_.from_coordinates(P, x)); }
+  Vec log_between(const Pt& P, const Pt& Q) const { return M_.to_coordinates(P, M_.log(P, Q)); }
+  double frob(const Vec& x) const { return x.norm(); }
+  /// |x| in units where the injectivity radius is pi (an upper bound of the
+  /// injectivity fraction times pi on Gr, exact on S^d); 0 on Hadamard spaces.
+  double angle(const Vec& x) const {
+    const double r = M_.injectivity_radius();
+    return std::isfinite(r) ? x.norm() * so::kPi / r : 0.0;
+  }
+
+ private:
+  const Manifold& M_;
+  int d_;
+};
+
 // ---------------------------------------------------------------------------
 // The square C2 system.
 // ---------------------------------------------------------------------------
@@ -547,6 +578,67 @@ class PaperC2System {
   std::vector<double> c_;
 };
 
+/// The same system on a geometry without the Lie structure: residuals and
+/// exact Jacobian blocks from generic_c2_evaluate (c2_methods.hpp).
+class GenericC2System {
+ public:
+  struct Eval {
+    std::vector<Eigen::VectorXd> r;
+    std::vector<Eigen::MatrixXd> lower, diag, upper;
+    double rmax = 0.0, sumsq = 0.0, acc_scale = 0.0;
+    void swap_values(Eval& o) {
+      r.swap(o.r);
+      std::swap(rmax, o.rmax);
+      std::swap(sumsq, o.sumsq);
+      std::swap(acc_scale, o.acc_scale);
+    }
+  };
+  GenericC2System(const GeoCoords& g, const std::vector<Mat>& R) : g_(g), R_(R), N_(static_cast<int>(R.size()) - 1) {}
+  int unknowns() const { return N_ - 1; }
+  double tie(int j) const { return paper::c1_tie_coefficient(j, N_); }
+  double f_right(int i) const { return i == N_ - 1 ? 2.0 : 6.0; }
+  double f_left(int i) const { return i == 1 ? 2.0 : 6.0; }
+  double flat_diagonal(int i) const { return -2.0 * tie(i) * f_right(i) + 2.0 * f_left(i); }
+  /// False if some c_j B_j x_j reaches the injectivity radius (within the
+  /// margin); CutLocusError if a log of the curve is not unique.
+  bool evaluate(const std::vector<Eigen::VectorXd>& x, bool jacobian, Eval& out) const {
+    const Manifold& M = g_.manifold();
+    for (int j = 1; j <= unknowns(); ++j) {
+      const Mat v = M.from_coordinates(R_[static_cast<std::size_t>(j)], x[static_cast<std::size_t>(j - 1)]);
+      const double f = M.injectivity_fraction(R_[static_cast<std::size_t>(j)], v) * std::max(1.0, std::abs(tie(j)));
+      if (!(f < 1.0 - kAngleMargin / so::kPi)) return false;
+    }
+    GenericC2Eval e;
+    generic_c2_evaluate(M, R_, x, jacobian, e);
+    for (const Eigen::VectorXd& r : e.r)
+      if (!r.allFinite()) return false;
+    out.r = std::move(e.r);
+    if (jacobian) {
+      out.lower = std::move(e.lower);
+      out.diag = std::move(e.diag);
+      out.upper = std::move(e.upper);
+    }
+    out.rmax = e.rmax;
+    out.sumsq = e.sumsq;
+    out.acc_scale = e.acc_scale;
+    return true;
+  }
+
+ private:
+  const GeoCoords& g_;
+  const std::vector<Mat>& R_;
+  int N_;
+};
+
+template <class L>
+struct SystemOf {
+  using type = PaperC2System<L>;
+};
+template <>
+struct SystemOf<GeoCoords> {
+  using type = GenericC2System;
+};
+
 /// Solves the block-tridiagonal J delta = rhs by block Thomas elimination;
 /// falls back to a sparse LU if a pivot block is singular, the result is not
 /// finite, or (Thomas does not pivot across blocks, so a small pivot block
@@ -554,8 +646,8 @@ class PaperC2System {
 /// exceeds kThomasResidualTol. Returns false if both fail.
 constexpr double kThomasResidualTol = 1e-9;
 
-template <class L>
-bool block_tridiagonal_solve(const L& lie, const typename PaperC2System<L>::Eval& e,
+template <class L, class E>
+bool block_tridiagonal_solve(const L& lie, const E& e,
                              const std::vector<typename L::Vec>& rhs, std::vector<typename L::Vec>& delta) {
   using Vec = typename L::Vec;
   using Blk = typename L::Blk;
@@ -646,11 +738,11 @@ struct SolverOutcome {
   std::string message;
 };
 
-template <class L>
-SolverOutcome run_solver(const L& lie, const PaperC2System<L>& sys, std::vector<typename L::Vec>& x,
+template <class L, class Sys>
+SolverOutcome run_solver(const L& lie, const Sys& sys, std::vector<typename L::Vec>& x,
                          const ExactC2Options& opt, std::vector<IterationRecord>& trace, Clock::time_point t_start) {
   using Vec = typename L::Vec;
-  using Eval = typename PaperC2System<L>::Eval;
+  using Eval = typename Sys::Eval;
   const bool newton = opt.solver == C2Solver::Newton;
   const int max_it = opt.max_iterations > 0 ? opt.max_iterations : (newton ? 50 : 2000);
   const int n = sys.unknowns();
@@ -841,7 +933,7 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
   const int N = static_cast<int>(R.size()) - 1;
   if (N < flat::kMinSegments)
     throw MethodError("sa-c2-exact: need N >= 3 (at least 4 data points), got N = " + std::to_string(N));
-  const PaperC2System<L> sys(lie, R);
+  const typename SystemOf<L>::type sys(lie, R);
 
   auto attempt = [&](const std::string& start_name, std::vector<Vec> x) {
     ExactC2Result r;
@@ -959,13 +1051,6 @@ class SaC2Exact : public Method {
            "kept, one square nonlinear system solved by Newton (block-tridiagonal analytic Jacobian)";
   }
   int min_N() const override { return flat::kMinSegments; }
-  // The Newton solve's Jacobians are written with the Lie-group formulas
-  // (dexp, Ad); the other symmetric spaces need them from the generic
-  // geometry, which is not built yet: their rows are `unsupported`.
-  void check_manifold(const Manifold& M) const override {
-    if (!(M.is<SpecialOrthogonal>() || M.is<Euclidean>()))
-      throw MethodError("sa-c2-exact runs on SO(n) and R^m, not " + M.name());
-  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -1083,15 +1168,18 @@ C2Linearisation paper_c2_linearisation(const Manifold& M, const std::vector<Mat>
 }
 
 ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const ExactC2Options& options) {
+  if (!M.is_lie_group()) return solve_with(M, GeoCoords(M), R, options);
   return with_lie(M, options.backend, [&](const auto& lie) { return solve_with(M, lie, R, options); });
 }
 
 std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window) {
+  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, window_coordinates(GeoCoords(M), R, window));
   return with_lie(M, LieBackend::Auto,
                   [&](const auto& lie) { return zminus_of(lie, R, window_coordinates(lie, R, window)); });
 }
 
 std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R) {
+  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, catmull_rom_coordinates(GeoCoords(M), R));
   return with_lie(M, LieBackend::Auto,
                   [&](const auto& lie) { return zminus_of(lie, R, catmull_rom_coordinates(lie, R)); });
 }

@@ -30,6 +30,7 @@ class Euclidean {
   explicit Euclidean(int m) : m_(m) {}
   explicit Euclidean(const std::vector<int>& s) : m_(s[0]) {}
   int n() const { return m_; }
+  std::vector<int> sizes() const { return {m_}; }
   int dim() const { return m_; }
   int rows() const { return m_; }
   int cols() const { return 1; }

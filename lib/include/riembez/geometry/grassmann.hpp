@@ -65,6 +65,7 @@ class Grassmann {
   }
 
   explicit Grassmann(const std::vector<int>& s) : n_(s[0]), k_(s[1]) {}
+  std::vector<int> sizes() const { return {n_, k_}; }
   int dim() const { return k_ * (n_ - k_); }
   int rows() const { return n_; }
   int cols() const { return k_; }

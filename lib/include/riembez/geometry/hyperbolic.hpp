@@ -41,6 +41,7 @@ class Hyperbolic {
   }
 
   explicit Hyperbolic(const std::vector<int>& s) : d_(s[0]) {}
+  std::vector<int> sizes() const { return {d_}; }
   int dim() const { return d_; }
   int rows() const { return d_ + 1; }
   int cols() const { return 1; }

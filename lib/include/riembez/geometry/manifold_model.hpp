@@ -7,7 +7,7 @@
 //   static constexpr int kSizeCount;       1 ("S^d") or 2 ("Gr(n,k)")
 //   static constexpr bool kLieGroup;       has to_algebra / from_algebra
 //   static std::string size_problem(const std::vector<int>&);  "" if valid
-//   explicit Geo(const std::vector<int>& sizes);
+//   explicit Geo(const std::vector<int>& sizes); std::vector<int> sizes() const;
 //   name, dim, rows, cols, identity, exp, log, geodesic, inner, distance,
 //   symmetry, dsymmetry, transport, project_tangent, to_coordinates,
 //   from_coordinates, covariant_acceleration, injectivity_radius (scalar-

@@ -56,6 +56,7 @@ class SymmetricPositiveDefinite {
   }
 
   explicit SymmetricPositiveDefinite(const std::vector<int>& s) : n_(s[0]) {}
+  std::vector<int> sizes() const { return {n_}; }
   int dim() const { return n_ * (n_ + 1) / 2; }
   int rows() const { return n_; }
   int cols() const { return n_; }

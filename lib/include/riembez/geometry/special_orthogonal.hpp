@@ -33,6 +33,7 @@ class SpecialOrthogonal {
   explicit SpecialOrthogonal(int n) : n_(n) {}
   explicit SpecialOrthogonal(const std::vector<int>& s) : n_(s[0]) {}
   int n() const { return n_; }
+  std::vector<int> sizes() const { return {n_}; }
   int dim() const { return n_ * (n_ - 1) / 2; }
   int rows() const { return n_; }
   int cols() const { return n_; }

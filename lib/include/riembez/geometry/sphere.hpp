@@ -45,6 +45,7 @@ class Sphere {
   }
 
   explicit Sphere(const std::vector<int>& s) : d_(s[0]) {}
+  std::vector<int> sizes() const { return {d_}; }
   int dim() const { return d_; }
   int rows() const { return d_ + 1; }
   int cols() const { return 1; }

@@ -168,6 +168,20 @@ struct ExactC2Result {
 /// C2Start::Auto, the best of all the starts tried.
 ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const ExactC2Options& options = {});
 
+/// The C2 system of the paper's composite curve on a geometry without the
+/// Lie structure (sa_c2_exact_generic.cpp): residuals r_i (coordinates of
+/// the acceleration jump at R_i) and, with `jacobian`, the exact blocks
+/// dr_i/dx_{i-1}, dr_i/dx_i, dr_i/dx_{i+1}, for Z_j^- = Exp_{R_j}(B_j x_j) in
+/// the orthonormal coordinates of T_{R_j}. CutLocusError if a log of the
+/// curve is not unique.
+struct GenericC2Eval {
+  std::vector<Eigen::VectorXd> r;
+  std::vector<Eigen::MatrixXd> lower, diag, upper;
+  double rmax = 0.0, sumsq = 0.0, acc_scale = 0.0;
+};
+void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
+                         bool jacobian, GenericC2Eval& out);
+
 /// The two O(N) starts, as Z^- (indexed j - 1).
 std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window);
 std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R);
