@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "riembez/core/error.hpp"
 
@@ -73,16 +74,16 @@ Quad gauss(const Curve& c, double a, double b, int& evals) {
 }
 
 Quad adaptive(const Curve& c, double a, double b, const Quad& whole, double abs_tol, int depth, int& evals,
-              double& err) {
+              double& err, int budget) {
   const double m = 0.5 * (a + b);
   const Quad l = gauss(c, a, m, evals), r = gauss(c, m, b, evals);
   const double diff = std::abs(l.sq + r.sq - whole.sq);
-  if (diff <= abs_tol || depth >= kMaxDepth) {
+  if (diff <= abs_tol || depth >= kMaxDepth || evals >= budget) {
     err += diff;
     return {l.sq + r.sq, l.abs + r.abs};
   }
-  const Quad ql = adaptive(c, a, m, l, 0.5 * abs_tol, depth + 1, evals, err);
-  const Quad qr = adaptive(c, m, b, r, 0.5 * abs_tol, depth + 1, evals, err);
+  const Quad ql = adaptive(c, a, m, l, 0.5 * abs_tol, depth + 1, evals, err, budget);
+  const Quad qr = adaptive(c, m, b, r, 0.5 * abs_tol, depth + 1, evals, err, budget);
   return {ql.sq + qr.sq, ql.abs + qr.abs};
 }
 
@@ -105,14 +106,21 @@ MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
   const double span = curve.t_end() - curve.t_begin();
   const double abs_tol = std::max(rel_tol * total, 1e-20 * span) / static_cast<double>(first.size());
   double err = 0.0, sum_abs = 0.0;
+  const int budget = kMsaEvaluationBudget + 32 * static_cast<int>(first.size());
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
-    const Quad q = adaptive(curve, b[i], b[i + 1], first[i], abs_tol, 0, res.evaluations, err);
+    const Quad q = adaptive(curve, b[i], b[i + 1], first[i], abs_tol, 0, res.evaluations, err, budget);
     res.value += q.sq;
     sum_abs += q.abs;
   }
   res.error_estimate = err;
   res.mean_acceleration = sum_abs / (curve.t_end() - curve.t_begin());
   if (!std::isfinite(res.value)) throw MethodError("msa: the acceleration is not finite along the curve");
+  if (res.evaluations >= budget && !(err <= 1e-6 * res.value)) {
+    std::ostringstream os;
+    os << "msa: the acceleration is too rough to integrate within " << budget << " evaluations (estimate "
+       << res.value << ", error estimate " << err << ")";
+    throw MethodError(os.str());
+  }
   return res;
 }
 

@@ -40,9 +40,14 @@ struct MsaResult {
 /// between breakpoints, each piece bisected adaptively until two successive
 /// levels agree to rel_tol of the running total (default 1e-9, far inside
 /// DESIGN.md's 1e-6). The acceleration at each node is xi''(0) centred
-/// there (exact, from the curve's jet).
+/// there (exact, from the curve's jet). At most kMsaEvaluationBudget jets
+/// (plus 32 per piece): a curve whose acceleration is too rough to resolve
+/// within that (a forward recursion that has blown up) throws MethodError
+/// unless the estimate is already within 1e-6 relative, rather than spend
+/// minutes on it.
 MsaResult mean_square_acceleration(const Curve& curve, double rel_tol = 1e-9);
 inline constexpr int kMsaGaussPoints = 8;
+inline constexpr int kMsaEvaluationBudget = 200000;
 
 /// A known ground-truth curve t -> point (generator `smooth`).
 using TruthCurve = std::function<Mat(double)>;
