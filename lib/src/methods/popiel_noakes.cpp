@@ -51,12 +51,19 @@
 
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
+#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/manifold_model.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/c2_methods.hpp"
 
 namespace riembez {
 namespace c2 {
 namespace {
+
+/// On a curved Hadamard space, a middle control leg this many times the largest
+/// data step is a blown-up recursion (a natural leg is about a third of a
+/// step). Compact spaces stop the growth at the cut locus instead.
+constexpr double kMaxLegRatio = 20.0;
 
 PnStart parse_start(const std::string& s) {
   if (s == "three-point") return PnStart::ThreePoint;
@@ -157,9 +164,28 @@ PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<
   c.minus.resize(N + 1);
   c.plus[0] = a0;
   c.minus[1] = b1;
+  // On a compact space the growth ends at the cut locus (checked in the
+  // step); on a Hadamard space (SPD, H^d) nothing stops it, and the control
+  // points run off until the curve cannot be evaluated (SPD matrices of
+  // condition 1e16). A middle leg longer than kMaxLegRatio data steps is
+  // reported as that blow-up, not returned as a curve.
+  // (R^m is exact linear arithmetic at any size: the flat recursion (15b) is
+  // kept as it is.)
+  const bool hadamard = !std::isfinite(M.injectivity_radius()) && !M.is<Euclidean>();
+  double step = 0.0;
+  if (hadamard)
+    for (int k = 0; k < N; ++k) step = std::max(step, M.distance(R[k], R[k + 1]));
   for (int i = 1; i <= N - 1; ++i) {
     try {
       std::tie(c.plus[i], c.minus[i + 1]) = popiel_noakes_step(M, R[i], c.plus[i - 1], c.minus[i]);
+      const double leg = M.distance(c.plus[i], c.minus[i + 1]);
+      if (hadamard && !(leg <= kMaxLegRatio * step)) {
+        std::ostringstream os;
+        os << "popiel-noakes: the forward recursion has blown up at knot " << i << " of " << N
+           << ": the control leg there is " << leg << ", " << leg / step
+           << " times the largest data step (perturbations grow by about 2+sqrt(3) per knot)";
+        throw MethodError(os.str());
+      }
     } catch (const CutLocusError& e) {
       std::ostringstream os;
       os << "popiel-noakes: the forward recursion reached the cut locus at knot " << i << " of " << N
