@@ -430,6 +430,79 @@ def section_limits(res):
     return L + [""]
 
 
+def section_beyond(res):
+    """Beyond SO(n): configs/sweep-manifolds.yaml, the same random walks on every space."""
+    rows = supported(res.tables.get("sweep-manifolds", []))
+    if not rows:
+        return []
+    spaces = []
+    for r in rows:
+        if r["manifold"] not in spaces:
+            spaces.append(r["manifold"])
+    by = defaultdict(list)
+    for r in rows:
+        by[(r["manifold"], r["method"])].append(r)
+    L = ["## Beyond SO(n) (configs/sweep-manifolds.yaml)", "",
+         "Random walks with consecutive points exactly sigma apart in each space's own metric (S^d round, SPD "
+         "affine-invariant, Gr canonical, H^d hyperboloid), N = 8, 32, 128. Velocity and covariant-acceleration "
+         "jumps are measured at the knot point in its metric. The paper's vectors at different points are moved by "
+         "parallel transport off the groups (by the left trivialisation on SO(3)).", ""]
+    body = []
+    for sp in spaces:
+        for m in sorted({k[1] for k in by if k[0] == sp}, key=ps.method_sort_key):
+            rs = by[(sp, m)]
+            body.append([sp, f"`{m}`", f"{failed(rs)}/{len(rs)}", fmt(mx(rs, "interp_err_max")),
+                         fmt(mx(rs, "c1_defect_max")), fmt(ps.median(values(rs, "c2_defect_rel"))),
+                         fmt(mx(rs, "c2_defect_rel"))])
+    L += [md_table(["space", "method", "failed", "max interp_err", "max c1_defect", "median c2_defect_rel",
+                    "max c2_defect_rel"], body), ""]
+    # Theorem 1 and the C2 claim, per space.
+    claims = []
+    for sp in spaces:
+        c1 = by.get((sp, "sa-c1"), [])
+        ex = by.get((sp, "sa-c2-exact"), [])
+        c2 = by.get((sp, "sa-c2"), [])
+        claims.append([sp, f"{len(c1) - failed(c1)}/{len(c1)}", fmt(mx(c1, "c1_defect_max")),
+                       f"{len(ex) - failed(ex)}/{len(ex)}", fmt(mx(ex, "c2_defect_rel")),
+                       f"{len(c2) - failed(c2)}/{len(c2)}", fmt(ps.median(values(c2, "c2_defect_rel")))])
+    L += ["**Which claims hold, per space.** Algorithm 1 (`sa-c1`) interpolating with a C1 curve (Theorem 1), the "
+          "exact C2 solve (`sa-c2-exact`, ours), and the paper's corrected Algorithm 2 (`sa-c2`): rows that "
+          "succeeded, and the defects over them.", "",
+          md_table(["space", "sa-c1 ok", "sa-c1 max c1_defect", "sa-c2-exact ok", "sa-c2-exact max c2_defect_rel",
+                    "sa-c2 ok", "sa-c2 median c2_defect_rel"], claims), ""]
+    # The moved end point: saturation on compact spaces, explosion on the others.
+    Ns = sorted({int(r["N"]) for r in rows})
+    mv = []
+    for sp in spaces:
+        rs = by.get((sp, "sa-c2"), [])
+        cells = [sp]
+        for N in Ns:
+            sub = [r for r in rs if int(r["N"]) == N]
+            ok = [r for r in sub if r["status"] == "ok"]
+            cells.append(f"{fmt(ps.median(values(ok, 'moved_dist_max')))} ({len(sub) - len(ok)} failed)")
+        mv.append(cells)
+    L += ["**The moved end point** d(R~_N, R_N) of `sa-c2` (median over the rows that succeeded; failed rows are "
+          "typed errors, mostly SPD matrices that lost definiteness or curves whose acceleration cannot be "
+          "integrated):", "", md_table(["space"] + [f"N = {N}" for N in Ns], mv), ""]
+    # How far Theorem 1's "sufficiently close" reaches: sa-c1 by sigma.
+    sig = sorted({ps.num(r, "sigma") for r in rows if ps.num(r, "sigma") is not None})
+    reach = []
+    for sp in spaces:
+        rs = by.get((sp, "sa-c1"), [])
+        cells = [sp]
+        for sg in sig:
+            sub = [r for r in rs if ps.num(r, "sigma") == sg]
+            cells.append(f"{len(sub) - failed(sub)}/{len(sub)}, c1 {fmt(mx(sub, 'c1_defect_max'))}")
+        reach.append(cells)
+    L += ["**How far Theorem 1 reaches**: `sa-c1` rows that succeeded and their largest C1 defect, by sigma (the "
+          "data's diameter grows like sigma sqrt(N) on a random walk; the cut locus is at pi on S^d, pi/2 on "
+          "Gr(4,2), absent on SPD(3) and H^2):", "", md_table(["space"] + [f"sigma = {fmt(s)}" for s in sig], reach),
+          "",
+          "Not measured here yet: whether the corrected Algorithm 2 is C2 at the cubic-cubic knots alone on S^2 "
+          "(the table's c2_defect_max is the maximum over all knots, knots 1 and N-1 included).", ""]
+    return L
+
+
 def section_rerun():
     return ["## How to rerun everything", "",
             "```", "./scripts/run.sh          # the paper config, Fig. 1, plots and this report",
@@ -444,7 +517,7 @@ def make_report(results_dir, out_path, tests_dir):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
-    lines += section_limits(res)
+    lines += section_beyond(res) + section_limits(res)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
     lines += section_rerun()
