@@ -90,6 +90,7 @@ Command add_methods(CLI::App& app) {
 
 struct InterpolateArgs {
   std::string method, input, output, json, jets, format = "matrix", manifold;
+  std::vector<std::string> options;  // KEY=VALUE, the method's options
   double t0 = 0.0, dt = 1.0;
   bool t0_given = false, dt_given = false, manifold_given = false;
   int samples = 0;  // 0: io::default_sample_count(N)
@@ -101,6 +102,20 @@ int interpolate(const InterpolateArgs& a) {
   namespace io = riembez::io;
   // Everything the user can get wrong is checked before any output exists.
   const riembez::Method& method = riembez::MethodRegistry::builtin().get(a.method);
+  riembez::Options method_options;
+  for (const std::string& kv : a.options) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw riembez::InputError("--option", "expected KEY=VALUE, got '" + kv + "'");
+    const std::string key = kv.substr(0, eq);
+    if (method_options.has(key)) throw riembez::InputError("--option", "option '" + key + "' given twice");
+    method_options.set(key, kv.substr(eq + 1));
+  }
+  try {
+    riembez::check_option_keys(method, method_options);
+  } catch (const riembez::InputError& e) {
+    throw riembez::InputError("--option", e.problem());
+  }
   io::DataReadOptions read_options;
   read_options.format = io::parse_data_format(a.format);
   if (a.manifold_given) {
@@ -121,7 +136,8 @@ int interpolate(const InterpolateArgs& a) {
 
   const io::DataSet data = io::read_data_csv(a.input, read_options);
   io::check_data_for_method(data, method);
-  const riembez::InterpolationProblem problem = io::make_problem(data);
+  riembez::InterpolationProblem problem = io::make_problem(data);
+  problem.options = method_options;
   try {
     riembez::validate_problem(method, problem);
   } catch (const riembez::MethodError& e) {
@@ -193,6 +209,8 @@ Command add_interpolate(CLI::App& app) {
   cmd->add_option("--output,-o", args->output,
                   "Curve CSV to write: header t,x1,...,xD (vectors) or t,m11,...,mnn (square matrices), then K rows")
       ->required();
+  cmd->add_option("--option", args->options,
+                  "A method option KEY=VALUE (repeatable; unknown keys are refused and the known ones listed)");
   cmd->add_option("--manifold", args->manifold,
                   "The space of the data, e.g. SO(3), R^2 (default: SO(n), n read from the row length)")
       ->each([args](const std::string&) { args->manifold_given = true; });

@@ -229,6 +229,38 @@ TEST_F(Cli, UnknownMethod) {
   EXPECT_TRUE(outputs().empty());
 }
 
+TEST_F(Cli, MethodOptionsArePassedAndUnknownKeysRefused) {
+  const auto R = smooth_data(6);
+  std::string text;
+  for (const Mat& m : R) text += data_line(m);
+  write_file(input, text);
+  // A key the method reads reaches it (window = 0 is the method's own refusal).
+  RunResult r = interpolate("sa-c1-local", "--option window=0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, AllOf(HasSubstr("option 'window'"), HasSubstr(">= 1")));
+  EXPECT_TRUE(outputs().empty());
+  r = interpolate("sa-c1-local", "--option window=2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove(curve);
+  fs::remove(summary);
+  // A misspelt key: exit 2, the key and the known keys named, nothing written.
+  r = interpolate("sa-c1-local", "--option windw=2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, AllOf(StartsWith("riembez: error: --option: "), HasSubstr("unknown option 'windw' of sa-c1-local"),
+                           HasSubstr("known: window")));
+  EXPECT_TRUE(outputs().empty());
+  r = interpolate("sa-c1", "--option window=2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sa-c1 (it has no options)"));
+  r = interpolate("sa-c1-local", "--option window");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("expected KEY=VALUE"));
+  r = interpolate("sa-c1-local", "--option window=2 --option window=3");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("given twice"));
+  EXPECT_TRUE(outputs().empty());
+}
+
 TEST_F(Cli, MissingInputFile) {
   const RunResult r = interpolate("sa-c1");
   EXPECT_EQ(r.code, 2);

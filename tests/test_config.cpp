@@ -82,17 +82,17 @@ TEST(Config, MethodLabelsAndOptions) {
   const SweepConfig c = parse_config(R"(name: t
 methods:
   - sa-c1
-  - name: sa-c2
-    label: sa-c2-tuned
-    options: {tolerance: 1e-8, iterations: 50}
+  - name: sa-c2-exact
+    label: sa-c2-exact-tuned
+    options: {tolerance: 1e-8, max_iterations: 50}
 generator: paper-fig1
 )",
                                      "cfg.yaml");
   ASSERT_EQ(c.methods.size(), 2u);
-  EXPECT_EQ(c.methods[1].name, "sa-c2");
-  EXPECT_EQ(c.methods[1].label, "sa-c2-tuned");
+  EXPECT_EQ(c.methods[1].name, "sa-c2-exact");
+  EXPECT_EQ(c.methods[1].label, "sa-c2-exact-tuned");
   EXPECT_EQ(c.methods[1].options.get_string("tolerance", ""), "1e-8");
-  EXPECT_EQ(c.methods[1].options.get_int("iterations", 0), 50);
+  EXPECT_EQ(c.methods[1].options.get_int("max_iterations", 0), 50);
 }
 
 TEST(Config, MetricsSubsetKeepsTheFixedOrderAndTurnsOffTiming) {
@@ -129,6 +129,21 @@ TEST(ConfigErrors, WrongTypes) {
   expect_error("name: t\nmethods:\n  - name: sa-c1\n    options: {x: [1, 2]}\ngenerator: paper-fig1\n", 4,
                {"methods[0].options.x", "expected a text value"});
   expect_error("name: [t]\nmethods: sa-c1\ngenerator: paper-fig1\n", 1, {"name", "expected a text value"});
+}
+
+TEST(ConfigErrors, UnknownMethodOptionKeyNamesTheKeyItsLineAndTheKnownKeys) {
+  // A misspelt key would otherwise be ignored and the default used.
+  expect_error("name: t\nmethods:\n  - sa-c1\n  - name: msa-ceres\n    options:\n      max_iterations: 3\n"
+               "      samples_per_segmnet: 4\ngenerator: paper-fig1\n",
+               7,
+               {"methods[1].options.samples_per_segmnet", "unknown option 'samples_per_segmnet' of msa-ceres",
+                "samples_per_segment", "discretisation", "num_threads"});
+  expect_error("name: t\nmethods:\n  - name: sa-c1\n    options: {window: 4}\ngenerator: paper-fig1\n", 4,
+               {"unknown option 'window' of sa-c1", "it has no options"});
+  // The same key is fine on the method that reads it.
+  EXPECT_NO_THROW(
+      parse_config("name: t\nmethods:\n  - name: sa-c1-local\n    options: {window: 4}\ngenerator: paper-fig1\n",
+                   "cfg.yaml"));
 }
 
 TEST(ConfigErrors, ImpossibleValues) {

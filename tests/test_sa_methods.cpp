@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <gmock/gmock.h>
+
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
@@ -149,6 +151,53 @@ TEST(SaC2Printed, SO2ShowsTheFlatSpaceFailureOfErrata11) {
   // Its end point is eq. (18) in T_{R_1}: the Euclidean moved p_N.
   const flat::PaperC2 ref = flat::c2_paper(d.P);
   EXPECT_MAT_NEAR(s.moved_points.at(0).moved, rot2(ref.moved_pN(0)), 1e-10 * std::max(1.0, std::abs(ref.moved_pN(0))));
+}
+
+TEST(MethodOptions, EveryMethodRefusesAnUnknownKeyNamingItAndTheKnownOnes) {
+  InterpolationProblem p;
+  p.manifold = make_euclidean(3);
+  Rng rng(5);
+  for (int k = 0; k <= 6; ++k) p.points.push_back(p.manifold->random_point(rng));
+  for (const std::string& name : MethodRegistry::builtin().names()) {
+    SCOPED_TRACE(name);
+    const Method& m = MethodRegistry::builtin().get(name);
+    InterpolationProblem q = p;
+    q.options.set("no_such_key", "1");
+    try {
+      m.solve(q);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("unknown option 'no_such_key' of " + name));
+      for (const std::string& k : m.option_keys()) EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr(k));
+    }
+    // Every listed key passes the check (the values are the methods' to judge).
+    Options all;
+    for (const std::string& k : m.option_keys()) all.set(k, "x");
+    EXPECT_NO_THROW(check_option_keys(m, all));
+  }
+  // The keys the methods read (a method that lists too few refuses its own options).
+  const auto keys = [](const std::string& name) { return MethodRegistry::builtin().get(name).option_keys(); };
+  EXPECT_EQ(keys("sa-c1"), std::vector<std::string>{});
+  EXPECT_EQ(keys("sa-c1-local"), std::vector<std::string>{"window"});
+  EXPECT_EQ(keys("sa-c2"), std::vector<std::string>{"transport"});
+  EXPECT_EQ(keys("sa-c2-printed"), std::vector<std::string>{"transport"});
+}
+
+TEST(MethodOptions, ListedKeysReachTheMethod) {
+  // A bad value of each key a method lists is refused by the method itself:
+  // the key is not only accepted but read.
+  InterpolationProblem p;
+  p.manifold = make_special_orthogonal(3);
+  p.points = testing::random_walk(*p.manifold, 6, 0.3, 2);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sa-c1-local", "window"}, {"sa-c2", "transport"}, {"sa-c2-printed", "transport"},
+      {"popiel-noakes", "start"}, {"rotation-spline", "tolerance"}};
+  for (const auto& [name, key] : cases) {
+    SCOPED_TRACE(name + " " + key);
+    InterpolationProblem q = p;
+    q.options.set(key, "not-a-value");
+    EXPECT_THROW(MethodRegistry::builtin().get(name).solve(q), InputError);
+  }
 }
 
 TEST(PaperMethods, RmReductionsAreExact) {

@@ -622,6 +622,14 @@ MethodSpec parse_method(const CNode& n, const std::string& path) {
   const MethodRegistry& registry = MethodRegistry::builtin();
   if (!registry.contains(m.name))
     fail(name_node->loc, path, "unknown method '" + m.name + "' (known: " + join(registry.names()) + ")");
+  // Refused here rather than in the cell, so that a misspelt key stops the
+  // run before any cell, with the line it was written on.
+  if (const CNode* o = n.kind == CNode::Kind::Map ? n.find("options") : nullptr) {
+    for (const auto& kv : o->map) {
+      const std::string problem = unknown_option_problem(registry.get(m.name), kv.first);
+      if (!problem.empty()) fail(o->key_loc(kv.first), sub(sub(path, "options"), kv.first), problem);
+    }
+  }
   if (m.label.empty()) m.label = m.name;
   return m;
 }

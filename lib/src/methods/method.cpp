@@ -1,5 +1,6 @@
 #include "riembez/methods/method.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -73,7 +74,24 @@ std::string Options::get_string(const std::string& key, const std::string& fallb
   return it == values_.end() ? fallback : it->second;
 }
 
+std::string unknown_option_problem(const Method& method, const std::string& key) {
+  const std::vector<std::string> keys = method.option_keys();
+  if (std::find(keys.begin(), keys.end(), key) != keys.end()) return {};
+  std::string known;
+  for (const std::string& k : keys) known += (known.empty() ? "" : ", ") + k;
+  return "unknown option '" + key + "' of " + method.name() +
+         (keys.empty() ? " (it has no options)" : " (known: " + known + ")");
+}
+
+void check_option_keys(const Method& method, const Options& options) {
+  for (const auto& kv : options.values()) {
+    const std::string problem = unknown_option_problem(method, kv.first);
+    if (!problem.empty()) throw InputError("", problem);
+  }
+}
+
 void validate_problem(const Method& method, const InterpolationProblem& p) {
+  check_option_keys(method, p.options);
   if (!p.manifold) throw MethodError(method.name() + ": no manifold given");
   method.check_manifold(*p.manifold);
   if (p.N() < method.min_N()) {

@@ -845,6 +845,10 @@ class MsaCeres : public Method {
            "sa-c1 (its windowed form, sa-c1-local, equal to 1e-12)";
   }
   int min_N() const override { return 3; }
+  std::vector<std::string> option_keys() const override {
+    return {"discretisation", "samples_per_segment", "start", "max_iterations", "function_tolerance",
+            "gradient_tolerance", "parameter_tolerance", "num_threads"};
+  }
   void check_manifold(const Manifold& M) const override { (void)block_geom(M); }
 
  protected:

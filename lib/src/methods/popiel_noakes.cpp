@@ -72,6 +72,7 @@ class PopielNoakes : public Method {
            "segment from the data, every point interpolated, unstable (2+sqrt(3) per knot)";
   }
   int min_N() const override { return 2; }
+  std::vector<std::string> option_keys() const override { return {"start"}; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

@@ -235,6 +235,10 @@ class RiemannianCubic : public Method {
            "differences, Ceres + SuiteSparse), as a C2 quintic Hermite curve through the grid; the energy yardstick";
   }
   int min_N() const override { return 1; }
+  std::vector<std::string> option_keys() const override {
+    return {"points_per_segment", "start", "max_iterations", "function_tolerance", "gradient_tolerance",
+            "parameter_tolerance", "num_threads"};
+  }
   void check_manifold(const Manifold& M) const override { (void)make_ceres_manifold(M); }
 
  protected:

@@ -517,6 +517,7 @@ class RotationSplineMethod : public Method {
            "SO(3) only";
   }
   int min_N() const override { return 1; }
+  std::vector<std::string> option_keys() const override { return {"max_iterations", "tolerance"}; }
   void check_manifold(const Manifold& M) const override { so3::require_so3(M, name()); }
 
  protected:

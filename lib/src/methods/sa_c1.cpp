@@ -34,6 +34,9 @@ class SaC1 : public Method {
                     "ends, cubic inside)";
   }
   int min_N() const override { return 3; }
+  std::vector<std::string> option_keys() const override {
+    return local_ ? std::vector<std::string>{"window"} : std::vector<std::string>{};
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

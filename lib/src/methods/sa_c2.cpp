@@ -64,6 +64,7 @@ class SaC2 : public Method {
                       "lifted (15c)";
   }
   int min_N() const override { return 3; }
+  std::vector<std::string> option_keys() const override { return {"transport"}; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

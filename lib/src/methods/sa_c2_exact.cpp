@@ -959,6 +959,9 @@ class SaC2Exact : public Method {
            "kept, one square nonlinear system solved by Newton (block-tridiagonal analytic Jacobian)";
   }
   int min_N() const override { return flat::kMinSegments; }
+  std::vector<std::string> option_keys() const override {
+    return {"start", "solver", "backend", "window", "sa_c1_max_N", "max_iterations", "tolerance"};
+  }
   // The Newton solve's Jacobians are written with the Lie-group formulas
   // (dexp, Ad); the other symmetric spaces need them from the generic
   // geometry, which is not built yet: their rows are `unsupported`.

@@ -248,6 +248,9 @@ class SaC2Shoot : public Method {
            "end point lands on R_N";
   }
   int min_N() const override { return 3; }
+  std::vector<std::string> option_keys() const override {
+    return {"algorithm", "starts", "max_evaluations", "tolerance", "seed", "start", "continuation"};
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

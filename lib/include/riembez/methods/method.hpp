@@ -132,6 +132,9 @@ class Method {
   virtual int min_N() const = 0;
   /// Throws MethodError if the method cannot run on this manifold.
   virtual void check_manifold(const Manifold&) const {}
+  /// Every option key the method reads. Any other key is refused (a misspelt
+  /// key would otherwise be ignored silently and the default used).
+  virtual std::vector<std::string> option_keys() const { return {}; }
   /// Validates the problem (sizes, N, manifold), then builds. Implementations
   /// override build(); solve() adds validation and timing.
   Solution solve(const InterpolationProblem& problem) const;
@@ -140,9 +143,18 @@ class Method {
   virtual Solution build(const InterpolationProblem& problem) const = 0;
 };
 
-/// Throws MethodError unless the problem is well formed for `method`: a
-/// manifold, at least min_N + 1 points, each a valid point to 1e-9, finite
-/// t0 and dt > 0.
+/// Empty if `key` is one of method.option_keys(), else the problem
+/// ("unknown option 'K' of METHOD (known: a, b)"; "(it has no options)").
+std::string unknown_option_problem(const Method& method, const std::string& key);
+
+/// Throws InputError naming the first key of `options` that `method` does
+/// not read, and the keys it does.
+void check_option_keys(const Method& method, const Options& options);
+
+/// Throws InputError for an unknown option key (check_option_keys), and
+/// MethodError unless the problem is well formed for `method`: a manifold,
+/// at least min_N + 1 points, each a valid point to 1e-9, finite t0 and
+/// dt > 0.
 void validate_problem(const Method& method, const InterpolationProblem& problem);
 
 class MethodRegistry {
