@@ -393,7 +393,23 @@ def section_orders(res):
     return L
 
 
-def section_limits(res):
+# The start of the note sa-c1 and sa-c1-local record when a tangent-space
+# solve used two data points more than pi/2 apart (lib/src/methods/paper_composite.cpp).
+THEOREM1_NOTE = "Theorem 1 hypothesis broken:"
+
+
+def theorem1_counts(res):
+    """(config, sa-c1 rows, rows noting the broken hypothesis) for every config with sa-c1 rows."""
+    out = []
+    for config in sorted(res.tables):
+        rows = [r for r in res.rows(config) if r["method"] in ("sa-c1", "sa-c1-local") and r["status"] != "unsupported"]
+        if rows:
+            noted = [r for r in rows if THEOREM1_NOTE in (r.get("notes") or "")]
+            out.append((config, len(rows), len(noted)))
+    return out
+
+
+def section_limits(res, tests):
     L = ["## Limits found", ""]
     shoot = supported(res.rows("sweep-N", method="sa-c2-shoot"))
     if shoot:
@@ -423,8 +439,14 @@ def section_limits(res):
                  f"MSA over the same control points (`msa-ceres`) lowers sa-c1's msa by a median factor of "
                  f"{fmt(ps.median(small), 6)} for sigma <= 0.5, but {fmt(ps.median(big), 3)} for sigma >= 2 "
                  f"(worst {fmt(min(g for _, g in gains), 3)}). It never ends above its start.")
-    L.append("- **Theorem 1's hypothesis** is violated silently on long walks (item 14); no method of the paper "
-             "detects it.")
+    counts = theorem1_counts(res)
+    L.append("- **Theorem 1's hypothesis** (item 14) is broken on long walks: a tangent-space solve maps two data "
+             "points more than pi/2 apart into one T_{R_i} (distance in the manifold's metric; on SO(n), Frobenius, "
+             "a rotation angle above pi/(2 sqrt 2)). No method of the paper detects it; sa-c1 and sa-c1-local "
+             "record a note in such rows (" + tests.cite("SaC1.NotesTangentSpaceSolvesWithPairsMoreThanHalfPiApart")
+             + ")" + (":" if counts else "."))
+    if counts:
+        L += ["", md_table(["config", "sa-c1 rows", "rows with the note"], counts), ""]
     L.append("- **The paper's C2 claim** holds only on flat space and only with the corrected recursion; on SO(n) "
              "neither version is C2 at knot 1, and from N of about 5 neither is C2 anywhere (item 12).")
     return L + [""]
@@ -444,7 +466,7 @@ def make_report(results_dir, out_path, tests_dir):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
-    lines += section_limits(res)
+    lines += section_limits(res, tests)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
     lines += section_rerun()

@@ -380,6 +380,49 @@ TEST(SaC1, FarApartDataIsACutLocusErrorNamingThePoints) {
   }
 }
 
+TEST(SaC1, NotesTangentSpaceSolvesWithPairsMoreThanHalfPiApart) {
+  // S^2, points along the equator 0.3 apart: d(R_i, R_k) = 0.3 |i - k|, so
+  // exactly the pairs with |i - k| >= 6 are more than pi/2 apart. Over the
+  // solves i = 1..7 of N = 8 they are (1,7) (1,8) (2,8) (6,0) (7,0) (7,1).
+  InterpolationProblem p;
+  p.manifold = make_manifold("S^2");
+  const auto equator = [&](int count, double step) {
+    std::vector<Mat> pts;
+    for (int k = 0; k < count; ++k) pts.push_back((Mat(3, 1) << std::cos(step * k), std::sin(step * k), 0).finished());
+    return pts;
+  };
+  p.points = equator(9, 0.3);
+  for (const char* name : {"sa-c1", "sa-c1-local"}) {
+    SCOPED_TRACE(name);
+    const Solution s = run(name, p);
+    EXPECT_EQ(s.status, "ok");
+    ASSERT_EQ(s.notes.size(), 1u);
+    EXPECT_EQ(s.notes[0],
+              "Theorem 1 hypothesis broken: 4 of 7 tangent-space solves used data points more than pi/2 apart "
+              "(6 pairs; farthest R_1 and R_8, distance 2.1)");
+  }
+  // A window of half width 2 maps only |i - k| <= 3 into T_{R_i}: no far pair.
+  InterpolationProblem q = p;
+  q.options.set("window", "2");
+  EXPECT_TRUE(run("sa-c1-local", q).notes.empty());
+  // 0.19 apart, the farthest pair (|i - k| = 8) is 1.52 < pi/2: no note.
+  p.points = equator(9, 0.19);
+  EXPECT_TRUE(run("sa-c1", p).notes.empty());
+  // On SO(3) the metric is Frobenius: rotations about z by 0.2 k are
+  // 0.2 sqrt 2 |i - k| apart, past pi/2 from |i - k| = 6.
+  p.manifold = make_special_orthogonal(3);
+  p.points.clear();
+  for (int k = 0; k <= 8; ++k) {
+    Mat W = Mat::Zero(3, 3);
+    W(1, 0) = 0.2 * k;
+    W(0, 1) = -0.2 * k;
+    p.points.push_back(so::exp_skew(W));
+  }
+  const Solution s = run("sa-c1", p);
+  ASSERT_EQ(s.notes.size(), 1u);
+  EXPECT_THAT(s.notes[0], ::testing::HasSubstr("4 of 7 tangent-space solves"));
+}
+
 TEST(Registry, HasThePaperMethodsAndRejectsUnknownNames) {
   const auto& r = MethodRegistry::builtin();
   for (const char* name : {"sa-c1", "sa-c2", "sa-c2-printed"}) EXPECT_TRUE(r.contains(name)) << name;

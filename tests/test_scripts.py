@@ -6,6 +6,7 @@ on a small results folder made by the real `riembez` binary. Run by ctest
 They check that the scripts run, write non-empty PNGs and a report that names
 every method of the table, and refuse bad input with a message; the pictures
 themselves are to be looked at."""
+import csv
 import os
 import re
 import shutil
@@ -130,6 +131,21 @@ class ScriptsOnASmallResultsFolder(unittest.TestCase):
         self.assertIsNone(re.search(r"\b(nan|inf)\b", text, re.I), "a non-finite number in the report")
         for item in range(1, 15):
             self.assertIn(f"\n{item}. **", text, f"ERRATA item {item}")
+
+    def test_report_counts_the_sa_c1_rows_noting_theorem_1_broken(self):
+        out = os.path.join(self.tmp, "paper-t1", "reproduction.md")
+        r = run([PY, self.script("make_report.py"), "--results", self.results, "--out", out,
+                 "--tests", os.path.join(SRC, "tests")])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f:
+            text = f.read()
+        with open(os.path.join(self.results, "scripts-smoke", "table.csv"), newline="") as f:
+            rows = [row for row in csv.DictReader(f) if row["method"] == "sa-c1"]
+        noted = [row for row in rows if row["notes"].startswith("Theorem 1 hypothesis broken:")]
+        # sigma = 1.0 walks have pairs two steps apart beyond pi/2, sigma = 0.3 with N = 3 none.
+        self.assertGreater(len(noted), 0)
+        self.assertLess(len(noted), len(rows))
+        self.assertIn(f"| scripts-smoke | {len(rows)} | {len(noted)} |", text)
 
 
 if __name__ == "__main__":

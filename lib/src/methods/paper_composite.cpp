@@ -1,5 +1,7 @@
 #include "riembez/methods/paper_composite.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "riembez/core/error.hpp"
@@ -103,9 +105,11 @@ Mat from_frame(const Manifold& M, const Mat& p, const Mat& xi) {
   return M.is_lie_group() ? M.from_algebra(p, xi) : xi;
 }
 
-Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who) {
+Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who, double* length) {
   try {
-    return to_frame(M, R[i], M.log(R[i], R[k]));
+    const Mat v = M.log(R[i], R[k]);
+    if (length) *length = std::sqrt(std::max(0.0, M.inner(R[i], v, v)));
+    return to_frame(M, R[i], v);
   } catch (const CutLocusError& e) {
     std::ostringstream os;
     os << who << ": data points " << i << " and " << k << " are on each other's cut locus, so Log_{R_" << i
@@ -139,26 +143,61 @@ std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, 
   return {to_frame(M, base, carry(M, reading, W, v1, base)), to_frame(M, base, carry(M, reading, b, v2, base))};
 }
 
-Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i) {
+namespace {
+/// Log_{R_i} R_k in the frame at R_i (data_log), its length added to `far`
+/// when it exceeds pi/2: the length of the principal log is the distance.
+Mat solve_term(const Manifold& M, const std::vector<Mat>& R, int i, int k, const char* who, FarPairs* far,
+               bool& this_solve_far) {
+  if (!far) return data_log(M, R, i, k, who);
+  double d = 0.0;
+  const Mat v = data_log(M, R, i, k, who, &d);
+  if (d > FarPairs::kDistance) {
+    ++far->pairs;
+    this_solve_far = true;
+    if (d > far->max_distance) {
+      far->max_distance = d;
+      far->max_i = i;
+      far->max_k = k;
+    }
+  }
+  return v;
+}
+}  // namespace
+
+std::string FarPairs::note(int total_solves) const {
+  if (pairs == 0) return {};
+  std::ostringstream os;
+  os.precision(3);
+  os << "Theorem 1 hypothesis broken: " << solves << " of " << total_solves
+     << " tangent-space solves used data points more than pi/2 apart (" << pairs << " pairs; farthest R_" << max_i
+     << " and R_" << max_k << ", distance " << max_distance << ")";
+  return os.str();
+}
+
+Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far) {
   const int N = static_cast<int>(R.size()) - 1;
   const Eigen::VectorXd w = flat::msa_weights_row(N, i);
   Mat y = Mat::Zero(R[i].rows(), R[i].cols());
+  bool this_solve_far = false;
   for (int k = 0; k <= N; ++k) {
     if (k == i || w(k) == 0.0) continue;  // Log_{R_i}(R_i) = 0
-    y += w(k) * data_log(M, R, i, k, "Algorithm 1");
+    y += w(k) * solve_term(M, R, i, k, "Algorithm 1", far, this_solve_far);
   }
+  if (this_solve_far) ++far->solves;
   return M.exp(R[i], from_frame(M, R[i], y));
 }
 
-Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width) {
+Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width, FarPairs* far) {
   const int N = static_cast<int>(R.size()) - 1;
   const flat::WeightWindow win = flat::msa_weights_window(N, i, half_width);
   Mat y = Mat::Zero(R[i].rows(), R[i].cols());
+  bool this_solve_far = false;
   for (Eigen::Index j = 0; j < win.weights.size(); ++j) {
     const int k = win.k_begin + static_cast<int>(j);
     if (k == i || win.weights(j) == 0.0) continue;
-    y += win.weights(j) * data_log(M, R, i, k, "sa-c1-local");
+    y += win.weights(j) * solve_term(M, R, i, k, "sa-c1-local", far, this_solve_far);
   }
+  if (this_solve_far) ++far->solves;
   return M.exp(R[i], from_frame(M, R[i], y));
 }
 

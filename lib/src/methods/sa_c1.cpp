@@ -48,12 +48,17 @@ class SaC1 : public Method {
       if (h < 1) throw InputError("option 'window'", "the half width must be >= 1, got " + std::to_string(h));
     }
     std::vector<Mat> Zminus;
+    paper::FarPairs far;
     for (int i = 1; i <= N - 1; ++i)
-      Zminus.push_back(local_ ? paper::algorithm1_control_local(M, p.points, i, h)
-                              : paper::algorithm1_control(M, p.points, i));
+      Zminus.push_back(local_ ? paper::algorithm1_control_local(M, p.points, i, h, &far)
+                              : paper::algorithm1_control(M, p.points, i, &far));
     std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus);
     Solution s;
     paper::fill_solution(s, p, p.points, std::move(Zminus), std::move(Zplus));
+    // The curve is still returned and measured: the broken hypothesis is
+    // what the row shows, next to what it did to the metrics.
+    const std::string note = far.note(N - 1);
+    if (!note.empty()) s.notes.push_back(note);
     return s;
   }
 

@@ -52,8 +52,10 @@ Mat to_frame(const Manifold& M, const Mat& p, const Mat& v);
 Mat from_frame(const Manifold& M, const Mat& p, const Mat& xi);
 
 /// Log_{R_i}(R_k) in the frame at R_i, with a cut-locus error that names the
-/// data indices i and k (ERRATA 14, Theorem 1's hypothesis).
-Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who);
+/// data indices i and k (ERRATA 14, Theorem 1's hypothesis). With `length`,
+/// |Log_{R_i} R_k| (the distance: the log is the principal one) is stored there.
+Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who,
+             double* length = nullptr);
 
 /// How the paper's sums of vectors that live at different points are read
 /// (ERRATA 12). On a Lie group the default is the left trivialisation
@@ -78,14 +80,30 @@ Mat carry(const Manifold& M, VectorReading reading, const Mat& from, const Mat& 
 std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, const Mat& Ri, const Mat& a,
                                       const Mat& b, const Mat& base);
 
+/// Theorem 1 assumes the data close enough for the tangent-space solves to
+/// mean something: no two points it maps into one T_{R_i} more than pi/2
+/// apart (distance in the manifold's metric). Algorithm 1 runs regardless;
+/// this records, over the solves it is passed to, where the assumption broke.
+struct FarPairs {
+  static constexpr double kDistance = 1.5707963267948966;  ///< pi/2
+  int solves = 0;          ///< tangent-space solves with at least one far pair
+  int pairs = 0;           ///< (i, k) pairs with d(R_i, R_k) > pi/2 and a nonzero weight
+  double max_distance = 0.0;
+  int max_i = -1, max_k = -1;
+  /// "" when no pair was far, else the note sa-c1 records.
+  std::string note(int total_solves) const;
+};
+
 /// Algorithm 1 at one knot i (1..N-1): Z_i^- = Exp_{R_i}(sum_k D_ik Log_{R_i} R_k),
-/// D = A^{-1} C the Euclidean MSA weights (ERRATA 3, 10).
-Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i);
+/// D = A^{-1} C the Euclidean MSA weights (ERRATA 3, 10). With `far`, the
+/// pairs (R_i, R_k) used more than pi/2 apart are added to it.
+Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far = nullptr);
 
 /// The same with the weights of flat::msa_weights_window: only the 2h + 3
 /// points R_k with |k - i| <= h + 1 are mapped into T_{R_i} (sa-c1-local).
 /// O(h) logs per knot instead of O(N); equal to algorithm1_control up to the
 /// neglected weights (< 1e-17 relative at h = flat::kMsaWindowHalfWidth).
-Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width);
+Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width,
+                             FarPairs* far = nullptr);
 
 }  // namespace riembez::paper
