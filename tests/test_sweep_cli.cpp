@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -155,6 +156,71 @@ TEST(SweepCli, KillMinus9ThenResumeGivesEveryRowExactlyOnce) {
     EXPECT_TRUE(keys.insert({got[i][c_cell], got[i][c_method]}).second) << "row twice: " << got[i][c_cell];
   }
   EXPECT_EQ(got, want);
+}
+
+/// A small sweep (12 cells, well under a second): the interesting kills
+/// are in its first milliseconds, before meta.json exists.
+const char* kQuick = R"(name: quick
+methods: [sa-c1, sa-c2]
+metric_options: {eval_samples: 20}
+generator: random-walk
+grid:
+  n: [3]
+  N: [4, 6]
+  sigma: [0.5, 1.0]
+  seeds: 3
+)";
+
+TEST(SweepCli, KilledAtAnyMomentIncludingTheFirstMillisecondsResumesToTheUninterruptedTable) {
+  TempDir tmp;
+  const std::string cfg = write_config(tmp, "quick", kQuick);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run({"run", cfg, "--out", tmp / "ref", "--jobs", "1", "--quiet"}, tmp).code, 0);
+  const double whole_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const Rows want = without_timings(tmp / "ref/table.csv");
+  ASSERT_EQ(want.size(), 1u + 12u * 2u);
+
+  // Kills at fixed-seed random moments (0 ms, 24 in 0-50 ms, 15 over the
+  // whole run), and as soon as each thing a run creates appears (the
+  // folder, the marker, the lock, cells/, meta.json, cells.csv): those land
+  // in the first milliseconds whatever the machine's speed.
+  struct Kill {
+    double delay_ms;
+    std::string appears;  // kill when this file appears, if not empty
+  };
+  std::vector<Kill> kills = {{0.0, ""}};
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> early(0.0, 50.0), any(0.0, std::max(60.0, 1.2 * whole_ms));
+  for (int k = 0; k < 24; ++k) kills.push_back({early(rng), ""});
+  for (int k = 0; k < 15; ++k) kills.push_back({any(rng), ""});
+  for (const char* f : {"", ".riembez-owner", ".lock", "cells", "meta.json", "cells.csv"})
+    for (int k = 0; k < 2; ++k) kills.push_back({0.0, std::string("/") + f});
+
+  int folder_without_meta = 0;
+  for (std::size_t k = 0; k < kills.size(); ++k) {
+    const Kill& c = kills[k];
+    SCOPED_TRACE("killed after " + std::to_string(c.delay_ms) + " ms" +
+                 (c.appears.empty() ? std::string() : " when DIR" + c.appears + " appeared"));
+    const std::string dir = tmp / ("run" + std::to_string(k));
+    const pid_t pid = spawn({"run", cfg, "--out", dir, "--jobs", "1", "--quiet"}, tmp / "kill.log");
+    if (c.appears.empty()) {
+      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(c.delay_ms * 1000.0)));
+    } else {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      std::error_code ec;
+      while (!fs::exists(dir + c.appears, ec) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    ::kill(pid, SIGKILL);
+    wait_exit(pid);
+    if (fs::exists(dir) && !fs::exists(dir + "/meta.json")) ++folder_without_meta;
+    const Result resumed = run({"run", cfg, "--out", dir, "--jobs", "1", "--resume", "--quiet"}, tmp);
+    ASSERT_EQ(resumed.code, 0) << resumed.output;
+    EXPECT_EQ(without_timings(dir + "/table.csv"), want);
+    EXPECT_EQ(finished_cells(dir), 12);
+  }
+  // Some kills left a folder without meta.json: the case the marker is for.
+  EXPECT_GT(folder_without_meta, 0);
 }
 
 TEST(SweepCli, ShardsAndMerge) {

@@ -568,18 +568,34 @@ class Progress {
 
 // ------------------------------------------------------ the folder --------
 
+/// The folder's ownership marker: the config hash and shard a run writes
+/// before anything else (before the lock, the cells and meta.json, which
+/// needs git and can take tens of milliseconds), atomically, so that a run
+/// killed at any moment leaves a folder that is either untouched or
+/// recognisably this config's, and --resume finishes it.
+constexpr const char* kOwnerFile = ".riembez-owner";
+
 const std::vector<std::string>& owned_files() {
-  static const std::vector<std::string> v = {"table.csv", "convergence.csv", "orders.csv", "meta.json", "cells.csv"};
+  static const std::vector<std::string> v = {"table.csv", "convergence.csv", "orders.csv",
+                                             "meta.json", "cells.csv",       kOwnerFile};
   return v;
 }
 
-/// Whether `dir` holds anything but our lock.
+/// Whether `dir` holds anything but our lock, the marker and the marker's
+/// temporary (a run killed while writing it).
 bool has_content(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return false;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename() != ".lock") return true;
+  const std::string marker_temp = std::string(".") + kOwnerFile + ".tmp.";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name != ".lock" && name != kOwnerFile && name.rfind(marker_temp, 0) != 0) return true;
+  }
   return false;
+}
+
+Json owner_json(const std::string& config_name, const std::string& hash, const std::string& shard) {
+  return {{"riembez_owner", kMetaVersion}, {"config_name", config_name}, {"config_hash", hash}, {"shard", shard}};
 }
 
 Json read_meta(const std::string& dir) {
@@ -589,6 +605,23 @@ Json read_meta(const std::string& dir) {
   } catch (const Json::exception& e) {
     throw InputError(path, std::string("not a valid meta.json: ") + e.what());
   }
+}
+
+/// Who owns `dir`: the marker, else meta.json (folders written before the
+/// marker existed, such as committed results), else nobody.
+std::optional<Json> read_owner(const std::string& dir) {
+  const std::string marker = join_path(dir, kOwnerFile);
+  if (exists(marker)) {
+    try {
+      return Json::parse(read_file(marker));
+    } catch (const Json::exception& e) {
+      throw InputError(marker, std::string("not a valid ownership marker: ") + e.what());
+    }
+  }
+  if (!exists(join_path(dir, "meta.json"))) return std::nullopt;
+  const Json meta = read_meta(dir);
+  return owner_json(meta.value("config_name", ""), meta.value("config_hash", ""),
+                    meta.contains("shard") ? meta["shard"].value("text", "1/1") : "1/1");
 }
 
 /// Deletes what riembez wrote in `dir` (never anything else).
@@ -620,26 +653,37 @@ void remove_stale_temporaries(const std::string& dir) {
 
 std::string shard_text(int K, int M) { return std::to_string(K) + "/" + std::to_string(M); }
 
-/// Decides whether the run may use `dir` (DESIGN.md "Sweeps": a finished
-/// cell is never rerun, results of different configs never mix). Returns
-/// the previous meta.json when resuming.
-std::optional<Json> check_folder(const std::string& dir, const std::string& hash, const RunOptions& o) {
-  const bool content = has_content(dir);
-  const bool ours = exists(join_path(dir, "meta.json"));
-  if (!content) return std::nullopt;
-  if (!ours)
+/// Refuses, before anything is written into it, a folder that holds
+/// something riembez did not write.
+void refuse_foreign(const std::string& dir) {
+  if (has_content(dir) && !read_owner(dir))
     throw InputError(dir, "the output folder is not empty and holds no riembez results (no meta.json); "
                           "choose another --out");
-  const Json meta = read_meta(dir);
-  const std::string old_hash = meta.value("config_hash", "");
-  const std::string old_shard = meta.contains("shard") ? meta["shard"].value("text", "1/1") : "1/1";
+}
+
+/// Decides whether the run may use `dir` (DESIGN.md "Sweeps": a finished
+/// cell is never rerun, results of different configs never mix); called
+/// with the lock held. Returns the previous meta.json when resuming and the
+/// folder has one (a run killed before writing it has only the marker).
+std::optional<Json> check_folder(const std::string& dir, const std::string& hash, const RunOptions& o) {
+  const std::optional<Json> owner = read_owner(dir);
+  if (!has_content(dir) && !owner) return std::nullopt;
+  if (!owner)
+    throw InputError(dir, "the output folder is not empty and holds no riembez results (no meta.json); "
+                          "choose another --out");
+  const std::string old_hash = owner->value("config_hash", "");
+  const std::string old_shard = owner->value("shard", "1/1");
+  // Only this run's marker (just written, or left by a run of the same
+  // config and shard killed before its first file): nothing to resume.
+  if (!has_content(dir) && old_hash == hash && old_shard == shard_text(o.shard_index, o.shard_count))
+    return std::nullopt;
   if (o.overwrite) {
     remove_owned(dir);
     return std::nullopt;
   }
   if (old_hash != hash)
-    throw InputError(dir, "holds results of a different config (hash " + old_hash + " from " +
-                              meta.value("config_file", "?") + "; this config's hash is " + hash +
+    throw InputError(dir, "holds results of a different config (hash " + old_hash + " of " +
+                              owner->value("config_name", "?") + "; this config's hash is " + hash +
                               "); riembez never mixes results: choose another --out, or --overwrite to delete them");
   if (!o.resume)
     throw InputError(dir, "already holds results of this config (hash " + hash +
@@ -647,7 +691,8 @@ std::optional<Json> check_folder(const std::string& dir, const std::string& hash
   if (old_shard != shard_text(o.shard_index, o.shard_count))
     throw InputError(dir, "holds shard " + old_shard + " of this config, not shard " +
                               shard_text(o.shard_index, o.shard_count) + "; resume it with --shard " + old_shard);
-  return meta;
+  if (!exists(join_path(dir, "meta.json"))) return std::nullopt;
+  return read_meta(dir);
 }
 
 Json meta_base(const SweepConfig& config) {
@@ -859,8 +904,22 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw InputError(dir, "cannot create the output folder: " + ec.message());
+  // The marker first (a new folder becomes recognisably ours before the
+  // lock file or anything else exists in it), then the lock, then the
+  // decision under the lock; --overwrite removes the old marker with the
+  // rest, so it is written again.
+  refuse_foreign(dir);
+  const std::string marker = join_path(dir, kOwnerFile);
+  const std::string owner = owner_json(config.name, hash, shard_text(o.shard_index, o.shard_count)).dump(2) + "\n";
+  if (!exists(marker) && !has_content(dir)) io::write_file_atomic(marker, owner);
+  // git runs in child processes: started before the lock exists, none of
+  // them holds a copy of its descriptor (between fork and exec a child
+  // would, and a kill then would leave the lock held for a moment after
+  // the run died, refusing an immediate --resume).
+  const Json git = git_info(config);
   DirLock lock(dir);
   const std::optional<Json> previous = check_folder(dir, hash, o);
+  if (!exists(marker)) io::write_file_atomic(marker, owner);
   fs::create_directories(cells_dir(dir), ec);
   if (ec) throw InputError(cells_dir(dir), "cannot create the folder: " + ec.message());
   remove_stale_temporaries(dir);
@@ -872,9 +931,8 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
     else pending.push_back(c);
   }
 
-  // meta.json first: from now on the folder says which config it belongs to.
+  // meta.json before the cells: the provenance of what the folder holds.
   Json meta = meta_base(config);
-  const Json git = git_info(config);
   if (previous && previous->contains("git") && (*previous)["git"].value("commit", "") != git.value("commit", ""))
     std::cerr << "[run] warning: resuming results of commit " << (*previous)["git"].value("commit", "?")
               << " with commit " << git.value("commit", "?") << "\n";
