@@ -253,6 +253,8 @@ Command add_run(CLI::App& app) {
   cmd->add_flag("--overwrite", args->overwrite,
                 "Delete the folder's previous riembez results first (only files riembez wrote)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  cmd->add_option("--max-cells", args->max_cells,
+                  "Refuse a config whose grid has more cells than this (default 1000000), before expanding it");
   return {cmd, [args] { return riembez::experiments::run_sweep_command(*args); }};
 }
 

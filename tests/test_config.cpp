@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -19,6 +20,7 @@
 namespace riembez::experiments {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 /// Scratch folders of this file: riembez-test-config-XXXXXX.
@@ -390,6 +392,121 @@ TEST(GridExpansion, ShardsPartitionTheCells) {
   for (int i = 0; i < 24; ++i) EXPECT_EQ(seen.count(i), 1u);
   EXPECT_THROW(shard_cells(cells, 0, 3), InputError);
   EXPECT_THROW(shard_cells(cells, 4, 3), InputError);
+}
+
+// ------------------------------------------------------ hostile configs ---
+
+TEST(ConfigHostile, AGridOverTheCellCapIsRefusedAtTheGridsLine) {
+  // 1000 x 1000 x 2 = 2e6 cells: refused before the grid is expanded.
+  const std::string text = "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: {from: 1, to: 1000}\n"
+                           "  sigma: {from: 0.001, to: 1, step: 0.001}\n  seeds: 2\n";
+  const SweepConfig c = parse_config(text, "cfg.yaml");
+  EXPECT_EQ(count_cells(c), 2e6);
+  try {
+    check_cell_count(c, kDefaultMaxCells);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "cfg.yaml:4");
+    EXPECT_THAT(e.problem(), AllOf(HasSubstr("2000000 cells"), HasSubstr("cap of 1000000"), HasSubstr("--max-cells")));
+  }
+  EXPECT_NO_THROW(check_cell_count(c, 2e6));
+  // An axis product beyond 32-bit integers: 1e12 cells.
+  const SweepConfig huge = parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: {from: 1, to: 1000000}\n"
+      "  sigma: 1\n  seeds: {from: 1, to: 1000000}\n",
+      "cfg.yaml");
+  EXPECT_EQ(count_cells(huge), 1e12);
+  EXPECT_THROW(check_cell_count(huge, kDefaultMaxCells), InputError);
+  // The smoke grid is what a --smoke run counts, at the smoke: line.
+  const SweepConfig sm = smoke_variant(parse_config(std::string(kMinimal) + "smoke: {N: {from: 1, to: 2000}}\n", "cfg.yaml"));
+  try {
+    check_cell_count(sm, 1000);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "cfg.yaml:7");
+    EXPECT_THAT(e.problem(), HasSubstr("the smoke grid has 2000 cells"));
+  }
+}
+
+TEST(ConfigHostile, AGeometricRangeThatDoesNotAdvanceIsRefusedQuickly) {
+  // A factor within 1e-10 of 1 takes 2e11 steps (on an integer axis, whose
+  // rounded repeats are dropped, the list would not even grow).
+  const std::string head = "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  sigma: 1\n";
+  expect_error(head + "  N: {from: 1, to: 1000000000, factor: 1.0000000001}\n", 6,
+               {"grid.N.factor", "does not advance", "more than a million steps"});
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n"
+               "  sigma: {from: 0.1, to: 1, factor: 1.0000000000000002}\n",
+               6, {"grid.sigma.factor", "does not advance"});
+  // A factor that advances is fine, including one that rounds to repeats.
+  EXPECT_EQ(parse_config(head + "  N: {from: 1, to: 3, factor: 1.2}\n", "cfg.yaml").studies[0].grid.N,
+            std::vector<int>({1, 2, 3}));
+}
+
+TEST(ConfigHostile, DuplicateChecksAreNotQuadratic) {
+  // A million-value axis and a map of 200000 keys: a pairwise check would
+  // take 5e11 and 2e10 comparisons (minutes); sorted, well under a second.
+  const auto start = std::chrono::steady_clock::now();
+  const SweepConfig c = parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n"
+      "  sigma: {from: 0.000001, to: 1, step: 0.000001}\n",
+      "cfg.yaml");
+  EXPECT_EQ(c.studies[0].grid.sigma.size(), 1000000u);
+  std::string map = "name: t\nmethods: sa-c1\ngenerator: paper-fig1\ndescription:\n";
+  for (int k = 0; k < 200000; ++k) map += "  k" + std::to_string(k) + ": 1\n";
+  expect_error(map, 5, {"description", "expected a text value"});
+  map += "  k17: 2\n";
+  expect_error(map, 200005, {"duplicate key 'k17'"});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(s, 30.0);  // measured ~2 s in Release
+  // Repeats are still found, wherever they are.
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: 4\n  sigma:\n    - 0.5\n"
+               "    - 0.25\n    - 1\n    - 0.25\n",
+               10, {"grid.sigma", "the value 0.25 appears twice"});
+}
+
+TEST(ConfigHostile, YamlAliasBombsStopAtTheNodeLimit) {
+  // Nine levels of ten aliases each name 10^9 scalars in nine lines.
+  std::string text = "name: t\nmethods: sa-c1\ngenerator: paper-fig1\nx:\n  l0: &l0 [a, a, a, a, a, a, a, a, a, a]\n";
+  for (int k = 1; k <= 8; ++k) {
+    const std::string prev = "*l" + std::to_string(k - 1);
+    text += "  l" + std::to_string(k) + ": &l" + std::to_string(k) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  expect_error(text, 4, {"more than 1000000 values once its YAML aliases are expanded"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  // Aliases themselves are fine.
+  const SweepConfig c = parse_config(
+      "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: &n [4, 6]\n  sigma: 1\n"
+      "smoke:\n  N: *n\n",
+      "cfg.yaml");
+  EXPECT_EQ(c.studies[0].smoke.N, std::vector<int>({4, 6}));
+  // So is deep nesting up to the limit, and beyond it an error, not a crash.
+  std::string deep = "name: t\nmethods: sa-c1\ngenerator: paper-fig1\ndescription: ";
+  for (int k = 0; k < 100; ++k) deep += "[";
+  for (int k = 0; k < 100; ++k) deep += "]";
+  expect_error(deep + "\n", 4, {"nests deeper than 64 levels"});
+}
+
+TEST(ConfigHostile, AnOutputOutsideTheWorkingTreeIsRefused) {
+  const std::string head = "name: t\nmethods: sa-c1\ngenerator: paper-fig1\n";
+  for (const char* bad : {"/tmp/x", "../x", "a/../../x", "./../x", "//x"}) {
+    SCOPED_TRACE(bad);
+    const SweepConfig c = parse_config(head + "output: " + bad + "\n", "cfg.yaml");
+    try {
+      check_output_path(c);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), "cfg.yaml:4");
+      EXPECT_THAT(e.problem(), AllOf(HasSubstr(bad), HasSubstr("--out")));
+    }
+  }
+  for (const char* good : {"results/x", "a/../b", "x", "./y/"}) {
+    SCOPED_TRACE(good);
+    EXPECT_NO_THROW(check_output_path(parse_config(head + "output: " + good + "\n", "cfg.yaml")));
+  }
+  EXPECT_NO_THROW(check_output_path(parse_config(head, "cfg.yaml")));  // results/<name>
 }
 
 // ----------------------------------------------------------------- hash ---

@@ -262,6 +262,39 @@ TEST(SweepCli, BadConfigIsExitCode2NamingFileAndLine) {
   EXPECT_EQ(missing.code, 2);
 }
 
+TEST(SweepCli, MaxCellsAndAnOutputOutsideTheTreeAreExitCode2WithNothingWritten) {
+  TempDir tmp;
+  const std::string cfg = write_config(tmp, "four", "name: four\nmethods: [sa-c1]\ngenerator: random-walk\n"
+                                                    "grid: {N: [4, 5], sigma: [0.5, 1]}\n");
+  Result r = run({"run", cfg, "--out", tmp / "out", "--max-cells", "3"}, tmp);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(cfg + ":4: the grid has 4 cells, more than the cap of 3"));
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+  r = run({"run", cfg, "--out", tmp / "smoke", "--max-cells", "0"}, tmp);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--max-cells"));
+  EXPECT_EQ(run({"run", cfg, "--out", tmp / "out", "--max-cells", "4", "--quiet"}, tmp).code, 0);
+
+  // output: absolute or above the working tree, without --out.
+  const std::string abs_out = tmp / "abs";
+  const std::string up = "riembez-test-must-not-exist-" + std::to_string(::getpid());
+  for (const std::string& out : {abs_out, "../" + up}) {
+    SCOPED_TRACE(out);
+    const std::string c = write_config(tmp, "out", "name: out\nmethods: [sa-c1]\ngenerator: paper-fig1\n"
+                                                   "output: " + out + "\n");
+    r = run({"run", c, "--quiet"}, tmp);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c + ":4: output: '" + out + "'"));
+    EXPECT_THAT(r.output, HasSubstr("--out"));
+    EXPECT_FALSE(fs::exists(out));
+    // --out chooses the folder: the config's output is not used.
+    r = run({"run", c, "--quiet", "--out", tmp / "chosen"}, tmp);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    fs::remove_all(tmp / "chosen");
+  }
+}
+
 TEST(SweepCli, RerunAsksForResumeAndProgressIsPlainWithoutATerminal) {
   TempDir tmp;
   const std::string cfg = write_config(tmp, "tiny", "name: tiny\nmethods: [sa-c1]\ngenerator: random-walk\n"

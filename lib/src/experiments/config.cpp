@@ -64,10 +64,29 @@ Loc mark_loc(const YAML::Mark& m, const std::string& file) {
   return Loc{file, m.line >= 0 ? m.line + 1 : 0};
 }
 
-CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
+/// Limits of one config's tree. yaml-cpp keeps an alias as a reference to
+/// its anchor, so a file of a few lines can name 10^9 nodes (nested aliases
+/// of aliases); the tree is built node by node, so it stops at the limit
+/// instead of expanding them all. No shipped config comes near either.
+constexpr std::size_t kMaxConfigNodes = 1000000;
+constexpr int kMaxConfigDepth = 64;
+
+struct BuildBudget {
+  std::size_t nodes = 0;
+  /// The top-level key being built: an aliased node carries the line of its
+  /// anchor, so messages name the key whose value expands instead.
+  Loc top;
+};
+
+CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, BuildBudget& budget, int depth = 0) {
   CNode n;
   n.loc = mark_loc(y.Mark(), file);
   if (n.loc.line == 0) n.loc = fallback;
+  if (++budget.nodes > kMaxConfigNodes)
+    throw InputError((budget.top.line > 0 ? budget.top : n.loc).str(), "the config has more than " + std::to_string(kMaxConfigNodes) +
+                                      " values once its YAML aliases are expanded (nested aliases?)");
+  if (depth > kMaxConfigDepth)
+    throw InputError(n.loc.str(), "the config nests deeper than " + std::to_string(kMaxConfigDepth) + " levels");
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -80,19 +99,22 @@ CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
       break;
     case YAML::NodeType::Sequence:
       n.kind = CNode::Kind::Sequence;
-      for (const auto& item : y) n.items.push_back(build(item, file, n.loc));
+      for (const auto& item : y) n.items.push_back(build(item, file, n.loc, budget, depth + 1));
       break;
-    case YAML::NodeType::Map:
+    case YAML::NodeType::Map: {
       n.kind = CNode::Kind::Map;
+      std::set<std::string> keys;  // a map of k keys: k log k, not k^2
       for (const auto& kv : y) {
         const Loc kloc = mark_loc(kv.first.Mark(), file);
         if (!kv.first.IsScalar()) throw InputError(kloc.str(), "a key must be a plain name");
         const std::string key = kv.first.Scalar();
-        if (n.find(key)) throw InputError(kloc.str(), "duplicate key '" + key + "'");
-        n.map.emplace_back(key, build(kv.second, file, kloc));
+        if (!keys.insert(key).second) throw InputError(kloc.str(), "duplicate key '" + key + "'");
+        if (depth == 0) budget.top = kloc;
+        n.map.emplace_back(key, build(kv.second, file, kloc, budget, depth + 1));
         n.key_locs.push_back(kloc);
       }
       break;
+    }
   }
   return n;
 }
@@ -159,7 +181,8 @@ CNode parse_yaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw InputError(mark_loc(e.mark, source).str(), "not valid YAML: " + e.msg);
   }
-  CNode n = build(root, source, Loc{source, 1});
+  BuildBudget budget;
+  CNode n = build(root, source, Loc{source, 1}, budget);
   if (n.kind == CNode::Kind::Null) throw InputError(source, "the config is empty");
   if (n.kind != CNode::Kind::Map) throw InputError(n.loc.str(), "a config must be a map of keys (name:, methods:, ...)");
   return n;
@@ -331,6 +354,14 @@ std::vector<T> parse_axis(const CNode& n, const std::string& path) {
         fail(factor->loc, sub(path, "factor"),
              "must be > 1 when to > from and in (0, 1) when to < from, got " + io::format_double(f));
       const double lo = std::min(a, b) * (1.0 - 1e-9), hi = std::max(a, b) * (1.0 + 1e-9);
+      // The steps are counted before they are taken: a factor within
+      // rounding of 1 would otherwise loop (almost) for ever, and on an
+      // integer axis, whose repeats are dropped, without the list growing.
+      const double steps = std::log(b / a) / std::log(f) + 1.0;
+      if (a * f == a || !(steps <= static_cast<double>(kMaxAxisValues)))
+        fail(factor->loc, sub(path, "factor"),
+             "the range does not advance: from " + io::format_double(a) + " to " + io::format_double(b) +
+                 " by factor " + io::format_double(f) + " takes more than a million steps");
       for (double v = a; v >= lo && v <= hi; v *= f) {
         if (out.size() > kMaxAxisValues) fail(n.loc, path, "more than a million values");
         if constexpr (kInt) {
@@ -360,13 +391,13 @@ std::vector<T> parse_axis(const CNode& n, const std::string& path) {
   } else {
     fail(n.loc, path, "expected a value, a list or a range {from, to, step|factor}, got nothing");
   }
+  std::set<T> seen;  // k log k: an axis may have a million values
   for (std::size_t i = 0; i < out.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (out[i] == out[j]) {
-        std::ostringstream os;
-        os << "the value " << out[i] << " appears twice (cells would repeat)";
-        fail(n.kind == CNode::Kind::Sequence ? n.items[i].loc : n.loc, path, os.str());
-      }
+    if (!seen.insert(out[i]).second) {
+      std::ostringstream os;
+      os << "the value " << out[i] << " appears twice (cells would repeat)";
+      fail(n.kind == CNode::Kind::Sequence ? n.items[i].loc : n.loc, path, os.str());
+    }
   return out;
 }
 
@@ -588,6 +619,8 @@ StudySpec parse_study(const CNode& root, const std::string& path, const std::str
   if (!gen) fail(root.loc, sub(p, "generator"), "missing (one of " + join(generator_names()) + ")");
   s.generator = parse_generator(*gen, sub(p, "generator"), family);
   s.grid = parse_grid(root.find("grid"), sub(p, "grid"), s.generator, family, nullptr, root.loc);
+  s.grid_where = (root.find("grid") ? root.key_loc("grid") : root.loc).str();
+  s.smoke_where = root.find("smoke") ? root.key_loc("smoke").str() : s.grid_where;
   if (const CNode* smoke = root.find("smoke")) {
     if (smoke->kind != CNode::Kind::Null) expect_map(*smoke, sub(p, "smoke"));
     const GridSpec first = first_values(s.grid);
@@ -799,7 +832,10 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
       for (std::size_t j = 0; j < i; ++j)
         if (c.specs[i] == c.specs[j]) fail(v->loc, "manifold", "'" + c.specs[i] + "' is listed twice");
   }
-  if (const CNode* v = root.find("output")) c.output = as_string(*v, "output");
+  if (const CNode* v = root.find("output")) {
+    c.output = as_string(*v, "output");
+    c.output_where = v->loc.str();
+  }
 
   const CNode* methods = root.find("methods");
   if (!methods) fail(root.loc, "methods", "missing (a list of method names, see `riembez methods`)");
@@ -886,7 +922,10 @@ SweepConfig smoke_variant(const SweepConfig& config) {
   SweepConfig s = config;
   if (s.smoke) return s;
   s.smoke = true;
-  for (StudySpec& st : s.studies) st.grid = st.smoke;
+  for (StudySpec& st : s.studies) {
+    st.grid = st.smoke;
+    st.grid_where = st.smoke_where;
+  }
   return s;
 }
 
@@ -979,6 +1018,58 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
     }
   }
   return cells;
+}
+
+double count_cells(const SweepConfig& config) {
+  double total = 0.0;
+  const double spaces = config.specs.empty() ? 1.0 : static_cast<double>(config.specs.size());
+  for (const StudySpec& s : config.studies) {
+    const GridSpec& g = s.grid;
+    const auto size = [](const auto& v) { return static_cast<double>(v.size()); };
+    switch (s.generator.kind) {
+      case GeneratorKind::PaperFig1:
+      case GeneratorKind::File: total += 1.0; break;
+      case GeneratorKind::RandomWalk: total += size(g.n) * spaces * size(g.N) * size(g.sigma) * size(g.seeds); break;
+      case GeneratorKind::Smooth:
+        total += size(g.n) * spaces * (s.generator.span ? 1.0 : size(g.N)) * size(g.h) * size(g.seeds);
+        break;
+    }
+  }
+  return total;
+}
+
+void check_cell_count(const SweepConfig& config, double cap) {
+  const double total = count_cells(config);
+  if (total <= cap) return;
+  // Name the study with the most cells: that is the grid to shrink.
+  std::string where = config.source;
+  double most = -1.0;
+  for (const StudySpec& s : config.studies) {
+    SweepConfig one = config;
+    one.studies = {s};
+    const double k = count_cells(one);
+    if (k > most) {
+      most = k;
+      where = s.grid_where;
+    }
+  }
+  std::ostringstream os;
+  os << (config.smoke ? "the smoke grid" : "the grid") << " has " << io::format_double(total)
+     << " cells, more than the cap of " << io::format_double(cap) << " (riembez run --max-cells raises it)";
+  throw InputError(where, os.str());
+}
+
+void check_output_path(const SweepConfig& config) {
+  if (config.output.empty()) return;
+  const std::filesystem::path p = std::filesystem::path(config.output).lexically_normal();
+  if (p.is_absolute())
+    throw InputError(config.output_where, "output: '" + config.output +
+                                              "' is an absolute path; a config writes inside the working tree "
+                                              "(give --out to choose a folder elsewhere)");
+  if (!p.empty() && *p.begin() == "..")
+    throw InputError(config.output_where, "output: '" + config.output +
+                                              "' leaves the working tree; a config writes inside it "
+                                              "(give --out to choose a folder elsewhere)");
 }
 
 std::vector<Cell> shard_cells(const std::vector<Cell>& cells, int K, int M) {

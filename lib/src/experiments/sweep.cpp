@@ -896,6 +896,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
   const auto wall_start = Clock::now();
   if (o.out_dir.empty()) throw InputError("--out", "no output folder given");
+  check_cell_count(config, o.cell_cap);
   const std::vector<Cell> all = expand_grid(config);
   const std::vector<Cell> cells = shard_cells(all, o.shard_index, o.shard_count);
   const std::string dir = o.out_dir;
@@ -1043,6 +1044,10 @@ int run_sweep_command(const SweepArgs& a) {
   o.resume = a.resume;
   o.overwrite = a.overwrite;
   o.progress = a.quiet ? ProgressMode::Off : ProgressMode::Auto;
+  if (!(a.max_cells >= 1.0)) throw InputError("--max-cells", "must be >= 1");
+  o.cell_cap = a.max_cells;
+  if (a.out.empty() && !a.smoke) check_output_path(config);
+  check_cell_count(config, o.cell_cap);  // before a --smoke temp folder is made
   o.out_dir = !a.out.empty() ? a.out : a.smoke ? make_temp_dir(config.name) : config.default_output();
   const SweepReport r = run_sweep(config, o);
   if (!a.quiet)

@@ -67,6 +67,7 @@ struct StudySpec {
   GeneratorSpec generator;
   GridSpec grid;
   GridSpec smoke;    ///< the grid with the `smoke:` overrides applied
+  std::string grid_where, smoke_where;  ///< FILE:LINE of the grid and of the smoke grid (for messages)
 };
 
 /// A method of the sweep: the registry name, the label used in the table's
@@ -102,6 +103,7 @@ struct SweepConfig {
   std::vector<std::string> metrics;
   MetricOptions metric_options;
   std::string output;       ///< as written; "" -> results/<name>
+  std::string output_where; ///< FILE:LINE of `output:` (for messages)
   bool smoke = false;       ///< the grids are the smoke grids (smoke_variant)
 
   bool wants(const std::string& metric) const;
@@ -148,6 +150,24 @@ struct Cell {
 /// values -- not of its index -- so it survives adding a method, a grid value
 /// or a study, and the same data always has the same id.
 std::vector<Cell> expand_grid(const SweepConfig& config);
+
+/// The default cap on the cells of one run (`riembez run --max-cells`):
+/// beyond it a typo in a range would fill the disk or the memory.
+constexpr double kDefaultMaxCells = 1e6;
+
+/// The number of cells expand_grid would give (as a double: the product of
+/// the axes may exceed any integer type).
+double count_cells(const SweepConfig& config);
+
+/// Throws InputError at the grid's FILE:LINE when the config has more than
+/// `cap` cells; checked before the grid is expanded.
+void check_cell_count(const SweepConfig& config, double cap);
+
+/// Throws InputError at the FILE:LINE of `output:` when it is absolute or
+/// leaves the current directory ("../x", "a/../../x"): a config from
+/// elsewhere must not choose where files are written outside the working
+/// tree. The caller skips the check when --out names the folder.
+void check_output_path(const SweepConfig& config);
 
 /// The cells of shard K of M (1 <= K <= M): those with index % M == K - 1.
 std::vector<Cell> shard_cells(const std::vector<Cell>& cells, int K, int M);

@@ -51,6 +51,7 @@ struct SweepArgs {
   bool smoke = false;     ///< run the config's smoke grid instead of its grid
   bool overwrite = false; ///< delete DIR's previous riembez results first (only the files riembez writes)
   bool quiet = false;     ///< no progress on stderr
+  double max_cells = kDefaultMaxCells;  ///< refuse a grid of more cells (before expanding it)
 };
 
 /// Runs the sweep; returns the exit code (0: the sweep finished, even if some
@@ -85,6 +86,8 @@ struct RunOptions {
   /// For tests of interruption: run at most this many cells, then stop
   /// without assembling the tables (as if killed). -1: no limit.
   int max_cells = -1;
+  /// A config with more cells is refused before its grid is expanded.
+  double cell_cap = kDefaultMaxCells;
 };
 
 struct SweepReport {
