@@ -407,12 +407,11 @@ TEST(SaC2Exact, ComparedWithTheFixedPointOfBogfjellmoModinVerdier) {
       auto it = [](const Solution& s) { return s.extra.count("iterations") ? s.extra.at("iterations") : -1.0; };
       std::printf("  %5d %5.1f | %-13s %6.0f %8.4fs | %-13s %6.0f %8.4fs | %.1e\n", N, sigma, res[0].status.c_str(),
                   it(res[0]), time[0], res[1].status.c_str(), it(res[1]), time[1], diff);
-      if (sigma <= 1.0) {
-        EXPECT_EQ(res[0].status, "ok");
-        EXPECT_EQ(res[1].status, "ok") << (res[1].notes.empty() ? "" : res[1].notes.front());
-        EXPECT_LE(diff, 1e-10);
-        EXPECT_LT(it(res[0]), it(res[1]));
-      }
+      // Up to sigma = 2 both converge, to the same curve, Newton in fewer steps.
+      EXPECT_EQ(res[0].status, "ok");
+      EXPECT_EQ(res[1].status, "ok") << (res[1].notes.empty() ? "" : res[1].notes.front());
+      EXPECT_LE(diff, 1e-10);
+      EXPECT_LT(it(res[0]), it(res[1]));
     }
   }
   // Where they fail: a steady spin about one axis with a small random wobble,
@@ -435,12 +434,17 @@ TEST(SaC2Exact, ComparedWithTheFixedPointOfBogfjellmoModinVerdier) {
     std::printf("  step %.2f rad | %-13s %6.0f | %-13s %6.0f | residual %.1e / %.1e\n", a, res[0].status.c_str(),
                 res[0].extra.at("iterations"), res[1].status.c_str(), res[1].extra.at("iterations"),
                 res[0].extra.at("c2_residual_max"), res[1].extra.at("c2_residual_max"));
-    if (a < 2.9) {
+    if (a < 3.0) {
       EXPECT_EQ(res[0].status, "ok");
       EXPECT_EQ(res[1].status, "ok");
-    }
-    if (res[0].status == "ok" && res[1].status == "ok") {
       EXPECT_LT(res[0].extra.at("iterations"), res[1].extra.at("iterations"));
+      if (a > 2.9) EXPECT_GT(res[1].extra.at("iterations"), 100.0) << "the fixed point's contraction nears 1";
+    } else {
+      // 3.11 rad: Newton from the window start stalls at a non-zero local
+      // minimum; the fixed point stops at its cap of sweeps, not yet converged.
+      EXPECT_EQ(res[0].status, "not_converged");
+      EXPECT_GT(res[0].extra.at("c2_residual_max"), 1e-3);
+      EXPECT_EQ(res[1].status, "not_converged");
     }
     const Solution by_default = make_sa_c2_exact()->solve(p);
     std::printf("                 default start: %s after %.0f Newton steps (%s)\n", by_default.status.c_str(),
@@ -568,28 +572,46 @@ TEST(SaC2Exact, FixedPointThatStallsReturnsItsBestIterate) {
   // walks up to sigma 3.12 on SO(3) and SO(4), no sweep ever increased
   // max |r_i|_F, so "best" and "last" coincide here; the check guards the
   // bookkeeping.)
+  // The residual of what a run returns, recomputed from its control points
+  // (independent of the solver's trace).
+  const auto returned_residual = [](const InterpolationProblem& p, int iters) {
+    c2::ExactC2Options o;
+    o.start = c2::C2Start::Window;
+    o.solver = c2::C2Solver::FixedPoint;
+    o.max_iterations = iters;
+    const c2::ExactC2Result r = c2::solve_paper_c2(*p.manifold, p.points, o);
+    double rm = 0.0;
+    for (const Mat& q : c2::paper_c2_residuals(*p.manifold, p.points, r.Zminus)) rm = std::max(rm, q.norm());
+    return std::make_pair(r, rm);
+  };
+  int stalled = 0;
   for (double a : {3.05, 3.11}) {
     InterpolationProblem p = steady_spin(a, 60);
     for (int iters : {5, 20, 80}) {
-      c2::ExactC2Options o;
-      o.start = c2::C2Start::Window;
-      o.solver = c2::C2Solver::FixedPoint;
-      o.max_iterations = iters;
-      const c2::ExactC2Result r = c2::solve_paper_c2(*p.manifold, p.points, o);
+      const auto [r, rm] = returned_residual(p, iters);
       ASSERT_TRUE(r.evaluated);
       double least = std::numeric_limits<double>::infinity();
       for (const IterationRecord& t : r.trace) least = std::min(least, t.cost);
       std::printf("fixed point, step %.2f, %d sweeps: %s, start %.3e, last %.3e, least %.3e, returned %.3e\n", a,
                   iters, r.converged ? "converged" : "not converged", r.start_residual_max, r.trace.back().cost, least,
                   r.residual_max);
+      EXPECT_FALSE(r.converged) << "step " << a << ", " << iters << " sweeps: the case must stall";
       if (r.converged) continue;
-      EXPECT_EQ(r.residual_max, least) << "step " << a << ", " << iters << " sweeps";
+      ++stalled;
+      EXPECT_NEAR(rm, r.residual_max, 1e-9 * (1.0 + rm)) << "the reported residual is the returned curve's";
       EXPECT_LE(r.residual_max, r.start_residual_max);
-      double rm = 0.0;
-      for (const Mat& q : c2::paper_c2_residuals(*p.manifold, p.points, r.Zminus)) rm = std::max(rm, q.norm());
-      EXPECT_NEAR(rm, r.residual_max, 1e-9 * (1.0 + rm));
+      EXPECT_EQ(r.residual_max, least) << "step " << a << ", " << iters << " sweeps";
+      // Best of all iterates: a run capped at k <= iters sweeps returns the
+      // best of the first k; the least of those, recomputed from their
+      // control points, is the best of the first iters.
+      if (iters <= 20) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int k = 1; k <= iters; ++k) best = std::min(best, returned_residual(p, k).second);
+        EXPECT_NEAR(rm, best, 1e-9 * (1.0 + best)) << "step " << a << ", " << iters << " sweeps";
+      }
     }
   }
+  EXPECT_EQ(stalled, 6);
 }
 
 // ---------------------------------------------------------------------------
@@ -826,6 +848,11 @@ TEST(SaC2Shoot, SucceedsAtSmallNOnSO3) {
       for (std::size_t j = 0; j < a.size(); ++j) dz = std::max(dz, (a[j] - b[j]).norm());
       const auto defects = knot_defects(*s.curve);
       for (int i = 2; i <= N - 2; ++i) EXPECT_LE(defects[i - 1].acceleration_jump, 1e-9) << "knot " << i;
+      // ... not the sa-c2-exact curve: measured 4e-4 to 9e-4 apart, and a
+      // first-order C2 jump (5e-3 to 1e-2) where sa-c2-exact's is round-off.
+      EXPECT_GT(dz, 1e-5) << start << " N " << N;
+      EXPECT_GT(max_c2_defect(*s.curve), 1e-3) << start << " N " << N;
+      EXPECT_LE(max_c2_defect(*e.curve), 1e-12) << start << " N " << N;
       std::printf("sa-c2-shoot (start %s) SO(3) N %d: residual %.1e after %.0f evaluations; C2 jump %.2e (sa-c2-exact "
                   "%.1e); max |Z_shoot - Z_exact| %.2e\n",
                   start, N, s.extra.at("shoot_residual"), s.extra.at("evaluations"), max_c2_defect(*s.curve),
@@ -915,34 +942,6 @@ TEST(SaC2Shoot, BadInputIsRejected) {
   p.options.set("starts", "2");
   p.options.set("start", "random");
   EXPECT_THROW(m->solve(p), InputError);
-}
-
-// ---------------------------------------------------------------------------
-// Timings at larger N (not part of the default run: --gtest_also_run_disabled_tests)
-// ---------------------------------------------------------------------------
-
-TEST(SaC2Exact, DISABLED_TimingOnSO3) {
-  for (int N : {100, 1000, 10000, 20000}) {
-    const InterpolationProblem p = walk_problem(3, N, 1.0, 12000 + N);
-    for (const char* solver : {"newton", "fixed-point"}) {
-      InterpolationProblem q = p;
-      q.options.set("solver", solver);
-      const auto t = Clock::now();
-      const c2::ExactC2Result r =
-          c2::solve_paper_c2(*q.manifold, q.points,
-                             c2::ExactC2Options{c2::C2Start::Auto,
-                                                std::string(solver) == "newton" ? c2::C2Solver::Newton
-                                                                                : c2::C2Solver::FixedPoint});
-      const double solve_s = seconds_since(t);
-      const auto t2 = Clock::now();
-      const Solution s = make_sa_c2_exact()->solve(q);
-      const double method_s = seconds_since(t2);
-      std::printf("N %6d %-11s: solve %.4f s (start %s, %d iterations, residual %.1e), method incl. curve %.4f s, "
-                  "c2_defect_max %.1e\n",
-                  N, solver, solve_s, r.start_used.c_str(), r.iterations, r.residual_max, method_s,
-                  N <= 1000 ? max_c2_defect(*s.curve) : -1.0);
-    }
-  }
 }
 
 }  // namespace

@@ -363,7 +363,9 @@ TEST(MsaCeres, CoarseDiscretisationFallsBackToTheStartWhenWorse) {
     p.options.set("samples_per_segment", "4");
     p.options.set("discretisation", "fd");
     const Solution s = method->solve(p);
-    const double m0 = msa_of(MethodRegistry::builtin().get("sa-c1").solve(p));
+    InterpolationProblem start = p;
+    start.options = Options();  // sa-c1 has no options
+    const double m0 = msa_of(MethodRegistry::builtin().get("sa-c1").solve(start));
     EXPECT_LE(msa_of(s), m0);
     if (s.extra.at("returned_start") == 1.0) {
       ++fallbacks;
@@ -727,62 +729,6 @@ TEST(GridHermiteCurve, JetsOfSampledSmoothCurveConverge) {
               std::log2(err[1] / err[2]));
   EXPECT_LT(err[2], err[1] / 8.0);
   EXPECT_LT(err[1], err[0] / 8.0);
-}
-
-// --------------------------------------------------------------- scaling ----
-
-double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y) {
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    mx += std::log(x[i]);
-    my += std::log(y[i]);
-  }
-  mx /= x.size();
-  my /= x.size();
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
-    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
-  }
-  return sxy / sxx;
-}
-
-// A timing experiment, not a test (timings have no place in a pass/fail run on
-// a shared machine): run with --gtest_also_run_disabled_tests. Issue 6's
-// benchmarks measure the exponent properly.
-TEST(CeresScaling, DISABLED_ConstructTimeGrowsLinearlyInN) {
-  auto M = make_special_orthogonal(3);
-  const std::vector<double> Ns{10, 20, 40, 80};
-  std::vector<double> t_msa, t_msa_iter, t_rc, t_rc_iter;
-  for (double Nd : Ns) {
-    const int N = static_cast<int>(Nd);
-    // Default options (msa-ceres: 8 Gauss nodes; riemannian-cubic: 32 points
-    // per segment); the best of 3 runs, against the noise of a shared machine.
-    const InterpolationProblem p = make_problem(M, generate_random_walk(*M, N, 0.5, 81).points);
-    double a_best = 1e300, ai_best = 1e300, b_best = 1e300, bi_best = 1e300;
-    int a_it = 0, b_it = 0;
-    for (int rep = 0; rep < 3; ++rep) {
-      const Solution a = make_msa_ceres()->solve(p);
-      const Solution b = make_riemannian_cubic()->solve(p);
-      a_best = std::min(a_best, a.construct_s);
-      b_best = std::min(b_best, b.construct_s);
-      ai_best = std::min(ai_best, a.trace.back().elapsed_s / std::max(1, static_cast<int>(a.trace.size()) - 1));
-      bi_best = std::min(bi_best, b.trace.back().elapsed_s / std::max(1, static_cast<int>(b.trace.size()) - 1));
-      a_it = static_cast<int>(a.extra.at("iterations"));
-      b_it = static_cast<int>(b.extra.at("iterations"));
-    }
-    t_msa.push_back(a_best);
-    t_msa_iter.push_back(ai_best);
-    t_rc.push_back(b_best);
-    t_rc_iter.push_back(bi_best);
-    std::printf("N=%3d: msa-ceres %.4f s (%d it), riemannian-cubic %.4f s (%d it)\n", N, a_best, a_it, b_best, b_it);
-  }
-  const double e1 = fitted_exponent(Ns, t_msa), e2 = fitted_exponent(Ns, t_msa_iter);
-  const double e3 = fitted_exponent(Ns, t_rc), e4 = fitted_exponent(Ns, t_rc_iter);
-  std::printf("fitted exponents (time ~ N^p): msa-ceres total %.2f, per iteration %.2f; riemannian-cubic total %.2f, "
-              "per iteration %.2f\n",
-              e1, e2, e3, e4);
-  // Linear cost means p ~ 1, a dense solve would be 2 or more.
 }
 
 }  // namespace

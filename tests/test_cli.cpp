@@ -378,6 +378,27 @@ TEST_F(Cli, InterpolatesSo3DataWithSaC1) {
   ASSERT_TRUE(j["metrics"].contains("interp_err_last"));
   EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
   EXPECT_LT(j["metrics"]["interp_err_last"].get<double>(), 1e-12);
+
+  // The samples between the knots (odd j, mid-segment) are the geodesic de
+  // Casteljau of the summary's control points, evaluated here with
+  // SO(3)'s geodesic only (not the curve classes the program used).
+  std::vector<Mat> Z;
+  for (const auto& cp : j["control_points"]) {
+    Mat m(3, 3);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) m(r, k) = cp["matrix"][r][k].get<double>();
+    Z.push_back(m);
+  }
+  const ManifoldPtr M = make_special_orthogonal(3);
+  const auto casteljau = [&](std::vector<Mat> b) {
+    for (std::size_t r = b.size() - 1; r > 0; --r)
+      for (std::size_t i = 0; i < r; ++i) b[i] = M->geodesic(b[i], b[i + 1], 0.5);
+    return b[0];
+  };
+  // Z = Z1-, Z1+, Z2-, Z2+, Z3-, Z3+; segments (R0 Z1- R1), (R1 Z1+ Z2- R2), (R2 Z2+ Z3- R3), (R3 Z3+ R4).
+  const std::vector<std::vector<Mat>> segments = {
+      {R[0], Z[0], R[1]}, {R[1], Z[1], Z[2], R[2]}, {R[2], Z[3], Z[4], R[3]}, {R[3], Z[5], R[4]}};
+  for (std::size_t a = 0; a < 4; ++a) EXPECT_MAT_NEAR(c.m[2 * a + 1], casteljau(segments[a]), 1e-13) << "segment " << a;
 }
 
 TEST_F(Cli, JetsFileHasBothSidesOfEveryKnot) {

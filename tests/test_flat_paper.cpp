@@ -435,7 +435,16 @@ TEST(FlatPaperErrata5, CorrectedFifteenAMakesKnotOneC2) {
   EXPECT_NEAR(c_b1, -2.0, 1e-14);  // the paper prints -1/2
   EXPECT_NEAR(c_p1, 8.0 / 3.0, 1e-14);
   EXPECT_NEAR(c_p0 + c_b1 + c_p1, 1.0, 1e-14);
-  EXPECT_GT(std::abs(1.0 / 3.0 - 0.5 + 8.0 / 3.0 - 1.0), 1.0);  // printed weights sum to 5/2
+  // The printed weights sum to 5/2: the printed b_2^- is not translation
+  // invariant. Shifting every point by 1 (b_1^-, the C1 optimum, shifts by
+  // 1 too) shifts it by 5/2, and the corrected one by 1.
+  {
+    TestRng shift_rng(9);
+    const MatrixXd P = shift_rng.matrix(4, 1);
+    const MatrixXd Q = (P.array() + 1.0).matrix();
+    EXPECT_NEAR(rf::c2_paper(Q, true).Bminus(1, 0) - rf::c2_paper(P, true).Bminus(1, 0), 2.5, 1e-12);
+    EXPECT_NEAR(rf::c2_paper(Q).Bminus(1, 0) - rf::c2_paper(P).Bminus(1, 0), 1.0, 1e-12);
+  }
 
   TestRng rng(5);
   for (int N : {3, 4, 6}) {

@@ -329,6 +329,18 @@ TEST(Random, SeededStreamIsReproducibleAndPortable) {
   EXPECT_EQ(e(), 9981545732273789042ULL);
   Rng a(5), b(5);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(a.normal(), b.normal());
+  // Golden values of the transform: mt19937_64's first two outputs from its
+  // default seed 5489 are 14514284786278117030 and 4620546740167642908; their
+  // top 53 bits through Box-Muller, computed independently (Python's math
+  // module), give these two normals.
+  Rng g(5489);
+  EXPECT_EQ(Rng(5489).uniform(), static_cast<double>(14514284786278117030ULL >> 11) * 0x1.0p-53);
+  EXPECT_DOUBLE_EQ(g.normal(), -0.002089907288071888);
+  EXPECT_DOUBLE_EQ(g.normal(), 0.6924628162376756);
+  // ... and the stream the tests draw from (seed 5), as recorded.
+  Rng h(5);
+  EXPECT_DOUBLE_EQ(h.normal(), 0.86394503559301294);
+  EXPECT_DOUBLE_EQ(h.normal(), 0.21313376994404432);
 }
 
 }  // namespace

@@ -14,8 +14,11 @@
 // rotations with non-uniform times (scipy stops its fixed point unconverged
 // after 10 solves; we must reproduce that curve too), and a uniform-time
 // problem through the Method.
-// If Python or scipy is missing the tests are skipped, saying so (failed
-// instead when RIEMBEZ_REQUIRE_SCIPY=1).
+// The interpreter is the first of RIEMBEZ_PYTHON (CMake's) and
+// /usr/bin/python3 that can import scipy, so the comparison runs under plain
+// ctest whenever Debian's python3-scipy is installed, whatever CMake found.
+// If neither can, the tests are skipped, saying so (failed instead when
+// RIEMBEZ_REQUIRE_SCIPY=1).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,14 +73,28 @@ struct ScipyResult {
   int solves = -1;
 };
 
+/// The first interpreter that can import scipy, or "" (checked once).
+const std::string& scipy_python() {
+  static const std::string found = [] {
+    for (const std::string candidate : {std::string(RIEMBEZ_PYTHON), std::string("/usr/bin/python3")}) {
+      if (candidate.empty()) continue;
+      const std::string cmd = "timeout -k 5 60 " + quote(candidate) + " -c 'import scipy' > /dev/null 2>&1";
+      const int status = std::system(cmd.c_str());
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return candidate;
+    }
+    return std::string();
+  }();
+  return found;
+}
+
 /// Runs the script on (times, rotations), evaluated at eval_times.
 ScipyResult run_scipy(const std::vector<double>& times, const std::vector<Mat>& rotations,
                       const std::vector<double>& eval_times) {
   ScipyResult res;
-  const std::string python = RIEMBEZ_PYTHON;
+  const std::string python = scipy_python();
   if (python.empty()) {
     res.skipped = true;
-    res.why = "no Python interpreter was found by CMake (RIEMBEZ_PYTHON is empty)";
+    res.why = std::string("neither RIEMBEZ_PYTHON ('") + RIEMBEZ_PYTHON + "') nor /usr/bin/python3 can import scipy";
     return res;
   }
   const testing::TempDir tmp("riembez-test-scipy");  // removed on every exit

@@ -42,6 +42,24 @@ std::vector<Mat> controls(const Solution& s, char sign) {
   return out;
 }
 
+/// Geodesic de Casteljau written out with M.geodesic only: an evaluation
+/// independent of BezierSpline (its flat storage and SO(3) kernels).
+Mat casteljau_by_geodesics(const Manifold& M, std::vector<Mat> b, double u) {
+  for (std::size_t r = b.size() - 1; r > 0; --r)
+    for (std::size_t j = 0; j < r; ++j) b[j] = M.geodesic(b[j], b[j + 1], u);
+  return b[0];
+}
+
+/// The control points of segment a (0-based) of the paper's C1 composite:
+/// (R_0, Z_1^-, R_1), (R_a, Z_a^+, Z_{a+1}^-, R_{a+1}), (R_{N-1}, Z_{N-1}^+, R_N).
+std::vector<Mat> paper_segment(const std::vector<Mat>& R, const Solution& s, int a) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
+  if (a == 0) return {R[0], zm[0], R[1]};
+  if (a == N - 1) return {R[N - 1], zp[N - 2], R[N]};
+  return {R[a], zp[a - 1], zm[a], R[a + 1]};
+}
+
 struct AngleData {
   Eigen::MatrixXd P;  // (N+1) x 1 angles
   InterpolationProblem problem;
@@ -239,6 +257,12 @@ TEST_P(SaC1OnSOn, InterpolatesAndIsC1) {
     const auto m = compute_metrics(*s.curve, p);
     EXPECT_LE(m.at("interp_err_max"), 1e-12) << "SO(" << n << ") seed " << seed;
     EXPECT_LE(m.at("c1_defect_max"), 1e-9) << "SO(" << n << ") seed " << seed;
+    // Between the knots: the curve is the geodesic de Casteljau of its own
+    // control points, evaluated here independently.
+    for (int a = 0; a < p.N(); ++a)
+      for (double u : {0.2, 0.5, 0.85})
+        EXPECT_MAT_NEAR(s.curve->evaluate(p.time(a) + u * p.dt), casteljau_by_geodesics(*M, paper_segment(p.points, s, a), u),
+                        1e-12);
     // And not C2 (it is a C1 construction): the jump at knot 1 is O(1).
     EXPECT_GT(m.at("c2_defect_max"), 1e-6);
   }
@@ -247,9 +271,12 @@ TEST_P(SaC1OnSOn, InterpolatesAndIsC1) {
 INSTANTIATE_TEST_SUITE_P(SO3to6, SaC1OnSOn, ::testing::Values(3, 4, 5, 6));
 
 TEST(SaC2, C2DefectsOnSO3KnotByKnotAreMeasured) {
-  // Measured and printed, not asserted to a hoped-for value (ERRATA 12). What
-  // is asserted: both are C1 (by construction), and on curved SO(3) the
-  // corrected recursion is C2 only approximately.
+  // Measured and printed knot by knot (ERRATA 12). What is asserted: both
+  // are C1 (by construction); on curved SO(3) the corrected recursion is C2
+  // only in part: to round-off at cubic-cubic knots while its control points
+  // stay clear of the cut locus (here 2, 3 and 6 of 2..6), never at knot 1
+  // (quadratic | cubic: a jump of about 2% of |a|), while the printed one
+  // (ERRATA 11) is not C2 at any knot.
   auto M = make_special_orthogonal(3);
   InterpolationProblem p;
   p.manifold = M;
@@ -258,10 +285,22 @@ TEST(SaC2, C2DefectsOnSO3KnotByKnotAreMeasured) {
     const Solution s = run(method, p);
     const auto defects = knot_defects(*s.curve);
     std::printf("%s on SO(3), N = 8, sigma = 0.5: knot, |a+ - a-|, |a-|, |v+ - v-|\n", method.c_str());
+    int c2_knots = 0;
     for (const KnotDefect& k : defects) {
       std::printf("  t = %g  c2 jump %.3e  |a-| %.3e  c1 jump %.1e\n", k.t, k.acceleration_jump, k.acceleration_left,
                   k.velocity_jump);
       EXPECT_LE(k.velocity_jump, 1e-9 * std::max(1.0, k.acceleration_left));
+      if (k.acceleration_jump <= 1e-12 * std::max(1.0, k.acceleration_left)) ++c2_knots;
+    }
+    ASSERT_EQ(defects.size(), 7u);
+    const KnotDefect& first = defects.front();
+    EXPECT_GT(first.acceleration_jump, 1e-3 * first.acceleration_left) << method << " is C2 at knot 1";
+    if (method == "sa-c2") {
+      EXPECT_EQ(c2_knots, 3) << "C2 to round-off at three of the cubic-cubic knots";
+      EXPECT_LT(first.acceleration_jump, 0.1 * first.acceleration_left) << "knot 1: a small jump";
+    } else {
+      EXPECT_EQ(c2_knots, 0) << "the printed recursion is C2 nowhere";
+      for (const KnotDefect& k : defects) EXPECT_GT(k.acceleration_jump, 0.5 * k.acceleration_left) << k.t;
     }
     std::printf("  moved end point: d(R~_N, R_N) = %.3e\n",
                 M->distance(s.moved_points.at(0).moved, s.moved_points.at(0).original));
@@ -302,6 +341,7 @@ TEST(SaC2, LostC1IsAWrappedTieAndIsNoted) {
 
 // sa-c1-local (issue 6) is sa-c1 to round-off where sa-c1 is defined ...
 TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
+  int compared = 0;
   for (int n : {3, 4}) {
     auto M = make_special_orthogonal(n);
     for (int N : {5, 40, 120}) {
@@ -316,6 +356,7 @@ TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
           continue;  // sa-c1 undefined here: the next test
         }
         b = run("sa-c1-local", p);
+        ++compared;
         double d = 0.0;
         for (std::size_t j = 0; j < a.control_points.size(); ++j)
           d = std::max(d, (a.control_points[j].second - b.control_points[j].second).norm());
@@ -325,6 +366,7 @@ TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
       }
     }
   }
+  EXPECT_EQ(compared, 12) << "sa-c1 threw on some of the 12 walks: the agreement is tested on fewer";
 }
 
 // ... and stays defined where far data points are antipodal: rotations about

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -356,6 +357,11 @@ TEST(Sweep, DeterministicWhateverTheNumberOfJobs) {
   EXPECT_EQ(without_timings(ta), without_timings(tb));
   // ... and the timings really differ between runs, so the test compares
   // what it claims to (not two copies of one file)
+  ASSERT_EQ(ta.size(), tb.size());
+  int construct_differs = 0;
+  for (std::size_t i = 1; i < ta.size(); ++i)
+    if (!ta[i][col("construct_s")].empty() && ta[i][col("construct_s")] != tb[i][col("construct_s")]) ++construct_differs;
+  EXPECT_GT(construct_differs, 0) << "construct_s is the same in every row of two runs";
   EXPECT_EQ(slurp(a / "orders.csv"), slurp(b / "orders.csv"));
   EXPECT_EQ(slurp(a / "cells.csv"), slurp(b / "cells.csv"));
 }
@@ -548,7 +554,29 @@ TEST(ShippedConfigs, EverySmokeGridRuns) {
     const SweepReport r = run_sweep(smoke, quiet(dir.path(), 2));
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.rows, static_cast<int>(cells * smoke.methods.size()));
-    EXPECT_EQ(read_csv(dir / "table.csv").size(), 1 + cells * smoke.methods.size());
+    const Rows table = read_csv(dir / "table.csv");
+    EXPECT_EQ(table.size(), 1 + cells * smoke.methods.size());
+    // A completed run is not a passed smoke test: every row must be a
+    // result or an expected failure. The only failures of the smoke grids
+    // are the forward recursions reaching the cut locus (the documented
+    // finding); any other error (an internal one, a bad option) fails here.
+    for (std::size_t i = 1; i < table.size(); ++i) {
+      const auto& row = table[i];
+      const std::string& status = row[col("status")];
+      const std::string& method = row[col("method")];
+      SCOPED_TRACE(method + " in cell " + row[col("cell")]);
+      EXPECT_TRUE(status == "ok" || status == "unsupported" || status == "not_converged" || status == "error") << status;
+      if (status == "error") {
+        EXPECT_TRUE(method == "sa-c2-shoot" || method == "popiel-noakes") << row[col("error")];
+        EXPECT_THAT(row[col("error")], ::testing::StartsWith("CutLocusError: "));
+      }
+      if (status == "ok")
+        for (const std::string& m : metric_columns())
+          if (!row[col(m)].empty()) {
+            const std::optional<double> v = io::parse_number(row[col(m)]);
+            EXPECT_TRUE(v && std::isfinite(*v)) << m << " = " << row[col(m)];
+          }
+    }
   }
 }
 
