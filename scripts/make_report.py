@@ -454,9 +454,10 @@ def section_limits(res, tests):
 
 def section_rerun():
     return ["## How to rerun everything", "",
-            "```", "./scripts/run.sh          # the paper config, Fig. 1, plots and this report",
-            "./scripts/run.sh --all    # every shipped config, every plot, this report",
-            "./scripts/test.sh         # every test", "```", "",
+            "```", "./scripts/run.sh                   # the paper config, Fig. 1, plots and this report, into out/",
+            "./scripts/run.sh --all             # every shipped config, every plot, this report, into out/",
+            "./scripts/run.sh --update-results  # the paper config into the committed results/ and paper/",
+            "./scripts/test.sh                  # every test", "```", "",
             "Each results folder keeps its resolved config, seed, git commit and machine in meta.json.", ""]
 
 
