@@ -21,10 +21,13 @@
 // atomically, once every cell is done. --resume skips the cells whose file
 // exists, so a restarted run ends with every row exactly once.
 //
-// Refusing to mix results: meta.json (written before the first cell runs)
-// holds the config hash. Without --resume a folder holding results is an
+// Refusing to mix results: the ownership marker .riembez-owner, written
+// atomically before anything else (the lock, the cells, meta.json), holds
+// the config hash and the shard; folders written before it existed are
+// recognised by meta.json. Without --resume a folder holding results is an
 // error (same hash: "use --resume"; a different hash: a different config);
-// with --resume the hash and the shard must match.
+// with --resume the hash and the shard must match. A folder holding only
+// this run's own marker (a run killed in its first milliseconds) is new.
 //
 // Every problem the user can fix (config, folder, --shard) is an InputError
 // (exit 2). A method failing on a cell is not: its row says status=error and
