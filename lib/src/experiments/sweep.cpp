@@ -1,12 +1,10 @@
 // The sweep engine: cells in parallel, crash-safe cell files, table
 // assembly, resume, shards, merge, progress. The file layout and the
-// guarantees are documented in sweep.hpp.
+// guarantees are documented in sweep.hpp; the results folder (ownership,
+// lock, resume decision), the CSV codec and the provenance are their own
+// files (results_folder, csv_codec, provenance).
 #include "riembez/experiments/sweep.hpp"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,7 +14,6 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -27,17 +24,15 @@
 #include <sstream>
 #include <thread>
 
-#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
+#include "csv_codec.hpp"
+#include "provenance.hpp"
+#include "results_folder.hpp"
 #include "riembez/metrics/metrics.hpp"
-
-#ifndef RIEMBEZ_VERSION
-#define RIEMBEZ_VERSION "unknown"
-#endif
 
 namespace riembez::experiments {
 namespace {
@@ -45,152 +40,9 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
-using Rows = std::vector<std::vector<std::string>>;
-
-constexpr int kMetaVersion = 1;
-
-// ------------------------------------------------------------- helpers ----
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot read the file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-bool exists(const std::string& path) {
-  std::error_code ec;
-  return fs::exists(path, ec);
-}
-
-std::string join_path(const std::string& dir, const std::string& name) {
-  return dir.empty() || dir == "." ? name : (dir.back() == '/' ? dir + name : dir + "/" + name);
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+using namespace detail;  // the folder, CSV and provenance helpers this engine uses
 
 std::string num(double x) { return io::format_double(x); }
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-/// First line of a command's stdout, "" if it fails.
-std::string run_capture(const std::string& command) {
-  FILE* p = ::popen(command.c_str(), "r");
-  if (!p) return "";
-  std::string out;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = ::pclose(p);
-  if (rc != 0) return "";
-  return out;
-}
-
-std::string first_line(const std::string& s) {
-  const auto nl = s.find('\n');
-  return nl == std::string::npos ? s : s.substr(0, nl);
-}
-
-/// The git commit of the source tree, if it is a git checkout: the library's
-/// own source folder when the build says where it is, else the config's.
-Json git_info(const SweepConfig& config) {
-#ifdef RIEMBEZ_SOURCE_DIR
-  const std::string dir = RIEMBEZ_SOURCE_DIR;
-#else
-  const std::string dir = fs::path(config.source).has_parent_path() ? fs::path(config.source).parent_path().string() : ".";
-#endif
-  (void)config;
-  const std::string git = "git -C " + shell_quote(dir);
-  const std::string commit = first_line(run_capture(git + " rev-parse HEAD 2>/dev/null"));
-  Json j = {{"commit", commit.empty() ? "unknown" : commit}};
-  if (!commit.empty())
-    // dirty: a tracked source file differs from the commit. The outputs
-    // (results/, paper/) are left out: rerunning the shipped configs
-    // rewrites them, and that does not make the code that ran any different.
-    j["dirty"] = !run_capture(git + " status --porcelain --untracked-files=no -- . ':(exclude)results' "
-                                    "':(exclude)paper' 2>/dev/null")
-                      .empty();
-  return j;
-}
-
-Json versions() {
-  Json j;
-  j["riembez"] = RIEMBEZ_VERSION;
-  j["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-               std::to_string(EIGEN_MINOR_VERSION);
-#ifdef RIEMBEZ_YAML_CPP_VERSION
-  j["yaml-cpp"] = RIEMBEZ_YAML_CPP_VERSION;
-#else
-  j["yaml-cpp"] = "unknown";  // yaml-cpp 0.7 has no version macro; the build may pass one
-#endif
-  j["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-                       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
-#if defined(__clang__)
-  j["compiler"] = std::string("clang ") + __clang_version__;
-#elif defined(__GNUC__)
-  j["compiler"] = std::string("gcc ") + __VERSION__;
-#else
-  j["compiler"] = "unknown";
-#endif
-  j["cxx_standard"] = static_cast<long>(__cplusplus);
-  return j;
-}
-
-Json machine() {
-  Json j;
-  char host[256] = {0};
-  j["hostname"] = ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string("unknown");
-  j["nproc"] = std::thread::hardware_concurrency();
-  std::string model = "unknown";
-  std::ifstream cpu("/proc/cpuinfo");
-  for (std::string line; std::getline(cpu, line);)
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) model = line.substr(line.find_first_not_of(" \t", colon + 1));
-      break;
-    }
-  j["cpu_model"] = model;
-  struct utsname u {};
-  j["os"] = ::uname(&u) == 0 ? std::string(u.sysname) + " " + u.release + " " + u.machine : std::string("unknown");
-  return j;
-}
-
-// ----------------------------------------------------------- the lock -----
-
-/// An exclusive flock on DIR/.lock for the run: two runs writing one folder
-/// would corrupt each other's view of which cells are done. The kernel drops
-/// the lock when the process dies (kill -9 included), so it never goes stale.
-class DirLock {
- public:
-  explicit DirLock(const std::string& dir) : path_(join_path(dir, ".lock")) {
-    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(dir, "cannot create the lock file " + path_ + " (is the folder writable?)");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw InputError(dir, "another riembez run is using this folder (" + path_ + " is locked)");
-    }
-  }
-  ~DirLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
 
 // --------------------------------------------------------- the cells ------
 
@@ -369,18 +221,6 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
   return out;
 }
 
-std::string cells_dir(const std::string& dir) { return join_path(dir, "cells"); }
-std::string cell_file(const std::string& dir, const std::string& id) { return join_path(cells_dir(dir), id + ".csv"); }
-std::string trace_file(const std::string& dir, const std::string& id) {
-  return join_path(cells_dir(dir), id + ".conv.csv");
-}
-
-std::string csv_text(const std::vector<std::string>& header, const Rows& rows) {
-  std::string s = csv_line(header);
-  for (const auto& r : rows) s += csv_line(r);
-  return s;
-}
-
 /// Writes a finished cell: traces first, then the rows. The rows file is the
 /// cell's "done" mark, so a cell killed between the two is simply rerun (and
 /// its traces rewritten).
@@ -393,22 +233,6 @@ void write_cell(const std::string& dir, const Cell& cell, const CellOutput& out)
     fs::remove(tf, ec);
   }
   io::write_file_atomic(cell_file(dir, cell.id), csv_text(table_columns(), out.rows));
-}
-
-Rows read_table(const std::string& path, const std::vector<std::string>& header) {
-  Rows rows = parse_csv(read_file(path), path);
-  if (rows.empty() || rows.front() != header)
-    throw InputError(path, "not a table of this riembez version (unexpected header); rerun without it");
-  rows.erase(rows.begin());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i].size() != header.size())
-      throw InputError(path, "record " + std::to_string(i + 2) + " has " + std::to_string(rows[i].size()) +
-                                 " fields, expected " + std::to_string(header.size()));
-  return rows;
-}
-
-std::size_t column(const std::vector<std::string>& header, const std::string& name) {
-  return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
 }
 
 // ---------------------------------------------------------- the plan ------
@@ -566,135 +390,6 @@ class Progress {
   Clock::time_point start_, last_;
 };
 
-// ------------------------------------------------------ the folder --------
-
-/// The folder's ownership marker: the config hash and shard a run writes
-/// before anything else (before the lock, the cells and meta.json, which
-/// needs git and can take tens of milliseconds), atomically, so that a run
-/// killed at any moment leaves a folder that is either untouched or
-/// recognisably this config's, and --resume finishes it.
-constexpr const char* kOwnerFile = ".riembez-owner";
-
-const std::vector<std::string>& owned_files() {
-  static const std::vector<std::string> v = {"table.csv", "convergence.csv", "orders.csv",
-                                             "meta.json", "cells.csv",       kOwnerFile};
-  return v;
-}
-
-/// Whether `dir` holds anything but our lock, the marker and the marker's
-/// temporary (a run killed while writing it).
-bool has_content(const std::string& dir) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return false;
-  const std::string marker_temp = std::string(".") + kOwnerFile + ".tmp.";
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name != ".lock" && name != kOwnerFile && name.rfind(marker_temp, 0) != 0) return true;
-  }
-  return false;
-}
-
-Json owner_json(const std::string& config_name, const std::string& hash, const std::string& shard) {
-  return {{"riembez_owner", kMetaVersion}, {"config_name", config_name}, {"config_hash", hash}, {"shard", shard}};
-}
-
-Json read_meta(const std::string& dir) {
-  const std::string path = join_path(dir, "meta.json");
-  try {
-    return Json::parse(read_file(path));
-  } catch (const Json::exception& e) {
-    throw InputError(path, std::string("not a valid meta.json: ") + e.what());
-  }
-}
-
-/// Who owns `dir`: the marker, else meta.json (folders written before the
-/// marker existed, such as committed results), else nobody.
-std::optional<Json> read_owner(const std::string& dir) {
-  const std::string marker = join_path(dir, kOwnerFile);
-  if (exists(marker)) {
-    try {
-      return Json::parse(read_file(marker));
-    } catch (const Json::exception& e) {
-      throw InputError(marker, std::string("not a valid ownership marker: ") + e.what());
-    }
-  }
-  if (!exists(join_path(dir, "meta.json"))) return std::nullopt;
-  const Json meta = read_meta(dir);
-  return owner_json(meta.value("config_name", ""), meta.value("config_hash", ""),
-                    meta.contains("shard") ? meta["shard"].value("text", "1/1") : "1/1");
-}
-
-/// Deletes what riembez wrote in `dir` (never anything else).
-void remove_owned(const std::string& dir) {
-  std::error_code ec;
-  for (const std::string& f : owned_files()) fs::remove(join_path(dir, f), ec);
-  const std::string cd = cells_dir(dir);
-  if (fs::exists(cd, ec)) {
-    for (const auto& e : fs::directory_iterator(cd, ec)) {
-      const std::string name = e.path().filename().string();
-      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0) fs::remove(e.path(), ec);
-      else if (name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
-    }
-    fs::remove(cd, ec);  // only if now empty
-  }
-}
-
-/// Temporaries of AtomicFile left by a killed run (".NAME.tmp.XXXXXX").
-void remove_stale_temporaries(const std::string& dir) {
-  std::error_code ec;
-  for (const std::string& d : {dir, cells_dir(dir)}) {
-    if (!fs::exists(d, ec)) continue;
-    for (const auto& e : fs::directory_iterator(d, ec)) {
-      const std::string name = e.path().filename().string();
-      if (name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
-    }
-  }
-}
-
-std::string shard_text(int K, int M) { return std::to_string(K) + "/" + std::to_string(M); }
-
-/// Refuses, before anything is written into it, a folder that holds
-/// something riembez did not write.
-void refuse_foreign(const std::string& dir) {
-  if (has_content(dir) && !read_owner(dir))
-    throw InputError(dir, "the output folder is not empty and holds no riembez results (no meta.json); "
-                          "choose another --out");
-}
-
-/// Decides whether the run may use `dir` (DESIGN.md "Sweeps": a finished
-/// cell is never rerun, results of different configs never mix); called
-/// with the lock held. Returns the previous meta.json when resuming and the
-/// folder has one (a run killed before writing it has only the marker).
-std::optional<Json> check_folder(const std::string& dir, const std::string& hash, const RunOptions& o) {
-  const std::optional<Json> owner = read_owner(dir);
-  if (!has_content(dir) && !owner) return std::nullopt;
-  if (!owner)
-    throw InputError(dir, "the output folder is not empty and holds no riembez results (no meta.json); "
-                          "choose another --out");
-  const std::string old_hash = owner->value("config_hash", "");
-  const std::string old_shard = owner->value("shard", "1/1");
-  // Only this run's marker (just written, or left by a run of the same
-  // config and shard killed before its first file): nothing to resume.
-  if (!has_content(dir) && old_hash == hash && old_shard == shard_text(o.shard_index, o.shard_count))
-    return std::nullopt;
-  if (o.overwrite) {
-    remove_owned(dir);
-    return std::nullopt;
-  }
-  if (old_hash != hash)
-    throw InputError(dir, "holds results of a different config (hash " + old_hash + " of " +
-                              owner->value("config_name", "?") + "; this config's hash is " + hash +
-                              "); riembez never mixes results: choose another --out, or --overwrite to delete them");
-  if (!o.resume)
-    throw InputError(dir, "already holds results of this config (hash " + hash +
-                              "); use --resume to finish or reassemble them, or --overwrite to start over");
-  if (old_shard != shard_text(o.shard_index, o.shard_count))
-    throw InputError(dir, "holds shard " + old_shard + " of this config, not shard " +
-                              shard_text(o.shard_index, o.shard_count) + "; resume it with --shard " + old_shard);
-  if (!exists(join_path(dir, "meta.json"))) return std::nullopt;
-  return read_meta(dir);
-}
-
 Json meta_base(const SweepConfig& config) {
   Json j;
   j["riembez_meta"] = kMetaVersion;
@@ -739,97 +434,7 @@ Rows assemble(const std::string& dir, const std::vector<Cell>& cells, const Swee
   return table;
 }
 
-std::string make_temp_dir(const std::string& name) {
-  const char* tmp = std::getenv("TMPDIR");
-  std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/riembez-smoke-" + name + "-XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  if (!::mkdtemp(buf.data())) throw Error("cannot create a temporary folder " + tmpl);
-  return buf.data();
-}
-
 }  // namespace
-
-// ---------------------------------------------------------------- CSV -----
-
-std::string csv_field(const std::string& v) {
-  const bool quote = v.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!v.empty() && (v.front() == ' ' || v.back() == ' ' || v.front() == '\t' || v.back() == '\t'));
-  if (!quote) return v;
-  std::string out = "\"";
-  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string csv_line(const std::vector<std::string>& fields) {
-  std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + csv_field(fields[i]);
-  return s + "\n";
-}
-
-std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& source) {
-  Rows rows;
-  std::vector<std::string> record;
-  std::string field;
-  int line = 1;
-  std::size_t i = 0;
-  const std::size_t n = text.size();
-  bool record_open = false;  // something of the current record has been read
-  while (i < n) {
-    const char c = text[i];
-    if (c == '"' && field.empty()) {
-      // A quoted field: runs to the matching quote; "" is a quote.
-      const int start_line = line;
-      ++i;
-      bool closed = false;
-      while (i < n) {
-        if (text[i] == '"') {
-          if (i + 1 < n && text[i + 1] == '"') {
-            field += '"';
-            i += 2;
-            continue;
-          }
-          ++i;
-          closed = true;
-          break;
-        }
-        if (text[i] == '\n') ++line;
-        field += text[i++];
-      }
-      if (!closed) throw InputError(source + ":" + std::to_string(start_line), "unterminated quoted field");
-      if (i < n && text[i] != ',' && text[i] != '\n' && text[i] != '\r')
-        throw InputError(source + ":" + std::to_string(line), "unexpected character after a closing quote");
-      record_open = true;
-      continue;
-    }
-    if (c == ',') {
-      record.push_back(std::move(field));
-      field.clear();
-      record_open = true;
-      ++i;
-    } else if (c == '\n' || c == '\r') {
-      if (c == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
-      ++i;
-      if (record_open || !field.empty()) {
-        record.push_back(std::move(field));
-        rows.push_back(std::move(record));
-      }
-      field.clear();
-      record.clear();
-      record_open = false;
-      ++line;
-    } else {
-      field += c;
-      record_open = true;
-      ++i;
-    }
-  }
-  if (record_open || !field.empty()) {
-    record.push_back(std::move(field));
-    rows.push_back(std::move(record));
-  }
-  return rows;
-}
 
 // -------------------------------------------------------------- formats ---
 
