@@ -229,6 +229,38 @@ TEST_F(Cli, UnknownMethod) {
   EXPECT_TRUE(outputs().empty());
 }
 
+TEST_F(Cli, MethodOptionsArePassedAndUnknownKeysRefused) {
+  const auto R = smooth_data(6);
+  std::string text;
+  for (const Mat& m : R) text += data_line(m);
+  write_file(input, text);
+  // A key the method reads reaches it (window = 0 is the method's own refusal).
+  RunResult r = interpolate("sa-c1-local", "--option window=0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, AllOf(HasSubstr("option 'window'"), HasSubstr(">= 1")));
+  EXPECT_TRUE(outputs().empty());
+  r = interpolate("sa-c1-local", "--option window=2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove(curve);
+  fs::remove(summary);
+  // A misspelt key: exit 2, the key and the known keys named, nothing written.
+  r = interpolate("sa-c1-local", "--option windw=2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, AllOf(StartsWith("riembez: error: --option: "), HasSubstr("unknown option 'windw' of sa-c1-local"),
+                           HasSubstr("known: window")));
+  EXPECT_TRUE(outputs().empty());
+  r = interpolate("sa-c1", "--option window=2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sa-c1 (it has no options)"));
+  r = interpolate("sa-c1-local", "--option window");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("expected KEY=VALUE"));
+  r = interpolate("sa-c1-local", "--option window=2 --option window=3");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("given twice"));
+  EXPECT_TRUE(outputs().empty());
+}
+
 TEST_F(Cli, MissingInputFile) {
   const RunResult r = interpolate("sa-c1");
   EXPECT_EQ(r.code, 2);
@@ -346,6 +378,27 @@ TEST_F(Cli, InterpolatesSo3DataWithSaC1) {
   ASSERT_TRUE(j["metrics"].contains("interp_err_last"));
   EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
   EXPECT_LT(j["metrics"]["interp_err_last"].get<double>(), 1e-12);
+
+  // The samples between the knots (odd j, mid-segment) are the geodesic de
+  // Casteljau of the summary's control points, evaluated here with
+  // SO(3)'s geodesic only (not the curve classes the program used).
+  std::vector<Mat> Z;
+  for (const auto& cp : j["control_points"]) {
+    Mat m(3, 3);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) m(r, k) = cp["matrix"][r][k].get<double>();
+    Z.push_back(m);
+  }
+  const ManifoldPtr M = make_special_orthogonal(3);
+  const auto casteljau = [&](std::vector<Mat> b) {
+    for (std::size_t r = b.size() - 1; r > 0; --r)
+      for (std::size_t i = 0; i < r; ++i) b[i] = M->geodesic(b[i], b[i + 1], 0.5);
+    return b[0];
+  };
+  // Z = Z1-, Z1+, Z2-, Z2+, Z3-, Z3+; segments (R0 Z1- R1), (R1 Z1+ Z2- R2), (R2 Z2+ Z3- R3), (R3 Z3+ R4).
+  const std::vector<std::vector<Mat>> segments = {
+      {R[0], Z[0], R[1]}, {R[1], Z[1], Z[2], R[2]}, {R[2], Z[3], Z[4], R[3]}, {R[3], Z[5], R[4]}};
+  for (std::size_t a = 0; a < 4; ++a) EXPECT_MAT_NEAR(c.m[2 * a + 1], casteljau(segments[a]), 1e-13) << "segment " << a;
 }
 
 TEST_F(Cli, JetsFileHasBothSidesOfEveryKnot) {

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <gmock/gmock.h>
+
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/curves/bezier.hpp"
@@ -38,6 +40,24 @@ std::vector<Mat> controls(const Solution& s, char sign) {
   for (const auto& [label, m] : s.control_points)
     if (label.back() == sign) out.push_back(m);
   return out;
+}
+
+/// Geodesic de Casteljau written out with M.geodesic only: an evaluation
+/// independent of BezierSpline (its flat storage and SO(3) kernels).
+Mat casteljau_by_geodesics(const Manifold& M, std::vector<Mat> b, double u) {
+  for (std::size_t r = b.size() - 1; r > 0; --r)
+    for (std::size_t j = 0; j < r; ++j) b[j] = M.geodesic(b[j], b[j + 1], u);
+  return b[0];
+}
+
+/// The control points of segment a (0-based) of the paper's C1 composite:
+/// (R_0, Z_1^-, R_1), (R_a, Z_a^+, Z_{a+1}^-, R_{a+1}), (R_{N-1}, Z_{N-1}^+, R_N).
+std::vector<Mat> paper_segment(const std::vector<Mat>& R, const Solution& s, int a) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
+  if (a == 0) return {R[0], zm[0], R[1]};
+  if (a == N - 1) return {R[N - 1], zp[N - 2], R[N]};
+  return {R[a], zp[a - 1], zm[a], R[a + 1]};
 }
 
 struct AngleData {
@@ -151,6 +171,53 @@ TEST(SaC2Printed, SO2ShowsTheFlatSpaceFailureOfErrata11) {
   EXPECT_MAT_NEAR(s.moved_points.at(0).moved, rot2(ref.moved_pN(0)), 1e-10 * std::max(1.0, std::abs(ref.moved_pN(0))));
 }
 
+TEST(MethodOptions, EveryMethodRefusesAnUnknownKeyNamingItAndTheKnownOnes) {
+  InterpolationProblem p;
+  p.manifold = make_euclidean(3);
+  Rng rng(5);
+  for (int k = 0; k <= 6; ++k) p.points.push_back(p.manifold->random_point(rng));
+  for (const std::string& name : MethodRegistry::builtin().names()) {
+    SCOPED_TRACE(name);
+    const Method& m = MethodRegistry::builtin().get(name);
+    InterpolationProblem q = p;
+    q.options.set("no_such_key", "1");
+    try {
+      m.solve(q);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("unknown option 'no_such_key' of " + name));
+      for (const std::string& k : m.option_keys()) EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr(k));
+    }
+    // Every listed key passes the check (the values are the methods' to judge).
+    Options all;
+    for (const std::string& k : m.option_keys()) all.set(k, "x");
+    EXPECT_NO_THROW(check_option_keys(m, all));
+  }
+  // The keys the methods read (a method that lists too few refuses its own options).
+  const auto keys = [](const std::string& name) { return MethodRegistry::builtin().get(name).option_keys(); };
+  EXPECT_EQ(keys("sa-c1"), std::vector<std::string>{});
+  EXPECT_EQ(keys("sa-c1-local"), std::vector<std::string>{"window"});
+  EXPECT_EQ(keys("sa-c2"), std::vector<std::string>{"transport"});
+  EXPECT_EQ(keys("sa-c2-printed"), std::vector<std::string>{"transport"});
+}
+
+TEST(MethodOptions, ListedKeysReachTheMethod) {
+  // A bad value of each key a method lists is refused by the method itself:
+  // the key is not only accepted but read.
+  InterpolationProblem p;
+  p.manifold = make_special_orthogonal(3);
+  p.points = testing::random_walk(*p.manifold, 6, 0.3, 2);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sa-c1-local", "window"}, {"sa-c2", "transport"}, {"sa-c2-printed", "transport"},
+      {"popiel-noakes", "start"}, {"rotation-spline", "tolerance"}};
+  for (const auto& [name, key] : cases) {
+    SCOPED_TRACE(name + " " + key);
+    InterpolationProblem q = p;
+    q.options.set(key, "not-a-value");
+    EXPECT_THROW(MethodRegistry::builtin().get(name).solve(q), InputError);
+  }
+}
+
 TEST(PaperMethods, RmReductionsAreExact) {
   auto M = make_euclidean(3);
   Rng rng(81);
@@ -190,6 +257,12 @@ TEST_P(SaC1OnSOn, InterpolatesAndIsC1) {
     const auto m = compute_metrics(*s.curve, p);
     EXPECT_LE(m.at("interp_err_max"), 1e-12) << "SO(" << n << ") seed " << seed;
     EXPECT_LE(m.at("c1_defect_max"), 1e-9) << "SO(" << n << ") seed " << seed;
+    // Between the knots: the curve is the geodesic de Casteljau of its own
+    // control points, evaluated here independently.
+    for (int a = 0; a < p.N(); ++a)
+      for (double u : {0.2, 0.5, 0.85})
+        EXPECT_MAT_NEAR(s.curve->evaluate(p.time(a) + u * p.dt), casteljau_by_geodesics(*M, paper_segment(p.points, s, a), u),
+                        1e-12);
     // And not C2 (it is a C1 construction): the jump at knot 1 is O(1).
     EXPECT_GT(m.at("c2_defect_max"), 1e-6);
   }
@@ -198,9 +271,12 @@ TEST_P(SaC1OnSOn, InterpolatesAndIsC1) {
 INSTANTIATE_TEST_SUITE_P(SO3to6, SaC1OnSOn, ::testing::Values(3, 4, 5, 6));
 
 TEST(SaC2, C2DefectsOnSO3KnotByKnotAreMeasured) {
-  // Measured and printed, not asserted to a hoped-for value (ERRATA 12). What
-  // is asserted: both are C1 (by construction), and on curved SO(3) the
-  // corrected recursion is C2 only approximately.
+  // Measured and printed knot by knot (ERRATA 12). What is asserted: both
+  // are C1 (by construction); on curved SO(3) the corrected recursion is C2
+  // only in part: to round-off at cubic-cubic knots while its control points
+  // stay clear of the cut locus (here 2, 3 and 6 of 2..6), never at knot 1
+  // (quadratic | cubic: a jump of about 2% of |a|), while the printed one
+  // (ERRATA 11) is not C2 at any knot.
   auto M = make_special_orthogonal(3);
   InterpolationProblem p;
   p.manifold = M;
@@ -209,10 +285,22 @@ TEST(SaC2, C2DefectsOnSO3KnotByKnotAreMeasured) {
     const Solution s = run(method, p);
     const auto defects = knot_defects(*s.curve);
     std::printf("%s on SO(3), N = 8, sigma = 0.5: knot, |a+ - a-|, |a-|, |v+ - v-|\n", method.c_str());
+    int c2_knots = 0;
     for (const KnotDefect& k : defects) {
       std::printf("  t = %g  c2 jump %.3e  |a-| %.3e  c1 jump %.1e\n", k.t, k.acceleration_jump, k.acceleration_left,
                   k.velocity_jump);
       EXPECT_LE(k.velocity_jump, 1e-9 * std::max(1.0, k.acceleration_left));
+      if (k.acceleration_jump <= 1e-12 * std::max(1.0, k.acceleration_left)) ++c2_knots;
+    }
+    ASSERT_EQ(defects.size(), 7u);
+    const KnotDefect& first = defects.front();
+    EXPECT_GT(first.acceleration_jump, 1e-3 * first.acceleration_left) << method << " is C2 at knot 1";
+    if (method == "sa-c2") {
+      EXPECT_EQ(c2_knots, 3) << "C2 to round-off at three of the cubic-cubic knots";
+      EXPECT_LT(first.acceleration_jump, 0.1 * first.acceleration_left) << "knot 1: a small jump";
+    } else {
+      EXPECT_EQ(c2_knots, 0) << "the printed recursion is C2 nowhere";
+      for (const KnotDefect& k : defects) EXPECT_GT(k.acceleration_jump, 0.5 * k.acceleration_left) << k.t;
     }
     std::printf("  moved end point: d(R~_N, R_N) = %.3e\n",
                 M->distance(s.moved_points.at(0).moved, s.moved_points.at(0).original));
@@ -253,6 +341,7 @@ TEST(SaC2, LostC1IsAWrappedTieAndIsNoted) {
 
 // sa-c1-local (issue 6) is sa-c1 to round-off where sa-c1 is defined ...
 TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
+  int compared = 0;
   for (int n : {3, 4}) {
     auto M = make_special_orthogonal(n);
     for (int N : {5, 40, 120}) {
@@ -267,6 +356,7 @@ TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
           continue;  // sa-c1 undefined here: the next test
         }
         b = run("sa-c1-local", p);
+        ++compared;
         double d = 0.0;
         for (std::size_t j = 0; j < a.control_points.size(); ++j)
           d = std::max(d, (a.control_points[j].second - b.control_points[j].second).norm());
@@ -276,6 +366,7 @@ TEST(SaC1Local, AgreesWithSaC1ToRoundOff) {
       }
     }
   }
+  EXPECT_EQ(compared, 12) << "sa-c1 threw on some of the 12 walks: the agreement is tested on fewer";
 }
 
 // ... and stays defined where far data points are antipodal: rotations about
@@ -329,6 +420,49 @@ TEST(SaC1, FarApartDataIsACutLocusErrorNamingThePoints) {
     EXPECT_NE(msg.find("data points"), std::string::npos) << msg;
     EXPECT_NE(msg.find("Theorem 1"), std::string::npos) << msg;
   }
+}
+
+TEST(SaC1, NotesTangentSpaceSolvesWithPairsMoreThanHalfPiApart) {
+  // S^2, points along the equator 0.3 apart: d(R_i, R_k) = 0.3 |i - k|, so
+  // exactly the pairs with |i - k| >= 6 are more than pi/2 apart. Over the
+  // solves i = 1..7 of N = 8 they are (1,7) (1,8) (2,8) (6,0) (7,0) (7,1).
+  InterpolationProblem p;
+  p.manifold = make_manifold("S^2");
+  const auto equator = [&](int count, double step) {
+    std::vector<Mat> pts;
+    for (int k = 0; k < count; ++k) pts.push_back((Mat(3, 1) << std::cos(step * k), std::sin(step * k), 0).finished());
+    return pts;
+  };
+  p.points = equator(9, 0.3);
+  for (const char* name : {"sa-c1", "sa-c1-local"}) {
+    SCOPED_TRACE(name);
+    const Solution s = run(name, p);
+    EXPECT_EQ(s.status, "ok");
+    ASSERT_EQ(s.notes.size(), 1u);
+    EXPECT_EQ(s.notes[0],
+              "Theorem 1 hypothesis broken: 4 of 7 tangent-space solves used data points more than pi/2 apart "
+              "(6 pairs; farthest R_1 and R_8, distance 2.1)");
+  }
+  // A window of half width 2 maps only |i - k| <= 3 into T_{R_i}: no far pair.
+  InterpolationProblem q = p;
+  q.options.set("window", "2");
+  EXPECT_TRUE(run("sa-c1-local", q).notes.empty());
+  // 0.19 apart, the farthest pair (|i - k| = 8) is 1.52 < pi/2: no note.
+  p.points = equator(9, 0.19);
+  EXPECT_TRUE(run("sa-c1", p).notes.empty());
+  // On SO(3) the metric is Frobenius: rotations about z by 0.2 k are
+  // 0.2 sqrt 2 |i - k| apart, past pi/2 from |i - k| = 6.
+  p.manifold = make_special_orthogonal(3);
+  p.points.clear();
+  for (int k = 0; k <= 8; ++k) {
+    Mat W = Mat::Zero(3, 3);
+    W(1, 0) = 0.2 * k;
+    W(0, 1) = -0.2 * k;
+    p.points.push_back(so::exp_skew(W));
+  }
+  const Solution s = run("sa-c1", p);
+  ASSERT_EQ(s.notes.size(), 1u);
+  EXPECT_THAT(s.notes[0], ::testing::HasSubstr("4 of 7 tangent-space solves"));
 }
 
 TEST(Registry, HasThePaperMethodsAndRejectsUnknownNames) {

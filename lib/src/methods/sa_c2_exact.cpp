@@ -1051,6 +1051,9 @@ class SaC2Exact : public Method {
            "kept, one square nonlinear system solved by Newton (block-tridiagonal analytic Jacobian)";
   }
   int min_N() const override { return flat::kMinSegments; }
+  std::vector<std::string> option_keys() const override {
+    return {"start", "solver", "backend", "window", "sa_c1_max_N", "max_iterations", "tolerance"};
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

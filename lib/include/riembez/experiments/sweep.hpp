@@ -21,10 +21,13 @@
 // atomically, once every cell is done. --resume skips the cells whose file
 // exists, so a restarted run ends with every row exactly once.
 //
-// Refusing to mix results: meta.json (written before the first cell runs)
-// holds the config hash. Without --resume a folder holding results is an
+// Refusing to mix results: the ownership marker .riembez-owner, written
+// atomically before anything else (the lock, the cells, meta.json), holds
+// the config hash and the shard; folders written before it existed are
+// recognised by meta.json. Without --resume a folder holding results is an
 // error (same hash: "use --resume"; a different hash: a different config);
-// with --resume the hash and the shard must match.
+// with --resume the hash and the shard must match. A folder holding only
+// this run's own marker (a run killed in its first milliseconds) is new.
 //
 // Every problem the user can fix (config, folder, --shard) is an InputError
 // (exit 2). A method failing on a cell is not: its row says status=error and
@@ -51,6 +54,7 @@ struct SweepArgs {
   bool smoke = false;     ///< run the config's smoke grid instead of its grid
   bool overwrite = false; ///< delete DIR's previous riembez results first (only the files riembez writes)
   bool quiet = false;     ///< no progress on stderr
+  double max_cells = kDefaultMaxCells;  ///< refuse a grid of more cells (before expanding it)
 };
 
 /// Runs the sweep; returns the exit code (0: the sweep finished, even if some
@@ -85,6 +89,8 @@ struct RunOptions {
   /// For tests of interruption: run at most this many cells, then stop
   /// without assembling the tables (as if killed). -1: no limit.
   int max_cells = -1;
+  /// A config with more cells is refused before its grid is expanded.
+  double cell_cap = kDefaultMaxCells;
 };
 
 struct SweepReport {
