@@ -1,12 +1,7 @@
-// Sweep configs: YAML -> SweepConfig, validation, grid expansion. The schema
-// is documented in configs/README.md and config.hpp.
-//
-// The YAML is first turned into a small tree of our own (CNode) that keeps,
-// for every key and value, the file and line it was written at. `base:`
-// files are merged on that tree (Hydra style: maps merge key by key, any
-// other value -- lists included -- replaces the base's, and `null` deletes
-// the base's key), so that an error in an inherited value still names the
-// file and line where it was written. Only then is the tree parsed.
+// Sweep configs, the schema: the YAML tree (config_tree.cpp, `base:` merged,
+// every value with its file and line) read into a SweepConfig and
+// validated. The schema is documented in configs/README.md and config.hpp;
+// grid expansion, the hash and the shards are in config_grid.cpp.
 #include "riembez/experiments/config.hpp"
 
 #include <algorithm>
@@ -15,211 +10,21 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
-#include <map>
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
-
+#include "config_tree.hpp"
 #include "riembez/core/error.hpp"
+#include "riembez/experiments/io.hpp"
+#include "riembez/geometry/manifold.hpp"
+#include "riembez/methods/method.hpp"
 
 namespace riembez::experiments {
 namespace {
 
-using Json = nlohmann::json;
-
-// ------------------------------------------------------------ the tree ----
-
-struct Loc {
-  std::string file;
-  int line = 0;  // 1-based; 0 unknown
-  std::string str() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
-};
-
-struct CNode {
-  enum class Kind { Null, Scalar, Sequence, Map } kind = Kind::Null;
-  std::string scalar;
-  bool quoted = false;  // a quoted scalar is text, never a number or bool
-  std::vector<CNode> items;                         // Sequence
-  std::vector<std::pair<std::string, CNode>> map;   // Map, in document order
-  std::vector<Loc> key_locs;                        // Map: where each key was written
-  Loc loc;
-
-  const CNode* find(const std::string& key) const {
-    for (const auto& [k, v] : map)
-      if (k == key) return &v;
-    return nullptr;
-  }
-  Loc key_loc(const std::string& key) const {
-    for (std::size_t i = 0; i < map.size(); ++i)
-      if (map[i].first == key) return key_locs[i];
-    return loc;
-  }
-};
-
-Loc mark_loc(const YAML::Mark& m, const std::string& file) {
-  return Loc{file, m.line >= 0 ? m.line + 1 : 0};
-}
-
-/// Limits of one config's tree. yaml-cpp keeps an alias as a reference to
-/// its anchor, so a file of a few lines can name 10^9 nodes (nested aliases
-/// of aliases); the tree is built node by node, so it stops at the limit
-/// instead of expanding them all. No shipped config comes near either.
-constexpr std::size_t kMaxConfigNodes = 1000000;
-constexpr int kMaxConfigDepth = 64;
-
-struct BuildBudget {
-  std::size_t nodes = 0;
-  /// The top-level key being built: an aliased node carries the line of its
-  /// anchor, so messages name the key whose value expands instead.
-  Loc top;
-};
-
-CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, BuildBudget& budget, int depth = 0) {
-  CNode n;
-  n.loc = mark_loc(y.Mark(), file);
-  if (n.loc.line == 0) n.loc = fallback;
-  if (++budget.nodes > kMaxConfigNodes)
-    throw InputError((budget.top.line > 0 ? budget.top : n.loc).str(), "the config has more than " + std::to_string(kMaxConfigNodes) +
-                                      " values once its YAML aliases are expanded (nested aliases?)");
-  if (depth > kMaxConfigDepth)
-    throw InputError(n.loc.str(), "the config nests deeper than " + std::to_string(kMaxConfigDepth) + " levels");
-  switch (y.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null:
-      n.kind = CNode::Kind::Null;
-      break;
-    case YAML::NodeType::Scalar:
-      n.kind = CNode::Kind::Scalar;
-      n.scalar = y.Scalar();
-      n.quoted = y.Tag() == "!";  // yaml-cpp tags non-plain (quoted) scalars "!"
-      break;
-    case YAML::NodeType::Sequence:
-      n.kind = CNode::Kind::Sequence;
-      for (const auto& item : y) n.items.push_back(build(item, file, n.loc, budget, depth + 1));
-      break;
-    case YAML::NodeType::Map: {
-      n.kind = CNode::Kind::Map;
-      std::set<std::string> keys;  // a map of k keys: k log k, not k^2
-      for (const auto& kv : y) {
-        const Loc kloc = mark_loc(kv.first.Mark(), file);
-        if (!kv.first.IsScalar()) throw InputError(kloc.str(), "a key must be a plain name");
-        const std::string key = kv.first.Scalar();
-        if (!keys.insert(key).second) throw InputError(kloc.str(), "duplicate key '" + key + "'");
-        if (depth == 0) budget.top = kloc;
-        n.map.emplace_back(key, build(kv.second, file, kloc, budget, depth + 1));
-        n.key_locs.push_back(kloc);
-      }
-      break;
-    }
-  }
-  return n;
-}
-
-/// Hydra-style merge: `over` overrides `base`.
-CNode merge(const CNode& base, const CNode& over) {
-  if (base.kind != CNode::Kind::Map || over.kind != CNode::Kind::Map) return over;
-  CNode out = base;
-  out.loc = over.loc;
-  for (std::size_t i = 0; i < over.map.size(); ++i) {
-    const auto& [key, value] = over.map[i];
-    auto it = std::find_if(out.map.begin(), out.map.end(), [&](const auto& kv) { return kv.first == key; });
-    if (value.kind == CNode::Kind::Null) {  // `key: null` (or `key: ~`) deletes the base's key
-      if (it != out.map.end()) {
-        out.key_locs.erase(out.key_locs.begin() + (it - out.map.begin()));
-        out.map.erase(it);
-      }
-      continue;
-    }
-    if (it == out.map.end()) {
-      out.map.emplace_back(key, value);
-      out.key_locs.push_back(over.key_locs[i]);
-    } else {
-      it->second = merge(it->second, value);
-      out.key_locs[static_cast<std::size_t>(it - out.map.begin())] = over.key_locs[i];
-    }
-  }
-  return out;
-}
-
-std::string read_text(const std::string& path, const std::string& where) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where, "cannot read config file '" + path + "'");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-std::string dir_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
-/// `path` relative to the folder of `relative_to_file`, lexically normalised
-/// (so that a base: cycle through "./x.yaml" and "x.yaml" is recognised).
-std::string resolve_path(const std::string& relative_to_file, const std::string& path) {
-  if (path.empty()) return path;
-  const std::string d = dir_of(relative_to_file);
-  const std::filesystem::path p = path[0] == '/' || d == "." ? std::filesystem::path(path)
-                                                              : std::filesystem::path(d) / path;
-  return p.lexically_normal().string();
-}
-
-std::string stem_of(const std::string& path) {
-  std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
-  const auto dot = base.find_last_of('.');
-  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
-}
-
-CNode parse_yaml(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(mark_loc(e.mark, source).str(), "not valid YAML: " + e.msg);
-  }
-  BuildBudget budget;
-  CNode n = build(root, source, Loc{source, 1}, budget);
-  if (n.kind == CNode::Kind::Null) throw InputError(source, "the config is empty");
-  if (n.kind != CNode::Kind::Map) throw InputError(n.loc.str(), "a config must be a map of keys (name:, methods:, ...)");
-  return n;
-}
-
-/// The tree of `source` with its `base:` chain merged in. `name` and `base`
-/// are never inherited: a derived config is a different sweep with its own
-/// name (and output folder).
-CNode load_tree(const std::string& text, const std::string& source, std::vector<std::string>& files,
-                int depth = 0) {
-  if (depth > 16) throw InputError(source, "base: chain deeper than 16 configs");
-  CNode tree = parse_yaml(text, source);
-  if (std::find(files.begin(), files.end(), std::filesystem::path(source).lexically_normal().string()) != files.end() ||
-      std::find(files.begin(), files.end(), source) != files.end())
-    throw InputError(source, "base: cycle (the config includes itself)");
-  files.push_back(std::filesystem::path(source).lexically_normal().string());
-  const CNode* base = tree.find("base");
-  if (!base) return tree;
-  if (base->kind != CNode::Kind::Scalar || base->scalar.empty())
-    throw InputError(base->loc.str(), "base: expected the path of another config file");
-  const std::string base_path = resolve_path(source, base->scalar);
-  if (std::find(files.begin(), files.end(), base_path) != files.end())
-    throw InputError(base->loc.str(), "base: cycle ('" + base->scalar + "' includes this config again)");
-  CNode parent = load_tree(read_text(base_path, base->loc.str()), base_path, files, depth + 1);
-  for (const char* own : {"base", "name"}) {
-    auto it = std::find_if(parent.map.begin(), parent.map.end(), [&](const auto& kv) { return kv.first == own; });
-    if (it != parent.map.end()) {
-      parent.key_locs.erase(parent.key_locs.begin() + (it - parent.map.begin()));
-      parent.map.erase(it);
-    }
-  }
-  CNode merged = merge(parent, tree);
-  auto it = std::find_if(merged.map.begin(), merged.map.end(), [](const auto& kv) { return kv.first == "base"; });
-  merged.key_locs.erase(merged.key_locs.begin() + (it - merged.map.begin()));
-  merged.map.erase(it);
-  return merged;
-}
+using detail::CNode;
+using detail::Loc;
 
 // ---------------------------------------------------------- the reader ----
 
@@ -464,7 +269,7 @@ GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std
         const CNode* p = n.find("path");
         if (!p) fail(n.loc, path, "missing key 'path' (the data CSV, relative to this config's folder)");
         g.file = as_string(*p, sub(path, "path"));
-        g.file_path = resolve_path(p->loc.file, g.file);
+        g.file_path = detail::resolve_path(p->loc.file, g.file);
         io::DataReadOptions ro;
         if (const CNode* v = n.find("format")) {
           try {
@@ -667,88 +472,6 @@ MethodSpec parse_method(const CNode& n, const std::string& path) {
   return m;
 }
 
-Json grid_json(const GridSpec& g) {
-  Json j = Json::object();
-  if (!g.n.empty() && g.n != std::vector<int>{0}) j["n"] = g.n;  // {0}: the placeholder under a list of specs
-  if (!g.N.empty()) j["N"] = g.N;
-  if (!g.sigma.empty()) j["sigma"] = g.sigma;
-  if (!g.h.empty()) j["h"] = g.h;
-  if (!g.seeds.empty()) j["seeds"] = g.seeds;
-  return j;
-}
-
-Json generator_json(const GeneratorSpec& g) {
-  Json j = Json::object();
-  j["kind"] = to_string(g.kind);
-  switch (g.kind) {
-    case GeneratorKind::RandomWalk: j["random_start"] = g.random_start; break;
-    case GeneratorKind::Smooth:
-      j["speed"] = g.speed;
-      j["bend"] = g.bend;
-      j["span"] = g.span ? Json(*g.span) : Json(nullptr);
-      break;
-    case GeneratorKind::File:
-      // The path as written (not as resolved: the hash must not depend on
-      // where the repository is checked out) and the content's hash.
-      j["path"] = g.file;
-      j["file_hash"] = g.file_hash;
-      j["format"] = g.format == io::DataFormat::Matrix ? "matrix" : "quat";
-      j["t0"] = g.t0 ? Json(*g.t0) : Json(nullptr);
-      j["dt"] = g.dt ? Json(*g.dt) : Json(nullptr);
-      break;
-    case GeneratorKind::PaperFig1: break;
-  }
-  return j;
-}
-
-Json config_json(const SweepConfig& c, bool for_hash) {
-  Json j = Json::object();
-  j["name"] = c.name;
-  if (!for_hash) {
-    j["description"] = c.description;
-    j["output"] = c.output;
-  }
-  if (c.specs.empty()) {
-    j["manifold"] = c.family;
-  } else {
-    j["manifold"] = c.specs;
-  }
-  j["smoke"] = c.smoke;
-  Json methods = Json::array();
-  for (const MethodSpec& m : c.methods) {
-    Json o = Json::object();
-    for (const auto& [k, v] : m.options.values()) o[k] = v;
-    methods.push_back({{"label", m.label}, {"name", m.name}, {"options", o}});
-  }
-  j["methods"] = methods;
-  Json studies = Json::array();
-  for (const StudySpec& s : c.studies) {
-    Json js = {{"name", s.name}, {"generator", generator_json(s.generator)}, {"grid", grid_json(s.grid)}};
-    // The smoke grid does not change the results of a full run (and a smoke
-    // run's grid IS its smoke grid), so it is not hashed.
-    if (!for_hash) js["smoke_grid"] = grid_json(s.smoke);
-    studies.push_back(js);
-  }
-  j["studies"] = studies;
-  j["metrics"] = c.metrics;
-  j["metric_options"] = {{"eval_samples", c.metric_options.eval_samples},
-                         {"truth_per_piece", c.metric_options.truth_per_piece},
-                         {"msa_rel_tol", c.metric_options.msa_rel_tol}};
-  return j;
-}
-
-std::string cell_key(const SweepConfig& c, const StudySpec& s, const Cell& cell) {
-  // Every input that determines the cell's data, and nothing else.
-  std::ostringstream os;
-  os << "study=" << s.name << ";generator=" << generator_json(s.generator).dump() << ";manifold=" << cell.manifold
-     << ";N=" << cell.N;
-  if (cell.sigma) os << ";sigma=" << io::format_double(*cell.sigma);
-  if (cell.h) os << ";h=" << io::format_double(*cell.h);
-  if (cell.seed) os << ";seed=" << *cell.seed;
-  (void)c;
-  return os.str();
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------- public --
@@ -776,21 +499,10 @@ bool SweepConfig::wants(const std::string& metric) const {
 
 std::string SweepConfig::default_output() const { return output.empty() ? "results/" + name : output; }
 
-std::string fnv1a64_hex(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 SweepConfig parse_config(const std::string& text, const std::string& source) {
   SweepConfig c;
   c.source = source;
-  CNode root = load_tree(text, source, c.files);
+  CNode root = detail::load_tree(text, source, c.files);
 
   check_keys(root, "", {"name", "description", "manifold", "methods", "generator", "grid", "smoke", "studies",
                         "metrics", "metric_options", "output"});
@@ -798,7 +510,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
     c.name = as_string(*v, "name");
     check_name(*v, "name", c.name);
   } else {
-    c.name = stem_of(source);  // the file's stem, like results/<stem>/
+    c.name = detail::stem_of(source);  // the file's stem, like results/<stem>/
     check_name(root, "name (from the file name)", c.name);
   }
   if (const CNode* v = root.find("description")) c.description = as_string(*v, "description");
@@ -915,7 +627,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
 }
 
 SweepConfig load_config(const std::string& path) {
-  return parse_config(read_text(path, path), path);
+  return parse_config(detail::read_text(path, path), path);
 }
 
 SweepConfig smoke_variant(const SweepConfig& config) {
@@ -929,136 +641,6 @@ SweepConfig smoke_variant(const SweepConfig& config) {
   return s;
 }
 
-std::string resolved_config_json(const SweepConfig& config, bool pretty) {
-  return config_json(config, false).dump(pretty ? 2 : -1);
-}
-
-std::string config_hash(const SweepConfig& config) {
-  return "fnv1a64:" + fnv1a64_hex(config_json(config, true).dump());
-}
-
-std::string SweepConfig::family_spec(int n) const {
-  const std::string s = std::to_string(n);
-  return family == "SO" || family == "SPD" ? family + "(" + s + ")" : family + "^" + s;
-}
-
-namespace {
-/// The first size of a canonical spec: the n column of the tables.
-int first_size(const std::string& spec) {
-  const std::size_t i = spec.find_first_of("0123456789");
-  return i == std::string::npos ? 0 : std::stoi(spec.substr(i));
-}
-}  // namespace
-
-std::vector<Cell> expand_grid(const SweepConfig& config) {
-  std::vector<Cell> cells;
-  auto manifold_name = [&](int n) { return config.family_spec(n); };
-  // The manifold axis: the family sized by n, or the listed specs (no n).
-  auto spaces = [&](int n) {
-    return config.specs.empty() ? std::vector<std::string>{manifold_name(n)} : config.specs;
-  };
-  for (std::size_t si = 0; si < config.studies.size(); ++si) {
-    const StudySpec& s = config.studies[si];
-    auto push = [&](Cell c) {
-      c.index = static_cast<int>(cells.size());
-      c.study = static_cast<int>(si);
-      c.id = fnv1a64_hex(cell_key(config, s, c));
-      cells.push_back(std::move(c));
-    };
-    const GridSpec& g = s.grid;
-    switch (s.generator.kind) {
-      case GeneratorKind::PaperFig1: {
-        Cell c;
-        c.n = 3;
-        c.N = 3;
-        c.manifold = "SO(3)";
-        push(c);
-        break;
-      }
-      case GeneratorKind::File: {
-        Cell c;
-        c.n = s.generator.data->n;
-        c.N = s.generator.data->N();
-        c.manifold = manifold_name(c.n);
-        push(c);
-        break;
-      }
-      case GeneratorKind::RandomWalk:
-        for (int n0 : g.n)
-          for (const std::string& spec : spaces(n0))
-          for (int N : g.N)
-            for (double sigma : g.sigma)
-              for (std::uint64_t seed : g.seeds) {
-                Cell c;
-                c.n = config.specs.empty() ? n0 : first_size(spec);
-                c.N = N;
-                c.manifold = spec;
-                c.sigma = sigma;
-                c.seed = seed;
-                push(c);
-              }
-        break;
-      case GeneratorKind::Smooth: {
-        const std::vector<int> Ns = s.generator.span ? std::vector<int>{0} : g.N;
-        for (int n0 : g.n)
-          for (const std::string& spec : spaces(n0))
-          for (int N : Ns)
-            for (double h : g.h)
-              for (std::uint64_t seed : g.seeds) {
-                Cell c;
-                c.n = config.specs.empty() ? n0 : first_size(spec);
-                c.N = s.generator.span ? static_cast<int>(std::lround(*s.generator.span / h)) : N;
-                c.manifold = spec;
-                c.h = h;
-                c.seed = seed;
-                push(c);
-              }
-        break;
-      }
-    }
-  }
-  return cells;
-}
-
-double count_cells(const SweepConfig& config) {
-  double total = 0.0;
-  const double spaces = config.specs.empty() ? 1.0 : static_cast<double>(config.specs.size());
-  for (const StudySpec& s : config.studies) {
-    const GridSpec& g = s.grid;
-    const auto size = [](const auto& v) { return static_cast<double>(v.size()); };
-    switch (s.generator.kind) {
-      case GeneratorKind::PaperFig1:
-      case GeneratorKind::File: total += 1.0; break;
-      case GeneratorKind::RandomWalk: total += size(g.n) * spaces * size(g.N) * size(g.sigma) * size(g.seeds); break;
-      case GeneratorKind::Smooth:
-        total += size(g.n) * spaces * (s.generator.span ? 1.0 : size(g.N)) * size(g.h) * size(g.seeds);
-        break;
-    }
-  }
-  return total;
-}
-
-void check_cell_count(const SweepConfig& config, double cap) {
-  const double total = count_cells(config);
-  if (total <= cap) return;
-  // Name the study with the most cells: that is the grid to shrink.
-  std::string where = config.source;
-  double most = -1.0;
-  for (const StudySpec& s : config.studies) {
-    SweepConfig one = config;
-    one.studies = {s};
-    const double k = count_cells(one);
-    if (k > most) {
-      most = k;
-      where = s.grid_where;
-    }
-  }
-  std::ostringstream os;
-  os << (config.smoke ? "the smoke grid" : "the grid") << " has " << io::format_double(total)
-     << " cells, more than the cap of " << io::format_double(cap) << " (riembez run --max-cells raises it)";
-  throw InputError(where, os.str());
-}
-
 void check_output_path(const SweepConfig& config) {
   if (config.output.empty()) return;
   const std::filesystem::path p = std::filesystem::path(config.output).lexically_normal();
@@ -1070,15 +652,6 @@ void check_output_path(const SweepConfig& config) {
     throw InputError(config.output_where, "output: '" + config.output +
                                               "' leaves the working tree; a config writes inside it "
                                               "(give --out to choose a folder elsewhere)");
-}
-
-std::vector<Cell> shard_cells(const std::vector<Cell>& cells, int K, int M) {
-  if (M < 1 || K < 1 || K > M)
-    throw InputError("--shard", "expected K/M with 1 <= K <= M, got " + std::to_string(K) + "/" + std::to_string(M));
-  std::vector<Cell> out;
-  for (const Cell& c : cells)
-    if (c.index % M == K - 1) out.push_back(c);
-  return out;
 }
 
 }  // namespace riembez::experiments

@@ -1,0 +1,179 @@
+// The YAML tree of a sweep config (config_tree.hpp).
+#include "config_tree.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "riembez/core/error.hpp"
+
+namespace riembez::experiments::detail {
+namespace {
+
+Loc mark_loc(const YAML::Mark& m, const std::string& file) {
+  return Loc{file, m.line >= 0 ? m.line + 1 : 0};
+}
+
+/// Limits of one config's tree. yaml-cpp keeps an alias as a reference to
+/// its anchor, so a file of a few lines can name 10^9 nodes (nested aliases
+/// of aliases); the tree is built node by node, so it stops at the limit
+/// instead of expanding them all. No shipped config comes near either.
+constexpr std::size_t kMaxConfigNodes = 1000000;
+constexpr int kMaxConfigDepth = 64;
+
+struct BuildBudget {
+  std::size_t nodes = 0;
+  /// The top-level key being built: an aliased node carries the line of its
+  /// anchor, so messages name the key whose value expands instead.
+  Loc top;
+};
+
+CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, BuildBudget& budget, int depth = 0) {
+  CNode n;
+  n.loc = mark_loc(y.Mark(), file);
+  if (n.loc.line == 0) n.loc = fallback;
+  if (++budget.nodes > kMaxConfigNodes)
+    throw InputError((budget.top.line > 0 ? budget.top : n.loc).str(), "the config has more than " + std::to_string(kMaxConfigNodes) +
+                                      " values once its YAML aliases are expanded (nested aliases?)");
+  if (depth > kMaxConfigDepth)
+    throw InputError(n.loc.str(), "the config nests deeper than " + std::to_string(kMaxConfigDepth) + " levels");
+  switch (y.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null:
+      n.kind = CNode::Kind::Null;
+      break;
+    case YAML::NodeType::Scalar:
+      n.kind = CNode::Kind::Scalar;
+      n.scalar = y.Scalar();
+      n.quoted = y.Tag() == "!";  // yaml-cpp tags non-plain (quoted) scalars "!"
+      break;
+    case YAML::NodeType::Sequence:
+      n.kind = CNode::Kind::Sequence;
+      for (const auto& item : y) n.items.push_back(build(item, file, n.loc, budget, depth + 1));
+      break;
+    case YAML::NodeType::Map: {
+      n.kind = CNode::Kind::Map;
+      std::set<std::string> keys;  // a map of k keys: k log k, not k^2
+      for (const auto& kv : y) {
+        const Loc kloc = mark_loc(kv.first.Mark(), file);
+        if (!kv.first.IsScalar()) throw InputError(kloc.str(), "a key must be a plain name");
+        const std::string key = kv.first.Scalar();
+        if (!keys.insert(key).second) throw InputError(kloc.str(), "duplicate key '" + key + "'");
+        if (depth == 0) budget.top = kloc;
+        n.map.emplace_back(key, build(kv.second, file, kloc, budget, depth + 1));
+        n.key_locs.push_back(kloc);
+      }
+      break;
+    }
+  }
+  return n;
+}
+
+/// Hydra-style merge: `over` overrides `base`.
+CNode merge(const CNode& base, const CNode& over) {
+  if (base.kind != CNode::Kind::Map || over.kind != CNode::Kind::Map) return over;
+  CNode out = base;
+  out.loc = over.loc;
+  for (std::size_t i = 0; i < over.map.size(); ++i) {
+    const auto& [key, value] = over.map[i];
+    auto it = std::find_if(out.map.begin(), out.map.end(), [&](const auto& kv) { return kv.first == key; });
+    if (value.kind == CNode::Kind::Null) {  // `key: null` (or `key: ~`) deletes the base's key
+      if (it != out.map.end()) {
+        out.key_locs.erase(out.key_locs.begin() + (it - out.map.begin()));
+        out.map.erase(it);
+      }
+      continue;
+    }
+    if (it == out.map.end()) {
+      out.map.emplace_back(key, value);
+      out.key_locs.push_back(over.key_locs[i]);
+    } else {
+      it->second = merge(it->second, value);
+      out.key_locs[static_cast<std::size_t>(it - out.map.begin())] = over.key_locs[i];
+    }
+  }
+  return out;
+}
+
+std::string dir_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+CNode parse_yaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(mark_loc(e.mark, source).str(), "not valid YAML: " + e.msg);
+  }
+  BuildBudget budget;
+  CNode n = build(root, source, Loc{source, 1}, budget);
+  if (n.kind == CNode::Kind::Null) throw InputError(source, "the config is empty");
+  if (n.kind != CNode::Kind::Map) throw InputError(n.loc.str(), "a config must be a map of keys (name:, methods:, ...)");
+  return n;
+}
+
+}  // namespace
+
+std::string read_text(const std::string& path, const std::string& where) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where, "cannot read config file '" + path + "'");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// `path` relative to the folder of `relative_to_file`, lexically normalised
+/// (so that a base: cycle through "./x.yaml" and "x.yaml" is recognised).
+std::string resolve_path(const std::string& relative_to_file, const std::string& path) {
+  if (path.empty()) return path;
+  const std::string d = dir_of(relative_to_file);
+  const std::filesystem::path p = path[0] == '/' || d == "." ? std::filesystem::path(path)
+                                                              : std::filesystem::path(d) / path;
+  return p.lexically_normal().string();
+}
+
+std::string stem_of(const std::string& path) {
+  std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const auto dot = base.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
+
+/// The tree of `source` with its `base:` chain merged in. `name` and `base`
+/// are never inherited: a derived config is a different sweep with its own
+/// name (and output folder).
+CNode load_tree(const std::string& text, const std::string& source, std::vector<std::string>& files, int depth) {
+  if (depth > 16) throw InputError(source, "base: chain deeper than 16 configs");
+  CNode tree = parse_yaml(text, source);
+  if (std::find(files.begin(), files.end(), std::filesystem::path(source).lexically_normal().string()) != files.end() ||
+      std::find(files.begin(), files.end(), source) != files.end())
+    throw InputError(source, "base: cycle (the config includes itself)");
+  files.push_back(std::filesystem::path(source).lexically_normal().string());
+  const CNode* base = tree.find("base");
+  if (!base) return tree;
+  if (base->kind != CNode::Kind::Scalar || base->scalar.empty())
+    throw InputError(base->loc.str(), "base: expected the path of another config file");
+  const std::string base_path = resolve_path(source, base->scalar);
+  if (std::find(files.begin(), files.end(), base_path) != files.end())
+    throw InputError(base->loc.str(), "base: cycle ('" + base->scalar + "' includes this config again)");
+  CNode parent = load_tree(read_text(base_path, base->loc.str()), base_path, files, depth + 1);
+  for (const char* own : {"base", "name"}) {
+    auto it = std::find_if(parent.map.begin(), parent.map.end(), [&](const auto& kv) { return kv.first == own; });
+    if (it != parent.map.end()) {
+      parent.key_locs.erase(parent.key_locs.begin() + (it - parent.map.begin()));
+      parent.map.erase(it);
+    }
+  }
+  CNode merged = merge(parent, tree);
+  auto it = std::find_if(merged.map.begin(), merged.map.end(), [](const auto& kv) { return kv.first == "base"; });
+  merged.key_locs.erase(merged.key_locs.begin() + (it - merged.map.begin()));
+  merged.map.erase(it);
+  return merged;
+}
+
+}  // namespace riembez::experiments::detail
