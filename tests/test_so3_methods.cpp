@@ -196,6 +196,33 @@ TEST(So3Methods, InterpolateEveryPointAndAreC1AtTheKeys) {
   }
 }
 
+TEST(Squad, BetweenTheKeysItIsShoemakesFormulaWrittenWithSO3Geodesics) {
+  // Off the keys, against the formula evaluated here independently, with
+  // rotation matrices and SO(3)'s geodesic and log only (no quaternions):
+  //   S_i = R_i Exp(-(Log_{R_i} R_{i+1} + Log_{R_i} R_{i-1}) / 4), S_0 = R_0, S_N = R_N,
+  //   Squad(u) = Geo(Geo(R_i, R_{i+1}, u), Geo(S_i, S_{i+1}, u), 2u(1-u)).
+  // Steps below 1 rad keep every slerp the minimising geodesic.
+  const ManifoldPtr M = so3m();
+  const InterpolationProblem p = so3_problem(random_steps(12, 1.0, 21));
+  const std::vector<Mat>& R = p.points;
+  const int N = p.N();
+  std::vector<Mat> S(R.size());
+  S[0] = R[0];
+  S[static_cast<std::size_t>(N)] = R[static_cast<std::size_t>(N)];
+  for (int i = 1; i < N; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    S[k] = M->exp(R[k], -0.25 * (M->log(R[k], R[k + 1]) + M->log(R[k], R[k - 1])));
+  }
+  const Solution s = make_squad()->solve(p);
+  for (int i = 0; i < N; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    for (double u : {0.2, 0.5, 0.85}) {
+      const Mat want = M->geodesic(M->geodesic(R[k], R[k + 1], u), M->geodesic(S[k], S[k + 1], u), 2.0 * u * (1.0 - u));
+      EXPECT_MAT_NEAR(s.curve->evaluate(p.time(i) + u * p.dt), want, 1e-12) << "segment " << i << " u " << u;
+    }
+  }
+}
+
 TEST(So3Methods, TwoPointsGiveTheGeodesic) {
   const std::vector<Mat> R = random_steps(1, 2.5, 11);
   const InterpolationProblem p = so3_problem(R, 1.0, 2.0);
