@@ -7,6 +7,7 @@ project(riembez VERSION 0.1.0 LANGUAGES CXX)
 option(RIEMBEZ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIEMBEZ_BUILD_BENCHMARKS "Build Google Benchmark binaries" OFF)
 option(RIEMBEZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIEMBEZ_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; implies the sanitizers)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,9 +30,23 @@ find_package(Ceres REQUIRED)
 find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 
 set(RIEMBEZ_WARNINGS -Wall -Wextra -Wpedantic)
-if(RIEMBEZ_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+if(RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ)
+  # ASan + UBSan. Every UBSan finding aborts (-fno-sanitize-recover), so a
+  # test with undefined behaviour fails instead of printing and passing.
+  # -O1 -g after the build type's -O3 (later flags win): readable stacks,
+  # and the Ceres autodiff translation units compile several times faster
+  # than at -O3 under instrumentation.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(RIEMBEZ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RIEMBEZ_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback for the fuzzer in every translation unit; the
+  # harnesses alone link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The library: every .cpp under lib/src is part of it (one file per method or
@@ -73,4 +88,8 @@ endif()
 if(RIEMBEZ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RIEMBEZ_FUZZ)
+  add_subdirectory(fuzz)
 endif()
