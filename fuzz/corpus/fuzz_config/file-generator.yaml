@@ -1,0 +1,3 @@
+name: fuzz-file
+methods: [sa-c1]
+generator: {kind: file, path: data/paper-fig1.csv, format: matrix}

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of fuzz/ (clang-14, -fsanitize=fuzzer,
+# address,undefined; into build-fuzz/ or $RIEMBEZ_FUZZ_BUILD_DIR) and runs
+# each for SECONDS (default 60) from its committed seed corpus
+# fuzz/corpus/<harness>/, with libFuzzer's -timeout=1 (an input that takes
+# over 1 s is a finding).
+#
+#   scripts/fuzz.sh [SECONDS] [extra cmake args...]
+#   RIEMBEZ_FUZZ_RUNS=1000000 scripts/fuzz.sh 3600   # stop each at 10^6 executions
+#   RIEMBEZ_FUZZ_HARNESSES="fuzz_config" scripts/fuzz.sh 60
+#
+# New inputs go to build-fuzz/corpus/<harness>/ (the committed seeds are
+# only read); a crash, leak or timeout is written to
+# build-fuzz/artifacts/<harness>-crash-* (or -leak-, -timeout-) and makes the
+# script exit 1 after the other harnesses have run. Reproduce one with
+# `build-fuzz/bin/<harness> FILE`. Prints each harness's executions and time.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds="${1:-60}"
+shift $(( $# > 0 ? 1 : 0 ))
+build="${RIEMBEZ_FUZZ_BUILD_DIR:-$here/build-fuzz}"
+runs="${RIEMBEZ_FUZZ_RUNS:--1}"
+harnesses="${RIEMBEZ_FUZZ_HARNESSES:-fuzz_data_csv fuzz_config fuzz_interpolate}"
+
+# clang-14 and its runtime libraries (libFuzzer, the sanitizers), beside the
+# project's own packages.
+"$here/scripts/setup.sh"
+missing=()
+for p in clang-14 libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "fuzz: installing ${missing[*]}" >&2
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DRIEMBEZ_FUZZ=ON -DRIEMBEZ_BUILD_TESTS=OFF "$@" >/dev/null
+# shellcheck disable=SC2086
+cmake --build "$build" -j "${RIEMBEZ_JOBS:-$(nproc)}" --target $harnesses
+
+status=0
+summary=()
+for h in $harnesses; do
+  mkdir -p "$build/corpus/$h" "$build/artifacts"
+  dict=()
+  if [ -f "$here/fuzz/dict/$h.dict" ]; then dict=(-dict="$here/fuzz/dict/$h.dict"); fi
+  log="$build/$h.log"
+  echo "fuzz: $h for ${seconds} s (runs: $runs)" >&2
+  set +e
+  "$build/bin/$h" -timeout=1 -max_total_time="$seconds" -runs="$runs" -max_len=4096 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$build/artifacts/$h-" "${dict[@]}" \
+    "$build/corpus/$h" "$here/fuzz/corpus/$h" >"$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  secs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  if [ "$rc" -ne 0 ]; then
+    status=1
+    summary+=("$h: FAILED (exit $rc) after $execs executions; see $log and $build/artifacts/")
+    grep -m1 -A30 'ERROR:\|contract broken\|runtime error' "$log" >&2 || tail -30 "$log" >&2
+  else
+    summary+=("$h: clean, $execs executions ($secs per second)")
+  fi
+done
+printf 'fuzz: %s\n' "${summary[@]}" >&2
+exit "$status"
