@@ -510,6 +510,13 @@ class DataParser {
         throw InputError(where, "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
                                     std::to_string(line_no) + ") are on each other's cut locus in " + named_->name() +
                                     ", so the geodesic between them is not unique (" + e.what() + ")");
+      } catch (const Error& e) {
+        // Two points that each pass check_point but whose log the space
+        // cannot compute (SPD(3) with entries of 1e17 next to entries of 1:
+        // the whitened matrix is not numerically positive definite). Bad
+        // input, reported as such, not an internal failure.
+        throw InputError(where, "the geodesic from the previous point (line " + std::to_string(data_.lines.back()) +
+                                    ") cannot be computed in " + named_->name() + ": " + e.what());
       }
     }
   }
