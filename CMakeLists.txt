@@ -7,6 +7,7 @@ project(riembez VERSION 0.1.0 LANGUAGES CXX)
 option(RIEMBEZ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIEMBEZ_BUILD_BENCHMARKS "Build Google Benchmark binaries" OFF)
 option(RIEMBEZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIEMBEZ_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; implies the sanitizers)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,14 +30,49 @@ find_package(Ceres REQUIRED)
 find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 
 set(RIEMBEZ_WARNINGS -Wall -Wextra -Wpedantic)
-if(RIEMBEZ_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+if(RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ)
+  # ASan + UBSan. Every UBSan finding aborts (-fno-sanitize-recover), so a
+  # test with undefined behaviour fails instead of printing and passing.
+  # -O1 -g after the build type's -O3 (later flags win): readable stacks,
+  # and the Ceres autodiff translation units compile several times faster
+  # than at -O3 under instrumentation.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(RIEMBEZ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RIEMBEZ_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback for the fuzzer in every translation unit; the
+  # harnesses alone link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The library: every .cpp under lib/src is part of it (one file per method or
 # manifold, so adding one needs no CMake edit).
 file(GLOB_RECURSE RIEMBEZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/src/*.cpp)
+if(RIEMBEZ_FUZZ)
+  # clang 14 rejects a lambda that captures a structured binding, which C++17
+  # does not allow (GCC accepts it as an extension): config.cpp's merge() has
+  # one. The fuzz build compiles a copy with that capture spelled as an
+  # init-capture, the same code otherwise; once config.cpp is fixed the copy
+  # is not made and the file itself is compiled.
+  set(RIEMBEZ_CONFIG_CPP ${CMAKE_SOURCE_DIR}/lib/src/experiments/config.cpp)
+  file(READ ${RIEMBEZ_CONFIG_CPP} RIEMBEZ_CONFIG_TEXT)
+  set(RIEMBEZ_CAPTURE "[&](const auto& kv) { return kv.first == key; }")
+  string(FIND "${RIEMBEZ_CONFIG_TEXT}" "${RIEMBEZ_CAPTURE}" RIEMBEZ_CAPTURE_AT)
+  if(NOT RIEMBEZ_CAPTURE_AT EQUAL -1)
+    string(REPLACE "${RIEMBEZ_CAPTURE}" "[&key = key](const auto& kv) { return kv.first == key; }"
+      RIEMBEZ_CONFIG_TEXT "${RIEMBEZ_CONFIG_TEXT}")
+    set(RIEMBEZ_CONFIG_COPY ${CMAKE_BINARY_DIR}/clang14/config.cpp)
+    file(WRITE ${RIEMBEZ_CONFIG_COPY}.new "${RIEMBEZ_CONFIG_TEXT}")
+    configure_file(${RIEMBEZ_CONFIG_COPY}.new ${RIEMBEZ_CONFIG_COPY} COPYONLY)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RIEMBEZ_CONFIG_CPP})
+    list(REMOVE_ITEM RIEMBEZ_SOURCES ${RIEMBEZ_CONFIG_CPP})
+    list(APPEND RIEMBEZ_SOURCES ${RIEMBEZ_CONFIG_COPY})
+  endif()
+endif()
 add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
 target_include_directories(riembez PUBLIC
@@ -73,4 +109,8 @@ endif()
 if(RIEMBEZ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RIEMBEZ_FUZZ)
+  add_subdirectory(fuzz)
 endif()
