@@ -91,17 +91,13 @@ TEST(FuzzRegressions, DISABLED_ConfigWithSelfReferentialAliasIsAnInputError) {
   EXPECT_THROW((void)experiments::parse_config(text, "cycle.yaml"), InputError);
 }
 
-// Found by fuzz_interpolate; NOT FIXED: four H^2 points on one geodesic
-// through the base point, the last moved by one ulp in one coordinate. sa-c1
-// builds its curve, but the msa quadrature meets a non-finite covariant
-// acceleration along it and compute_metrics throws MethodError ("msa: the
-// acceleration is not finite"), so `riembez interpolate` reports an internal
-// failure for valid, nearly geodesic data. With a NaN the quadrature's
-// comparisons all fail and it bisects to its depth limit first (0.2 s in
-// Release for N = 3, 7 s under the sanitizers: the fuzzer's timeout). The
-// fault is in the hyperbolic geometry's jets or the metrics (reported to
-// their owner); disabled so that the suite stays green, enable it with the fix.
-TEST(FuzzRegressions, DISABLED_SaC1OnNearlyGeodesicH2DataHasFiniteMetrics) {
+// Found by fuzz_interpolate: four H^2 points on one geodesic through the
+// base point, the last moved by one ulp in one coordinate. sa-c1 built its
+// curve, but the msa quadrature met a non-finite covariant acceleration: the
+// Minkowski square of a small tangent vector, |w_bar|^2 - w_0^2, cancelled to
+// a negative number and its square root was NaN. Hyperbolic::tangent_sq
+// eliminates w_0 by tangency and is >= 0.
+TEST(FuzzRegressions, SaC1OnNearlyGeodesicH2DataHasFiniteMetrics) {
   const std::string text =
       "1.0,0.0,0.0\n"
       "1.0810723718384547,0.2464513954816893,0.32860186064225244\n"

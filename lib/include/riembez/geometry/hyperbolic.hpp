@@ -54,16 +54,26 @@ class Hyperbolic {
   }
   /// The Minkowski product.
   static S mink(const MatX<S>& a, const MatX<S>& b) { return (a.transpose() * b)(0, 0) - S(2.0) * a(0, 0) * b(0, 0); }
+  /// <w, w>_M for w tangent at p, with w_0 eliminated by tangency
+  /// (w_0 = <p_bar, w_bar>/p_0): (|w_bar|^2 (1 + |p_bar|^2) - <p_bar, w_bar>^2) / p_0^2,
+  /// which is >= |w_bar|^2 / p_0^2 by Cauchy-Schwarz. The direct
+  /// |w_bar|^2 - w_0^2 cancels for small w and can come out negative, and its
+  /// square root NaN (seen on nearly geodesic data).
+  S tangent_sq(const Point& p, const Tangent& w) const {
+    const S ww = w.bottomRows(d_).squaredNorm(), pp = p.bottomRows(d_).squaredNorm();
+    const S pw = (p.bottomRows(d_).transpose() * w.bottomRows(d_))(0, 0);
+    return (ww * (S(1.0) + pp) - pw * pw) / (p(0, 0) * p(0, 0));
+  }
 
   Point exp(const Point& p, const Tangent& vin) const {
     const Tangent v = project_tangent(p, vin);
-    const S t2 = mink(v, v);
+    const S t2 = tangent_sq(p, v);
     return project(MatX<S>(p * numerics::cosh_sq(t2) + v * numerics::sinhc_sq(t2)));
   }
   Tangent log(const Point& p, const Point& q) const {
     const MatX<S> d = q - p;
     const Tangent w = d + p * mink(p, d);
-    return w * numerics::asinh_over_arg_sq(mink(w, w));
+    return w * numerics::asinh_over_arg_sq(tangent_sq(p, w));
   }
   Point geodesic(const Point& a, const Point& b, const S& t) const { return exp(a, log(a, b) * t); }
   S inner(const Point&, const Tangent& u, const Tangent& v) const { return mink(u, v); }
@@ -72,7 +82,7 @@ class Hyperbolic {
     using std::sqrt;
     const MatX<S> d = q - p;
     const Tangent w = d + p * mink(p, d);
-    return asinh(sqrt(mink(w, w)));
+    return asinh(sqrt(tangent_sq(p, w)));
   }
   Point symmetry(const Point& p, const Point& q) const { return p * (S(-2.0) * mink(p, q)) - q; }
   Tangent dsymmetry(const Point& p, const Point&, const Tangent& v) const { return p * (S(-2.0) * mink(p, v)) - v; }
