@@ -120,5 +120,26 @@ TEST(FuzzRegressions, DISABLED_SaC1OnNearlyGeodesicH2DataHasFiniteMetrics) {
   EXPECT_LT(metrics.at("interp_err_max"), 1e-12);
 }
 
+// Found by fuzz_interpolate; NOT FIXED: the fault is in
+// lib/src/methods/flat_paper.cpp (reported to its owner). On R^2 data with a
+// coordinate of 9.2e307 the paper's flat C2 recursion overflows and throws
+// std::overflow_error, not a riembez error type, so a caller that handles
+// riembez::Error sees an untyped exception. Disabled so that the suite stays
+// green; enable it once flat_paper throws riembez's types.
+TEST(FuzzRegressions, DISABLED_SaC2PrintedOverflowOnFlatDataIsARiembezError) {
+  const std::string text = "1.0,0.0\n0.92101e308,0.64\n0.762357754476673,1.44\n815,97560\n";
+  io::DataReadOptions options;
+  options.manifold = make_manifold("R^2");
+  const io::DataSet data = io::parse_data_csv(text, "flat.csv", options);
+  const InterpolationProblem problem = io::make_problem(data);
+  try {
+    (void)MethodRegistry::builtin().get("sa-c2-printed").solve(problem);
+  } catch (const Error&) {
+    // typed: what the contract asks
+  } catch (const std::exception& e) {
+    FAIL() << "untyped exception: " << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace riembez
