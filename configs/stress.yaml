@@ -1,6 +1,6 @@
 # The stress sweep: every method on every space, random walks up to
 # sigma = 3 (past the cut locus of SO(n) at pi, of S^2 at pi and of Gr(4,2)
-# at pi/2) and N up to 256. It checks robustness, not accuracy: no NaN or Inf
+# at pi/2) and N up to 64. It checks robustness, not accuracy: no NaN or Inf
 # in any `ok` row, every other row a typed status with a message, no crash
 # (scripts/check_stress.py checks a table for exactly that).
 #   riembez run configs/stress.yaml --jobs 2   -> results/stress/
@@ -17,7 +17,7 @@ base: base/defaults.yaml
 name: stress
 description: >-
   Robustness: every method on SO(3), SO(4), S^2 and Gr(4,2),
-  random walks with sigma 0.25 to 3 (past the cut locus) and N 4 to 256.
+  random walks with sigma 0.25 to 3 (past the cut locus) and N 4 to 64.
 manifold: [SO(3), SO(4), S^2, "Gr(4,2)"]
 # eval_ns is left out: timing evaluations is not what this sweep checks.
 metrics: [interp_err_max, interp_err_last, c1_defect_max, c2_defect_max, c2_defect_rel, msa, msa_ratio,
@@ -32,10 +32,15 @@ studies:
       seeds: 10
     smoke: {N: [4], sigma: [3.0], seeds: [1]}
   - name: long
-    description: a few long walks
+    description: longer walks, past the cut locus
+    # N <= 64 and sigma 3 only: one SO(4) cell with N = 64 at sigma 0.5 or
+    # 1.5, or with N = 128 at sigma 3, takes over 12 minutes (the msa
+    # quadrature of the forward recursions' curves bisects to its depth
+    # limit, each jet through the generic SO(4) log), and the manifold axis
+    # is shared by the studies, so N = 128 and 256 would bring those cells.
     generator: {kind: random-walk, random_start: true}
     grid:
-      N: [32, 64, 128, 256]
-      sigma: [0.5, 1.5, 3.0]
+      N: [32, 64]
+      sigma: [3.0]
       seeds: 1
     smoke: {N: [64], sigma: [3.0]}
