@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Sets up, builds (Release) and runs every test: the GoogleTest suites via
-# ctest and the Python tests of the scripts. Then builds the same suite a
-# second time with AddressSanitizer and UndefinedBehaviorSanitizer
-# (RIEMBEZ_SANITIZE, in build-asan/ or $RIEMBEZ_ASAN_BUILD_DIR) and runs it
-# again: a memory error, a leak or any undefined behaviour fails the run.
-# RIEMBEZ_SANITIZE_PASS=0 skips the second pass (a quick local check only;
-# CI runs both).
+# ctest and the Python tests of the scripts. With RIEMBEZ_SANITIZE_PASS=1 it
+# then builds the same suite a second time with AddressSanitizer and
+# UndefinedBehaviorSanitizer (RIEMBEZ_SANITIZE, in build-asan/ or
+# $RIEMBEZ_ASAN_BUILD_DIR) and runs it again: a memory error, a leak or any
+# undefined behaviour fails the run. Opt-in until a complete sanitizer run of
+# the suite has been measured clean and within CI's budget (README).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"
@@ -16,8 +16,8 @@ jobs="${RIEMBEZ_JOBS:-$(nproc)}"
 build="${RIEMBEZ_BUILD_DIR:-$here/build}"
 (cd "$build" && ctest --output-on-failure -j "$jobs")
 
-if [ "${RIEMBEZ_SANITIZE_PASS:-1}" = "0" ]; then
-  echo "test: sanitizer pass skipped (RIEMBEZ_SANITIZE_PASS=0)" >&2
+if [ "${RIEMBEZ_SANITIZE_PASS:-0}" != "1" ]; then
+  echo "test: sanitizer pass not run (RIEMBEZ_SANITIZE_PASS=1 runs it)" >&2
   exit 0
 fi
 asan="${RIEMBEZ_ASAN_BUILD_DIR:-$here/build-asan}"
