@@ -5,6 +5,8 @@
 // direct evaluation of the Bernstein formulas, never copied from the code.
 #include "riembez/methods/flat_paper.hpp"
 
+#include "riembez/core/error.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include <vector>
 
 namespace rf = riembez::flat;
+using riembez::MethodError;
 using Eigen::MatrixXd;
 using Eigen::RowVectorXd;
 using Eigen::VectorXd;
@@ -385,8 +388,8 @@ TEST(FlatPaperWindow, WeightsEqualTheFullRowInsideAndDecayOutside) {
       EXPECT_LE((embedded - full).cwiseAbs().maxCoeff(), 1e-17 * top) << "N=" << N << " i=" << i;
     }
   }
-  EXPECT_THROW((void)rf::msa_weights_window(10, 0, 4), std::invalid_argument);
-  EXPECT_THROW((void)rf::msa_weights_window(10, 3, 0), std::invalid_argument);
+  EXPECT_THROW((void)rf::msa_weights_window(10, 0, 4), MethodError);
+  EXPECT_THROW((void)rf::msa_weights_window(10, 3, 0), MethodError);
 }
 
 // ---------------------------------------------------------------------------
@@ -522,7 +525,7 @@ TEST(FlatPaperErrata6, PrintMovedEndPointOnRandomWalks) {
   }
   EXPECT_GT(prev, 0.0);
   // Far enough along, the recursion overflows: an error, never inf/NaN.
-  EXPECT_THROW(rf::c2_paper(rng.random_walk(1000, 2)), std::overflow_error);
+  EXPECT_THROW(rf::c2_paper(rng.random_walk(1000, 2)), MethodError);
 }
 
 // ---------------------------------------------------------------------------
@@ -661,31 +664,31 @@ TEST(FlatPaperBadInput, Throws) {
   TestRng rng(9);
   const MatrixXd P2 = rng.matrix(3, 2);  // N = 2: too small
   const MatrixXd B1 = rng.matrix(1, 2);
-  EXPECT_THROW(rf::c1_plus_from_minus(P2, B1), std::invalid_argument);
-  EXPECT_THROW(rf::c1_msa_controls(P2), std::invalid_argument);
-  EXPECT_THROW(rf::composite_energy(P2, B1), std::invalid_argument);
-  EXPECT_THROW(rf::evaluate(P2, B1, B1, 0.5, true), std::invalid_argument);
-  EXPECT_THROW(rf::knot_accelerations(P2, B1, B1), std::invalid_argument);
-  EXPECT_THROW(rf::c2_paper(P2), std::invalid_argument);
-  EXPECT_THROW(rf::c2_forward_from(P2, B1.row(0)), std::invalid_argument);
-  EXPECT_THROW(rf::c2_exact_controls(P2), std::invalid_argument);
-  EXPECT_THROW(rf::c2_exact_rhs(P2), std::invalid_argument);
+  EXPECT_THROW(rf::c1_plus_from_minus(P2, B1), MethodError);
+  EXPECT_THROW(rf::c1_msa_controls(P2), MethodError);
+  EXPECT_THROW(rf::composite_energy(P2, B1), MethodError);
+  EXPECT_THROW(rf::evaluate(P2, B1, B1, 0.5, true), MethodError);
+  EXPECT_THROW(rf::knot_accelerations(P2, B1, B1), MethodError);
+  EXPECT_THROW(rf::c2_paper(P2), MethodError);
+  EXPECT_THROW(rf::c2_forward_from(P2, B1.row(0)), MethodError);
+  EXPECT_THROW(rf::c2_exact_controls(P2), MethodError);
+  EXPECT_THROW(rf::c2_exact_rhs(P2), MethodError);
   for (int N : {-1, 0, 1, 2}) {
-    EXPECT_THROW(rf::msa_matrix_A(N), std::invalid_argument);
-    EXPECT_THROW(rf::msa_matrix_C(N), std::invalid_argument);
-    EXPECT_THROW(rf::c2_exact_matrix(N), std::invalid_argument);
-    EXPECT_THROW(rf::msa_weights_row(N, 1), std::invalid_argument);
+    EXPECT_THROW(rf::msa_matrix_A(N), MethodError);
+    EXPECT_THROW(rf::msa_matrix_C(N), MethodError);
+    EXPECT_THROW(rf::c2_exact_matrix(N), MethodError);
+    EXPECT_THROW(rf::msa_weights_row(N, 1), MethodError);
   }
-  EXPECT_THROW(rf::msa_weights_row(5, 0), std::invalid_argument);
-  EXPECT_THROW(rf::msa_weights_row(5, 5), std::invalid_argument);
+  EXPECT_THROW(rf::msa_weights_row(5, 0), MethodError);
+  EXPECT_THROW(rf::msa_weights_row(5, 5), MethodError);
   EXPECT_NO_THROW(rf::msa_weights_row(3, 2));
-  EXPECT_THROW(rf::c1_msa_controls(MatrixXd(5, 0)), std::invalid_argument);
+  EXPECT_THROW(rf::c1_msa_controls(MatrixXd(5, 0)), MethodError);
 
   // The message names the function and the requirement.
   try {
     rf::c1_msa_controls(P2);
     ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
+  } catch (const MethodError& e) {
     EXPECT_NE(std::string(e.what()).find("c1_msa_controls"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("N >= 3"), std::string::npos) << e.what();
   }
@@ -696,40 +699,40 @@ TEST(FlatPaperBadInput, Throws) {
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     MatrixXd Pb = P;
     Pb(3, 1) = bad;
-    EXPECT_THROW(rf::c1_plus_from_minus(Pb, Bm), std::invalid_argument);
-    EXPECT_THROW(rf::c1_msa_controls(Pb), std::invalid_argument);
-    EXPECT_THROW(rf::composite_energy(Pb, Bm), std::invalid_argument);
-    EXPECT_THROW(rf::evaluate(Pb, Bm, Bp, 1.5, true), std::invalid_argument);
-    EXPECT_THROW(rf::knot_accelerations(Pb, Bm, Bp), std::invalid_argument);
-    EXPECT_THROW(rf::c2_paper(Pb), std::invalid_argument);
-    EXPECT_THROW(rf::c2_forward_from(Pb, Bm.row(0)), std::invalid_argument);
-    EXPECT_THROW(rf::c2_exact_controls(Pb), std::invalid_argument);
+    EXPECT_THROW(rf::c1_plus_from_minus(Pb, Bm), MethodError);
+    EXPECT_THROW(rf::c1_msa_controls(Pb), MethodError);
+    EXPECT_THROW(rf::composite_energy(Pb, Bm), MethodError);
+    EXPECT_THROW(rf::evaluate(Pb, Bm, Bp, 1.5, true), MethodError);
+    EXPECT_THROW(rf::knot_accelerations(Pb, Bm, Bp), MethodError);
+    EXPECT_THROW(rf::c2_paper(Pb), MethodError);
+    EXPECT_THROW(rf::c2_forward_from(Pb, Bm.row(0)), MethodError);
+    EXPECT_THROW(rf::c2_exact_controls(Pb), MethodError);
     MatrixXd Bb = Bm;
     Bb(2, 0) = bad;
-    EXPECT_THROW(rf::c1_plus_from_minus(P, Bb), std::invalid_argument);
-    EXPECT_THROW(rf::composite_energy(P, Bb), std::invalid_argument);
-    EXPECT_THROW(rf::composite_energy(P, Bm, Bb), std::invalid_argument);
-    EXPECT_THROW(rf::evaluate(P, Bm, Bb, 1.5, true), std::invalid_argument);
-    EXPECT_THROW(rf::knot_accelerations(P, Bb, Bp), std::invalid_argument);
-    EXPECT_THROW(rf::c2_forward_from(P, Bb.row(2)), std::invalid_argument);
-    EXPECT_THROW(rf::evaluate(P, Bm, Bp, bad, true), std::invalid_argument);
+    EXPECT_THROW(rf::c1_plus_from_minus(P, Bb), MethodError);
+    EXPECT_THROW(rf::composite_energy(P, Bb), MethodError);
+    EXPECT_THROW(rf::composite_energy(P, Bm, Bb), MethodError);
+    EXPECT_THROW(rf::evaluate(P, Bm, Bb, 1.5, true), MethodError);
+    EXPECT_THROW(rf::knot_accelerations(P, Bb, Bp), MethodError);
+    EXPECT_THROW(rf::c2_forward_from(P, Bb.row(2)), MethodError);
+    EXPECT_THROW(rf::evaluate(P, Bm, Bp, bad, true), MethodError);
   }
 
   // Mismatched control-point sizes.
   const MatrixXd short_rows = rng.matrix(N - 2, 2), wrong_cols = rng.matrix(N - 1, 3);
   for (const MatrixXd* B : {&short_rows, &wrong_cols}) {
-    EXPECT_THROW(rf::c1_plus_from_minus(P, *B), std::invalid_argument);
-    EXPECT_THROW(rf::composite_energy(P, *B), std::invalid_argument);
-    EXPECT_THROW(rf::composite_energy(P, Bm, *B), std::invalid_argument);
-    EXPECT_THROW(rf::evaluate(P, *B, Bp, 1.5, true), std::invalid_argument);
-    EXPECT_THROW(rf::evaluate(P, Bm, *B, 1.5, true), std::invalid_argument);
-    EXPECT_THROW(rf::knot_accelerations(P, *B, Bp), std::invalid_argument);
-    EXPECT_THROW(rf::knot_accelerations(P, Bm, *B), std::invalid_argument);
+    EXPECT_THROW(rf::c1_plus_from_minus(P, *B), MethodError);
+    EXPECT_THROW(rf::composite_energy(P, *B), MethodError);
+    EXPECT_THROW(rf::composite_energy(P, Bm, *B), MethodError);
+    EXPECT_THROW(rf::evaluate(P, *B, Bp, 1.5, true), MethodError);
+    EXPECT_THROW(rf::evaluate(P, Bm, *B, 1.5, true), MethodError);
+    EXPECT_THROW(rf::knot_accelerations(P, *B, Bp), MethodError);
+    EXPECT_THROW(rf::knot_accelerations(P, Bm, *B), MethodError);
   }
-  EXPECT_THROW(rf::c2_forward_from(P, RowVectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(rf::c2_forward_from(P, RowVectorXd::Zero(3)), MethodError);
   // t outside [0, N].
-  EXPECT_THROW(rf::evaluate(P, Bm, Bp, -1e-9, true), std::invalid_argument);
-  EXPECT_THROW(rf::evaluate(P, Bm, Bp, N + 1e-9, true), std::invalid_argument);
+  EXPECT_THROW(rf::evaluate(P, Bm, Bp, -1e-9, true), MethodError);
+  EXPECT_THROW(rf::evaluate(P, Bm, Bp, N + 1e-9, true), MethodError);
   EXPECT_NO_THROW(rf::evaluate(P, Bm, Bp, N, true));
   EXPECT_NO_THROW(rf::evaluate(P, Bm, Bp, 0.0, false));
 }

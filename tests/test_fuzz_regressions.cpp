@@ -78,14 +78,11 @@ TEST(FuzzRegressions, DISABLED_ConfigBaseThatIsADeviceIsAnInputError) {
   EXPECT_THROW((void)experiments::parse_config(text, "device.yaml"), InputError);
 }
 
-// Found by fuzz_config; NOT FIXED: the fault is in
-// lib/src/experiments/config.cpp (reported to its owner). A YAML node that
-// contains itself through an alias is a cycle, and config.cpp's tree builder
-// follows it without end: a stack overflow, so `riembez run` on this
-// seven-line config dies with SIGSEGV. Disabled because today it crashes
-// the whole test binary; enable it with a fix that refuses the cycle (or
-// limits alias expansion) with an InputError.
-TEST(FuzzRegressions, DISABLED_ConfigWithSelfReferentialAliasIsAnInputError) {
+// Found by fuzz_config: a YAML node that contains itself through an alias
+// is a cycle, and the config's tree builder followed it without end (a stack
+// overflow: `riembez run` died with SIGSEGV on this seven-line config). The
+// tree builder's nesting and alias-expansion limits now refuse it.
+TEST(FuzzRegressions, ConfigWithSelfReferentialAliasIsAnInputError) {
   const std::string text =
       "name: x\nmethods: [sa-c1]\ngenerator: random-walk\ngrid: &g\n  N: [4]\n  sigma: [0.5]\n  self: *g\n";
   EXPECT_THROW((void)experiments::parse_config(text, "cycle.yaml"), InputError);
@@ -116,13 +113,11 @@ TEST(FuzzRegressions, SaC1OnNearlyGeodesicH2DataHasFiniteMetrics) {
   EXPECT_LT(metrics.at("interp_err_max"), 1e-12);
 }
 
-// Found by fuzz_interpolate; NOT FIXED: the fault is in
-// lib/src/methods/flat_paper.cpp (reported to its owner). On R^2 data with a
-// coordinate of 9.2e307 the paper's flat C2 recursion overflows and throws
-// std::overflow_error, not a riembez error type, so a caller that handles
-// riembez::Error sees an untyped exception. Disabled so that the suite stays
-// green; enable it once flat_paper throws riembez's types.
-TEST(FuzzRegressions, DISABLED_SaC2PrintedOverflowOnFlatDataIsARiembezError) {
+// Found by fuzz_interpolate: on R^2 data with a coordinate of 9.2e307 the
+// paper's flat C2 recursion overflows; flat_paper threw std::overflow_error,
+// not a riembez error type, so a caller handling riembez::Error saw an
+// untyped exception. flat_paper now throws MethodError throughout.
+TEST(FuzzRegressions, SaC2PrintedOverflowOnFlatDataIsARiembezError) {
   const std::string text = "1.0,0.0\n0.92101e308,0.64\n0.762357754476673,1.44\n815,97560\n";
   io::DataReadOptions options;
   options.manifold = make_manifold("R^2");

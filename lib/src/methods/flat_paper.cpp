@@ -2,8 +2,9 @@
 // See riembez/methods/flat_paper.hpp for the conventions and the derivations.
 #include "riembez/methods/flat_paper.hpp"
 
+#include "riembez/core/error.hpp"
+
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace riembez::flat {
@@ -18,7 +19,7 @@ namespace {
 
 void require_N(int N, const char* fn) {
   if (N < kMinSegments) {
-    throw std::invalid_argument(std::string("riembez::flat::") + fn + ": need N >= 3 segments (at least 4 points p_0..p_3), got N = " +
+    throw MethodError(std::string("riembez::flat::") + fn + ": need N >= 3 segments (at least 4 points p_0..p_3), got N = " +
                                 std::to_string(N));
   }
 }
@@ -26,21 +27,21 @@ void require_N(int N, const char* fn) {
 int check_P(const Eigen::MatrixXd& P, const char* fn) {
   const Eigen::Index rows = P.rows();
   if (rows - 1 < kMinSegments) {
-    throw std::invalid_argument(std::string("riembez::flat::") + fn +
+    throw MethodError(std::string("riembez::flat::") + fn +
                                 ": need at least 4 data points (N >= 3), got " + std::to_string(rows));
   }
-  if (P.cols() < 1) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": data dimension m must be >= 1");
-  if (!P.allFinite()) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": non-finite entry in data P");
+  if (P.cols() < 1) throw MethodError(std::string("riembez::flat::") + fn + ": data dimension m must be >= 1");
+  if (!P.allFinite()) throw MethodError(std::string("riembez::flat::") + fn + ": non-finite entry in data P");
   return static_cast<int>(rows - 1);
 }
 
 void check_controls(const Eigen::MatrixXd& B, int N, Eigen::Index m, const char* name, const char* fn) {
   if (B.rows() != N - 1 || B.cols() != m) {
-    throw std::invalid_argument(std::string("riembez::flat::") + fn + ": " + name + " must be (N-1) x m = " +
+    throw MethodError(std::string("riembez::flat::") + fn + ": " + name + " must be (N-1) x m = " +
                                 std::to_string(N - 1) + " x " + std::to_string(m) + ", got " +
                                 std::to_string(B.rows()) + " x " + std::to_string(B.cols()));
   }
-  if (!B.allFinite()) throw std::invalid_argument(std::string("riembez::flat::") + fn + ": non-finite entry in " + name);
+  if (!B.allFinite()) throw MethodError(std::string("riembez::flat::") + fn + ": non-finite entry in " + name);
 }
 
 // ---------------------------------------------------------------------------
@@ -233,7 +234,7 @@ PaperC2 forward_recursion(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1
     // ERRATA 6: errors grow by 2 + sqrt(3) per knot; beyond a few hundred
     // knots the control points overflow. Returning inf/NaN would be a silent
     // wrong curve.
-    throw std::overflow_error("riembez::flat::c2_paper: the forward recursion (15a)-(15c) overflowed at N = " +
+    throw MethodError("riembez::flat::c2_paper: the forward recursion (15a)-(15c) overflowed at N = " +
                               std::to_string(N) + " (errors grow by 2+sqrt(3) per knot, ERRATA 6); use c2_exact_controls");
   }
   return out;
@@ -275,7 +276,7 @@ Eigen::MatrixXd c1_msa_controls(const Eigen::MatrixXd& P) {
 Eigen::VectorXd msa_weights_row(int N, int i) {
   require_N(N, "msa_weights_row");
   if (i < 1 || i > N - 1) {
-    throw std::invalid_argument("riembez::flat::msa_weights_row: row i must be in 1..N-1 = 1.." + std::to_string(N - 1) +
+    throw MethodError("riembez::flat::msa_weights_row: row i must be in 1..N-1 = 1.." + std::to_string(N - 1) +
                                 ", got " + std::to_string(i));
   }
   const TriBands a = msa_bands_A(N);
@@ -296,11 +297,11 @@ Eigen::VectorXd msa_weights_row(int N, int i) {
 WeightWindow msa_weights_window(int N, int i, int half_width) {
   require_N(N, "msa_weights_window");
   if (i < 1 || i > N - 1) {
-    throw std::invalid_argument("riembez::flat::msa_weights_window: row i must be in 1..N-1 = 1.." +
+    throw MethodError("riembez::flat::msa_weights_window: row i must be in 1..N-1 = 1.." +
                                 std::to_string(N - 1) + ", got " + std::to_string(i));
   }
   if (half_width < 1)
-    throw std::invalid_argument("riembez::flat::msa_weights_window: half_width must be >= 1, got " +
+    throw MethodError("riembez::flat::msa_weights_window: half_width must be >= 1, got " +
                                 std::to_string(half_width));
   const int lo = std::max(1, i - half_width), hi = std::min(N - 1, i + half_width);
   const int n = hi - lo + 1;
@@ -347,7 +348,7 @@ FlatJet evaluate(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const 
   check_controls(Bminus, N, P.cols(), "Bminus", "evaluate");
   check_controls(Bplus, N, P.cols(), "Bplus", "evaluate");
   if (!std::isfinite(t) || t < 0.0 || t > static_cast<double>(N)) {
-    throw std::invalid_argument("riembez::flat::evaluate: t must be a finite number in [0, N] = [0, " +
+    throw MethodError("riembez::flat::evaluate: t must be a finite number in [0, N] = [0, " +
                                 std::to_string(N) + "], got " + std::to_string(t));
   }
   // Segment s covers [s, s+1]. At a knot, `right` picks [k, k+1].
@@ -403,10 +404,10 @@ PaperC2 c2_paper(const Eigen::MatrixXd& P, bool printed_15a) {
 PaperC2 c2_forward_from(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1minus) {
   check_P(P, "c2_forward_from");
   if (b1minus.size() != P.cols()) {
-    throw std::invalid_argument("riembez::flat::c2_forward_from: b1minus must have m = " + std::to_string(P.cols()) +
+    throw MethodError("riembez::flat::c2_forward_from: b1minus must have m = " + std::to_string(P.cols()) +
                                 " entries, got " + std::to_string(b1minus.size()));
   }
-  if (!b1minus.allFinite()) throw std::invalid_argument("riembez::flat::c2_forward_from: non-finite entry in b1minus");
+  if (!b1minus.allFinite()) throw MethodError("riembez::flat::c2_forward_from: non-finite entry in b1minus");
   return forward_recursion(P, b1minus, false);
 }
 

@@ -30,11 +30,10 @@
 /// last row of A, C and of the C2 system combines the "row 2" and "row N-1"
 /// rules (see msa_matrix_C, c2_exact_matrix).
 ///
-/// Errors: std::invalid_argument for sizes (N < 3, m = 0, mismatched Bminus /
-/// Bplus, knot or row index out of range, t outside [0,N]) and for any
-/// non-finite input; std::overflow_error when the paper's forward recursion
-/// (ERRATA 6) overflows to inf instead of returning a silently meaningless
-/// curve.
+/// Errors: riembez::MethodError for sizes (N < 3, m = 0, mismatched Bminus /
+/// Bplus, knot or row index out of range, t outside [0,N]), for any
+/// non-finite input, and when the paper's forward recursion (ERRATA 6)
+/// overflows to inf instead of returning a silently meaningless curve.
 #include <Eigen/Dense>
 
 namespace riembez::flat {
@@ -173,13 +172,12 @@ struct PaperC2 {
 /// it is not a usable interpolant (use c2_exact_controls).
 /// `printed_15a = true` uses the printed coefficient -1/2 instead of -2 (for
 /// the record: that curve is not C2 at knot 1). N >= 3; throws
-/// std::overflow_error if the recursion overflows (N of several hundred).
+/// MethodError if the recursion overflows (N of several hundred).
 PaperC2 c2_paper(const Eigen::MatrixXd& P, bool printed_15a = false);
 
 /// The same recursion (with the corrected (15a)) started from a given b_1^-
 /// (1 x m), e.g. for shooting on b_1^- so that moved_pN = p_N. Row p_N of P is
-/// not used (only checked for finiteness). N >= 3; std::overflow_error as
-/// c2_paper.
+/// not used (only checked for finiteness). N >= 3; MethodError as c2_paper.
 PaperC2 c2_forward_from(const Eigen::MatrixXd& P, const Eigen::RowVectorXd& b1minus);
 
 /// The square C2 system of ERRATA 7 as a dense (N-1) x (N-1) matrix M (for
