@@ -389,7 +389,7 @@ GridSpec parse_grid(const CNode* n, const std::string& path, const GeneratorSpec
   // Required axes and defaults (seeded: seed 1; n = 3).
   const Loc where = n && n->kind == CNode::Kind::Map ? n->loc : study_loc;
   auto has = [&](const std::string& a) { return std::find(axes.begin(), axes.end(), a) != axes.end(); };
-  if (has("n") && grid.n.empty()) grid.n = {family.empty() ? 0 : 3};  // 0: a placeholder under a list of specs
+  if (has("n") && grid.n.empty() && !family.empty()) grid.n = {3};  // a list of specs gives the sizes itself
   if (has("seeds") && grid.seeds.empty()) grid.seeds = {1};
   if (has("N") && grid.N.empty()) fail(where, sub(path, "N"), "missing (the number of points minus one)");
   if (has("sigma") && grid.sigma.empty()) fail(where, sub(path, "sigma"), "missing (the random-walk step)");

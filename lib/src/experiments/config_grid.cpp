@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 
 Json grid_json(const GridSpec& g) {
   Json j = Json::object();
-  if (!g.n.empty() && g.n != std::vector<int>{0}) j["n"] = g.n;  // {0}: the placeholder under a list of specs
+  if (!g.n.empty()) j["n"] = g.n;
   if (!g.N.empty()) j["N"] = g.N;
   if (!g.sigma.empty()) j["sigma"] = g.sigma;
   if (!g.h.empty()) j["h"] = g.h;
@@ -136,9 +136,15 @@ int first_size(const std::string& spec) {
 std::vector<Cell> expand_grid(const SweepConfig& config) {
   std::vector<Cell> cells;
   auto manifold_name = [&](int n) { return config.family_spec(n); };
-  // The manifold axis: the family sized by n, or the listed specs (no n).
-  auto spaces = [&](int n) {
-    return config.specs.empty() ? std::vector<std::string>{manifold_name(n)} : config.specs;
+  // The manifold axis as (n column, spec): the family sized by the grid's n,
+  // or the listed specs (which have no n axis).
+  auto spaces = [&](const GridSpec& g) {
+    std::vector<std::pair<int, std::string>> axis;
+    if (config.specs.empty())
+      for (int n : g.n) axis.emplace_back(n, manifold_name(n));
+    else
+      for (const std::string& spec : config.specs) axis.emplace_back(first_size(spec), spec);
+    return axis;
   };
   for (std::size_t si = 0; si < config.studies.size(); ++si) {
     const StudySpec& s = config.studies[si];
@@ -167,13 +173,12 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
         break;
       }
       case GeneratorKind::RandomWalk:
-        for (int n0 : g.n)
-          for (const std::string& spec : spaces(n0))
+        for (const auto& [n, spec] : spaces(g))
           for (int N : g.N)
             for (double sigma : g.sigma)
               for (std::uint64_t seed : g.seeds) {
                 Cell c;
-                c.n = config.specs.empty() ? n0 : first_size(spec);
+                c.n = n;
                 c.N = N;
                 c.manifold = spec;
                 c.sigma = sigma;
@@ -183,13 +188,12 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
         break;
       case GeneratorKind::Smooth: {
         const std::vector<int> Ns = s.generator.span ? std::vector<int>{0} : g.N;
-        for (int n0 : g.n)
-          for (const std::string& spec : spaces(n0))
+        for (const auto& [n, spec] : spaces(g))
           for (int N : Ns)
             for (double h : g.h)
               for (std::uint64_t seed : g.seeds) {
                 Cell c;
-                c.n = config.specs.empty() ? n0 : first_size(spec);
+                c.n = n;
                 c.N = s.generator.span ? static_cast<int>(std::lround(*s.generator.span / h)) : N;
                 c.manifold = spec;
                 c.h = h;
