@@ -74,14 +74,34 @@ int run_guarded(const Action& action) {
 // ---------------------------------------------------------------- methods --
 
 Command add_methods(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("methods", "List the interpolation methods: one line each, the name then the description");
+  CLI::App* cmd = app.add_subcommand(
+      "methods",
+      "List the interpolation methods: one line each, the name, the description, then the spaces it runs on");
   return {cmd, [] {
     const riembez::MethodRegistry& registry = riembez::MethodRegistry::builtin();
     std::size_t width = 0;
     for (const std::string& name : registry.names()) width = std::max(width, name.size());
-    for (const std::string& name : registry.names())
-      std::cout << std::left << std::setw(static_cast<int>(width + 2)) << name << registry.get(name).description()
-                << "\n";
+    const auto probes = riembez::manifold_probe_specs();
+    for (const std::string& name : registry.names()) {
+      const riembez::Method& method = registry.get(name);
+      // A family is listed by its form when the method claims every probed
+      // size (check_manifold), else by the sizes it claims.
+      std::string spaces;
+      for (const auto& [form, specs] : probes) {
+        std::vector<std::string> claimed;
+        for (const std::string& spec : specs) {
+          try {
+            method.check_manifold(*riembez::make_manifold(spec));
+            claimed.push_back(spec);
+          } catch (const riembez::MethodError&) {
+          }
+        }
+        if (claimed.size() == specs.size()) claimed = {form};
+        for (const std::string& c : claimed) spaces += (spaces.empty() ? "" : ", ") + c;
+      }
+      std::cout << std::left << std::setw(static_cast<int>(width + 2)) << name << method.description()
+                << " [spaces: " << (spaces.empty() ? "none" : spaces) << "]\n";
+    }
     return kExitOk;
   }};
 }

@@ -22,6 +22,7 @@
 #include "riembez/core/taylor2.hpp"
 #include "riembez/curves/curve.hpp"
 #include "riembez/geometry/so_n.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
@@ -97,7 +98,58 @@ TEST(SOManifold, CeresInvariantsHoldOverSO2to5) {
   }
 }
 
+TEST(GeometryManifold, CeresInvariantsHoldOnEveryOtherSpace) {
+  for (const std::string spec : {"S^1", "S^2", "S^3", "SPD(1)", "SPD(2)", "SPD(3)", "Gr(3,1)", "Gr(4,2)", "Gr(5,2)",
+                                 "H^1", "H^2", "H^3"}) {
+    SCOPED_TRACE(spec);
+    const ManifoldPtr M = make_manifold(spec);
+    const auto manifold = make_ceres_manifold(*M);
+    ASSERT_NE(dynamic_cast<const GeometryManifold*>(manifold.get()), nullptr);
+    ASSERT_EQ(manifold->AmbientSize(), M->rows() * M->cols());
+    ASSERT_EQ(manifold->TangentSize(), M->dim());
+    Rng rng(300);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Mat X = M->random_point(rng);
+      const Vector x = Eigen::Map<const Vector>(X.data(), X.size());
+      Vector delta(manifold->TangentSize()), dy(manifold->TangentSize());
+      for (int k = 0; k < delta.size(); ++k) {
+        delta(k) = rng.normal();
+        dy(k) = rng.normal();
+      }
+      // Well inside the injectivity radius (pi/2 on Gr, pi on S^d).
+      delta *= (0.2 + 0.3 * trial) / delta.norm();
+      dy *= 0.9 / dy.norm();
+      Vector y(x.size());
+      ASSERT_TRUE(manifold->Plus(x.data(), dy.data(), y.data()));
+      EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD((*manifold), x, delta, y, 1e-9);
+    }
+  }
+}
+
+TEST(GeometryManifold, MinusIsTheSpacesCoordinatesOfItsLogAndACutLocusIsARejectedStep) {
+  // One coordinate system: Ceres' Minus is to_coordinates(Log) on every
+  // space, the SO(n) fast path included.
+  for (const std::string spec : {"SO(3)", "SO(4)", "S^2", "SPD(3)", "Gr(4,2)", "H^2"}) {
+    SCOPED_TRACE(spec);
+    const ManifoldPtr M = make_manifold(spec);
+    const auto manifold = make_ceres_manifold(*M);
+    Rng rng(301);
+    const Mat X = M->random_point(rng);
+    const Mat Y = M->exp(X, M->random_unit_tangent(X, rng) * 0.7);
+    Eigen::VectorXd d(M->dim());
+    ASSERT_TRUE(manifold->Minus(Y.data(), X.data(), d.data()));
+    EXPECT_LE((d - M->to_coordinates(X, M->log(X, Y))).norm(), 1e-14);
+  }
+  const ManifoldPtr S2 = make_manifold("S^2");
+  const auto sphere = make_ceres_manifold(*S2);
+  const Mat p = S2->identity();
+  const Mat q = -p;
+  Eigen::VectorXd d(2);
+  EXPECT_FALSE(sphere->Minus(q.data(), p.data(), d.data()));
+}
+
 TEST(SOManifold, BasisIsFrobeniusOrthonormalAndMatchesTheDocumentedLayout) {
+  using SO = SpecialOrthogonal<double>;
   for (int n = 2; n <= 5; ++n) {
     const int d = n * (n - 1) / 2;
     Rng rng(7 + n);
@@ -106,17 +158,26 @@ TEST(SOManifold, BasisIsFrobeniusOrthonormalAndMatchesTheDocumentedLayout) {
       a(k) = rng.normal();
       b(k) = rng.normal();
     }
-    const Mat A = SpecialOrthogonalManifold::hat(n, a), B = SpecialOrthogonalManifold::hat(n, b);
+    const Mat A = SO::hat(n, a), B = SO::hat(n, b);
     EXPECT_NEAR((A.transpose() * B).trace(), a.dot(b), 1e-12);
     EXPECT_MAT_NEAR(Mat(A + A.transpose()), Mat::Zero(n, n), 0.0);
-    EXPECT_MAT_NEAR(Mat(SpecialOrthogonalManifold::vee(A)), Mat(a), 1e-14);
+    EXPECT_MAT_NEAR(Mat(SO::vee(A)), Mat(a), 1e-14);
+    // E_k(j, i) = +1/sqrt 2 for the k-th pair (i, j), i < j, lexicographic.
+    int k = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j, ++k) {
+        const Mat E = SO::hat(n, Eigen::VectorXd::Unit(d, k));
+        EXPECT_NEAR(E(j, i), 1.0 / std::sqrt(2.0), 2e-16) << k;
+        EXPECT_EQ(E(i, j), -E(j, i));
+        EXPECT_EQ(E.cwiseAbs().sum(), 2.0 * std::abs(E(j, i)));
+      }
     const Mat R = make_special_orthogonal(n)->random_point(rng);
     const Mat P = SpecialOrthogonalManifold::tangent_basis(R);
     EXPECT_MAT_NEAR(Mat(P.transpose() * P), Mat::Identity(d, d), 1e-13);
     // Column-major ambient layout: column k of P is vec(R E_k).
     Eigen::VectorXd e = Eigen::VectorXd::Zero(d);
     e(d - 1) = 1.0;
-    const Mat RE = R * SpecialOrthogonalManifold::hat(n, e);
+    const Mat RE = R * SO::hat(n, e);
     EXPECT_MAT_NEAR(Mat(P.col(d - 1)), Mat(Eigen::Map<const Eigen::VectorXd>(RE.data(), n * n)), 1e-15);
   }
   // SO(2): delta = sqrt(2) * (counter-clockwise angle).
@@ -172,7 +233,9 @@ TEST(CeresAutodiff, CompositeEnergyGradientMatchesFiniteDifferences) {
     double sigma;
   };
   for (const Case& c : {Case{make_special_orthogonal(3), 0.8}, Case{make_special_orthogonal(4), 0.6},
-                        Case{make_special_orthogonal(2), 0.5}, Case{make_euclidean(3), 1.0}}) {
+                        Case{make_special_orthogonal(2), 0.5}, Case{make_euclidean(3), 1.0},
+                        Case{make_manifold("S^2"), 0.6}, Case{make_manifold("SPD(3)"), 0.6},
+                        Case{make_manifold("Gr(4,2)"), 0.4}, Case{make_manifold("H^2"), 0.6}}) {
     SCOPED_TRACE(c.M->name());
     const int N = 5, K = 6;
     const double dt = 0.7;
@@ -200,7 +263,9 @@ TEST(CeresAutodiff, CompositeEnergyGradientMatchesFiniteDifferences) {
 }
 
 TEST(CeresAutodiff, GridEnergyGradientMatchesFiniteDifferences) {
-  for (const ManifoldPtr& M : {make_special_orthogonal(3), make_special_orthogonal(5), make_euclidean(2)}) {
+  for (const ManifoldPtr& M : {make_special_orthogonal(3), make_special_orthogonal(5), make_euclidean(2),
+                               make_manifold("S^2"), make_manifold("SPD(3)"), make_manifold("Gr(4,2)"),
+                               make_manifold("H^3")}) {
     SCOPED_TRACE(M->name());
     const int Mg = 7;
     const double h = 0.1;
@@ -209,8 +274,7 @@ TEST(CeresAutodiff, GridEnergyGradientMatchesFiniteDifferences) {
     Mat v = M->random_unit_tangent(grid[0], rng);
     for (int j = 0; j < Mg; ++j) {  // a curving walk with steps ~0.1
       const Mat next = M->exp(grid.back(), v * 0.1);
-      v = M->project_tangent(next, Mat(M->from_algebra(next, M->to_algebra(grid.back(), v)) +
-                                       0.5 * M->random_unit_tangent(next, rng)));
+      v = M->project_tangent(next, Mat(M->transport(grid.back(), next, v) + 0.5 * M->random_unit_tangent(next, rng)));
       grid.push_back(next);
     }
     Eigen::VectorXd g;
@@ -219,12 +283,13 @@ TEST(CeresAutodiff, GridEnergyGradientMatchesFiniteDifferences) {
         *M, grid, [&](const std::vector<Mat>& X) { return ceres_detail::grid_discrete_energy(*M, X, h); }, 1e-6);
     EXPECT_GT(E, 0.0);
     EXPECT_LT((g - fd).norm(), 1e-6 * g.norm()) << "autodiff " << g.transpose() << "\nfd       " << fd.transpose();
-    // The two forms of the discrete acceleration agree: direct sum of
-    // |log(g_j^T g_{j+1}) + log(g_j^T g_{j-1})|^2 h / h^4.
+    // The energy is the direct sum of |Log_{g_j} g_{j+1} + Log_{g_j} g_{j-1}|^2
+    // h / h^4 in the metric at g_j (on SO(n) the residual's algebra form
+    // log(g_j^T g_{j+1}) - log(g_{j-1}^T g_j) is the same vector).
     double direct = 0.0;
     for (int j = 1; j < Mg; ++j) {
-      const Mat a = M->to_algebra(grid[j], Mat(M->log(grid[j], grid[j + 1]) + M->log(grid[j], grid[j - 1])));
-      direct += a.squaredNorm() / (h * h * h);
+      const Mat a = M->log(grid[j], grid[j + 1]) + M->log(grid[j], grid[j - 1]);
+      direct += M->inner(grid[j], a, a) / (h * h * h);
     }
     EXPECT_NEAR(E, direct, 1e-10 * E);
   }
@@ -596,19 +661,27 @@ TEST(RiemannianCubic, GeodesicStartSmallNAndSO4) {
 }
 
 TEST(RiemannianCubic, IsBelowMsaCeresWhichIsBelowSaC1) {
-  auto M = make_special_orthogonal(3);
-  InterpolationProblem p = make_problem(M, generate_random_walk(*M, 6, 0.7, 61).points);
-  const double rc = msa_of(make_riemannian_cubic()->solve(p));
-  const Solution ms = make_msa_ceres()->solve(p);
-  const double mc = msa_of(ms);
-  const double c1 = msa_of(MethodRegistry::builtin().get("sa-c1").solve(p));
-  std::printf("msa: riemannian-cubic %.6g <= msa-ceres %.6g <= sa-c1 %.6g\n", rc, mc, c1);
-  EXPECT_LE(rc, mc);
-  EXPECT_LE(mc, c1);
-  // Not just the fallback guard: the optimised (gauss) curve was returned and
-  // is strictly below sa-c1.
-  EXPECT_EQ(ms.extra.at("returned_start"), 0.0);
-  EXPECT_LT(mc, c1);
+  for (const std::string spec : {"SO(3)", "S^2", "SPD(3)", "Gr(4,2)", "H^2"}) {
+    SCOPED_TRACE(spec);
+    const ManifoldPtr M = make_manifold(spec);
+    InterpolationProblem p = make_problem(M, generate_random_walk(*M, 6, spec == "Gr(4,2)" ? 0.4 : 0.7, 61).points);
+    const Solution cubic = make_riemannian_cubic()->solve(p);
+    const double rc = msa_of(cubic);
+    const Solution ms = make_msa_ceres()->solve(p);
+    const double mc = msa_of(ms);
+    const double c1 = msa_of(MethodRegistry::builtin().get("sa-c1").solve(p));
+    std::printf("%s msa: riemannian-cubic %.6g <= msa-ceres %.6g <= sa-c1 %.6g\n", spec.c_str(), rc, mc, c1);
+    EXPECT_EQ(cubic.status, "ok");
+    EXPECT_EQ(ms.status, "ok");
+    EXPECT_LE(rc, mc);
+    EXPECT_LE(mc, c1);
+    // Not just the fallback guard: the optimised (gauss) curve was returned
+    // and is strictly below sa-c1.
+    EXPECT_EQ(ms.extra.at("returned_start"), 0.0);
+    EXPECT_LT(mc, c1);
+    for (double e : interpolation_errors(*cubic.curve, p)) EXPECT_LE(e, 1e-12);
+    for (double e : interpolation_errors(*ms.curve, p)) EXPECT_LE(e, 1e-12);
+  }
 }
 
 TEST(MsaCeres, GaussDiscreteEnergyAtTheStartIsTheMetricsMsa) {
@@ -619,8 +692,14 @@ TEST(MsaCeres, GaussDiscreteEnergyAtTheStartIsTheMetricsMsa) {
     ManifoldPtr M;
     double sigma;
   };
+  // On the other spaces the residual is the space's own covariant
+  // acceleration (Manifold::covariant_acceleration of the de Casteljau jet)
+  // and the metrics' msa comes from normal coordinates: two independent
+  // paths.
   for (const Case& c : {Case{make_special_orthogonal(3), 0.3}, Case{make_special_orthogonal(3), 1.2},
-                        Case{make_special_orthogonal(4), 0.6}}) {
+                        Case{make_special_orthogonal(4), 0.6}, Case{make_manifold("S^2"), 0.8},
+                        Case{make_manifold("S^3"), 0.5}, Case{make_manifold("SPD(3)"), 0.6},
+                        Case{make_manifold("Gr(4,2)"), 0.4}, Case{make_manifold("H^2"), 0.8}}) {
     InterpolationProblem p = make_problem(c.M, generate_random_walk(*c.M, 6, c.sigma, 21).points, 0.0, 0.7);
     const Solution start = MethodRegistry::builtin().get("sa-c1").solve(p);
     const std::vector<Mat> Z = minus_controls(start);

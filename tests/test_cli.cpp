@@ -815,6 +815,16 @@ TEST_F(Cli, MethodsListsEveryRegisteredMethod) {
   }
   EXPECT_EQ(names, MethodRegistry::builtin().names());
   EXPECT_THAT(r.out, HasSubstr(MethodRegistry::builtin().get("sa-c1").description()));
+  // The spaces each method claims: whole families, or the sizes claimed.
+  auto line_of = [&](const std::string& name) {
+    std::istringstream in2(r.out);
+    for (std::string l; std::getline(in2, l);)
+      if (l.rfind(name + " ", 0) == 0) return l;
+    return std::string();
+  };
+  EXPECT_THAT(line_of("sa-c2-exact"), HasSubstr("[spaces: SO(n), R^m, S^d, SPD(n), Gr(n,k), H^d]"));
+  EXPECT_THAT(line_of("msa-ceres"), HasSubstr("[spaces: SO(n), R^m, S^d, SPD(n), Gr(n,k), H^d]"));
+  EXPECT_THAT(line_of("rotation-spline"), HasSubstr("[spaces: SO(3)]"));
 }
 
 TEST_F(Cli, VersionAndHelp) {

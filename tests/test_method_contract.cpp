@@ -179,7 +179,8 @@ TEST(MethodContract, OneDimensionalSpacesReduceToTheFlatFormulas) {
   std::vector<double> theta = {0.1};
   for (int k = 0; k < 6; ++k) theta.push_back(theta.back() + 0.25 * (rng.uniform() - 0.3));
   int compared = 0;
-  for (const char* name : {"sa-c1", "sa-c1-local", "sa-c2-printed", "sa-c2", "sa-c2-exact", "popiel-noakes"}) {
+  for (const char* name : {"sa-c1", "sa-c1-local", "sa-c2-printed", "sa-c2", "sa-c2-exact", "popiel-noakes",
+                           "msa-ceres", "riemannian-cubic"}) {
     const Method& method = MethodRegistry::builtin().get(name);
     // popiel-noakes' control legs grow by 2 + sqrt 3 per knot: on N = 6 they
     // pass pi, where S^1 and SO(2) (only locally isometric to R^1) take the
@@ -190,6 +191,15 @@ TEST(MethodContract, OneDimensionalSpacesReduceToTheFlatFormulas) {
     for (std::size_t k = 0; k < count; ++k) fp.points.push_back(Mat::Constant(1, 1, theta[k]));
     // popiel-noakes' default start differs between groups and other spaces.
     if (std::string(name) == "popiel-noakes") fp.options.set("start", "natural-chord");
+    // The Ceres optimisers solve the same problem in isometric coordinates,
+    // but Ceres' stopping rules see ambient norms (|x| differs between the
+    // spaces): tight tolerances make both runs reach the optimum itself.
+    const bool optimiser = std::string(name) == "msa-ceres" || std::string(name) == "riemannian-cubic";
+    if (optimiser) {
+      fp.options.set("function_tolerance", "1e-16");
+      fp.options.set("parameter_tolerance", "1e-16");
+      fp.options.set("gradient_tolerance", "1e-16");
+    }
     const Solution ref = method.solve(fp);
     for (const char* spec : {"S^1", "SO(2)", "SPD(1)"}) {
       SCOPED_TRACE(std::string(name) + " on " + spec);
@@ -201,12 +211,12 @@ TEST(MethodContract, OneDimensionalSpacesReduceToTheFlatFormulas) {
       for (int k = 0; k <= 60; ++k) {
         const double t = p.t0 + (p.N() * p.dt) * k / 60.0;
         const double want = ref.curve->evaluate(t)(0, 0);
-        EXPECT_NEAR(angle_of(spec, s.curve->evaluate(t), want), want, 1e-12) << "t = " << t;
+        EXPECT_NEAR(angle_of(spec, s.curve->evaluate(t), want), want, optimiser ? 1e-10 : 1e-12) << "t = " << t;
       }
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 18);
+  EXPECT_EQ(compared, 24);
 }
 
 }  // namespace

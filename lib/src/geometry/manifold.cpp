@@ -83,6 +83,32 @@ std::vector<std::string> forms_of(GeometryList<Geo...>) {
 
 std::vector<std::string> manifold_spec_forms() { return forms_of(Geometries{}); }
 
+namespace {
+/// Small valid sizes of Geo's family: 1..5, or pairs 1 <= k < n <= 5.
+template <template <typename> class Geo>
+std::vector<std::string> probes() {
+  using G = Geo<double>;
+  std::vector<std::vector<int>> sizes;
+  for (int a = 1; a <= 5; ++a) {
+    if (G::kSizeCount == 1) sizes.push_back({a});
+    else
+      for (int b = 1; b < a; ++b) sizes.push_back({a, b});
+  }
+  std::vector<std::string> out;
+  for (const std::vector<int>& s : sizes)
+    if (G::size_problem(s).empty()) out.push_back(G(s).name());
+  return out;
+}
+template <template <typename> class... Geo>
+std::vector<std::pair<std::string, std::vector<std::string>>> probes_of(GeometryList<Geo...>) {
+  return {{spec_form<Geo>(), probes<Geo>()}...};
+}
+}  // namespace
+
+std::vector<std::pair<std::string, std::vector<std::string>>> manifold_probe_specs() {
+  return probes_of(Geometries{});
+}
+
 ManifoldPtr make_manifold(const std::string& spec) {
   if (ManifoldPtr m = make_from_list(spec, Geometries{})) return m;
   std::string known;
@@ -102,5 +128,20 @@ ManifoldPtr make_sized(int size) {
 
 ManifoldPtr make_special_orthogonal(int n) { return make_sized<SpecialOrthogonal>(n); }
 ManifoldPtr make_euclidean(int m) { return make_sized<Euclidean>(m); }
+
+TangentFrame tangent_frame(const Manifold& M, const Mat& p) {
+  const int d = M.dim(), a = M.rows() * M.cols();
+  TangentFrame f{Mat(a, d), Mat(d, a)};
+  for (int k = 0; k < d; ++k) {
+    const Mat v = M.from_coordinates(p, Eigen::VectorXd::Unit(d, k));
+    f.B.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), a);
+  }
+  for (int k = 0; k < a; ++k) {
+    Mat e = Mat::Zero(M.rows(), M.cols());
+    e.data()[k] = 1.0;
+    f.C.col(k) = M.to_coordinates(p, M.project_tangent(p, e));
+  }
+  return f;
+}
 
 }  // namespace riembez

@@ -62,9 +62,8 @@
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 #include "riembez/metrics/metrics.hpp"
-#include "riembez/geometry/euclidean.hpp"
+#include "riembez/geometry/geometries.hpp"
 #include "riembez/geometry/manifold_model.hpp"
-#include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {
 namespace {
@@ -78,60 +77,56 @@ using T2 = Taylor2T<S>;
 
 // ------------------------------------------------------------ geometry ----
 
-constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
+/// The geometry class of a problem's points as a type: Geo<S> for any
+/// scalar S. Cost functions are templates on it, found once by iterating the
+/// type list (geometries.hpp), so every space of the list gets both methods.
+template <template <typename> class Geo>
+struct GeoTag {
+  template <typename S>
+  using type = Geo<S>;
+};
+
+template <class F, template <typename> class... Geo>
+auto visit_geometry(const Manifold& M, F&& f, GeometryList<Geo...>) {
+  using R = decltype(f(GeoTag<SpecialOrthogonal>{}));
+  R out{};
+  const bool found = ((M.is<Geo>() ? (out = f(GeoTag<Geo>{}), true) : false) || ...);
+  if (!found) throw MethodError("the Ceres methods: " + M.name() + " is not a geometry of the type list");
+  return out;
+}
+template <class F>
+auto visit_geometry(const Manifold& M, F&& f) {
+  return visit_geometry(M, std::forward<F>(f), Geometries{});
+}
+
+/// SO(n) keeps its left-trivialised forms (the fast path, and the curves of
+/// every earlier release bit for bit): first de Casteljau level R exp(u W),
+/// acceleration omega' = gamma'^T gamma' + gamma^T gamma'' (with omega =
+/// gamma^T gamma' and a bi-invariant metric, D_t gamma' = gamma omega'),
+/// residual coordinates vee. Every other space uses its own Exp, Log,
+/// covariant acceleration and orthonormal coordinates (on R^m these are the
+/// same operations as before, so its results do not move either).
+template <class Tag>
+constexpr bool kSO = std::is_same_v<typename Tag::template type<double>, SpecialOrthogonal<double>>;
 
 /// Shape of the point blocks of one problem.
-struct BlockGeom {
-  bool so = true;   ///< SO(n) (else R^m)
-  int rows = 0;     ///< n (or m)
-  int cols = 0;     ///< n (or 1)
-  int dim = 0;      ///< tangent dimension
+struct BlockShape {
+  std::vector<int> sizes;  ///< the geometry's size parameters
+  int rows = 0, cols = 0;  ///< shape of a point matrix
+  int dim = 0;             ///< tangent dimension
   int ambient() const { return rows * cols; }
 };
 
-BlockGeom block_geom(const Manifold& M) {
-  BlockGeom g;
-  if (M.is<SpecialOrthogonal>()) {
-    g.so = true;
-  } else if (M.is<Euclidean>()) {
-    g.so = false;
-  } else {
-    throw MethodError("the Ceres methods support SO(n) and R^m, not " + M.name());
-  }
+BlockShape block_shape(const Manifold& M) {
+  BlockShape g;
+  g.sizes = visit_geometry(M, [&](auto tag) {
+    using Tag = decltype(tag);
+    return M.as<Tag::template type>()->sizes();
+  });
   g.rows = M.rows();
   g.cols = M.cols();
   g.dim = M.dim();
   return g;
-}
-
-/// A exp(W) / A + W: the point at algebra offset W from A.
-template <typename T>
-MatX<T> exp_alg(const SpecialOrthogonal<T>&, const MatX<T>& A, const MatX<T>& W) {
-  return A * so::exp_skew(W);
-}
-template <typename T>
-MatX<T> exp_alg(const Euclidean<T>&, const MatX<T>& A, const MatX<T>& W) {
-  return A + W;
-}
-
-/// out[k] = scale * vee(W)_k in the orthonormal basis of ceres_methods.hpp.
-template <typename T>
-void vee_into(const SpecialOrthogonal<T>& G, const MatX<T>& W, double scale, T* out) {
-  const int n = G.n();
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j, ++k) out[k] = (W(j, i) - W(i, j)) * (scale * kInvSqrt2);
-}
-template <typename T>
-void vee_into(const Euclidean<T>& G, const MatX<T>& W, double scale, T* out) {
-  for (int k = 0; k < G.n(); ++k) out[k] = W(k, 0) * scale;
-}
-
-/// Calls body(geometry) with SpecialOrthogonal<T> or Euclidean<T>.
-template <typename T, typename Body>
-bool with_geometry(const BlockGeom& g, Body&& body) {
-  if (g.so) return body(SpecialOrthogonal<T>(g.rows));
-  return body(Euclidean<T>(g.rows));
 }
 
 /// The C1 tie Z^+ = Exp_R(c Log_R Z^-), the geodesic symmetry for c = -1:
@@ -144,9 +139,9 @@ typename Geo::Point c1_plus_t(const Geo& G, const typename Geo::Point& R, const 
   return G.exp(R, G.log(R, Zminus) * T(c));
 }
 
-/// Geodesic de Casteljau on a scalar-generic geometry (SpecialOrthogonal<S>
-/// or Euclidean<S>): beta(u; b_0..b_k) = geodesic from beta(u; b_0..b_{k-1})
-/// to beta(u; b_1..b_k) at u. The same recursion as riembez::de_casteljau.
+/// Geodesic de Casteljau on a scalar-generic geometry: beta(u; b_0..b_k) =
+/// geodesic from beta(u; b_0..b_{k-1}) to beta(u; b_1..b_k) at u. The same
+/// recursion as riembez::de_casteljau.
 template <class Geo>
 typename Geo::Point de_casteljau_t(const Geo& G, std::vector<typename Geo::Point> level,
                                    const typename Geo::Scalar& u) {
@@ -155,22 +150,41 @@ typename Geo::Point de_casteljau_t(const Geo& G, std::vector<typename Geo::Point
   return level[0];
 }
 
-/// The same curve evaluated at many u: the first level's increments L0_j =
-/// log(b_j^T b_{j+1}) (b_{j+1} - b_j on R^m) do not depend on u and are
+/// The first-level increment from b_j to b_{j+1} (log(b_j^T b_{j+1}) in the
+/// algebra on SO(n), Log_{b_j} b_{j+1} elsewhere) and the point at u times
+/// it: it does not depend on u and is computed once.
+template <class Tag, class Geo>
+MatX<typename Geo::Scalar> first_increment(const Geo& G, const typename Geo::Point& a, const typename Geo::Point& b) {
+  if constexpr (kSO<Tag>) {
+    return G.log_algebra(a, b);
+  } else {
+    return G.log(a, b);
+  }
+}
+template <class Tag, class Geo>
+typename Geo::Point along_increment(const Geo& G, const typename Geo::Point& a, const MatX<typename Geo::Scalar>& w) {
+  if constexpr (kSO<Tag>) {
+    return a * so::exp_skew(w);
+  } else {
+    return G.exp(a, w);
+  }
+}
+
+/// The same curve evaluated at many u, with the first level's increments
 /// computed once (or given, e.g. computed over a simpler scalar and lifted).
-template <class Geo>
+template <class Tag, class Geo>
 class BezierSampler {
  public:
   using Point = typename Geo::Point;
   using T = typename Geo::Scalar;
   BezierSampler(const Geo& G, std::vector<Point> control) : G_(G), c_(std::move(control)) {
-    for (std::size_t j = 0; j + 1 < c_.size(); ++j) L0_.push_back(G_.log_algebra(c_[j], c_[j + 1]));
+    for (std::size_t j = 0; j + 1 < c_.size(); ++j) L0_.push_back(first_increment<Tag>(G_, c_[j], c_[j + 1]));
   }
   BezierSampler(const Geo& G, std::vector<Point> control, std::vector<MatX<T>> increments)
       : G_(G), c_(std::move(control)), L0_(std::move(increments)) {}
   Point operator()(const T& u) const {
     std::vector<Point> level(c_.size() - 1);
-    for (std::size_t j = 0; j < level.size(); ++j) level[j] = exp_alg(G_, c_[j], MatX<T>(L0_[j] * u));
+    for (std::size_t j = 0; j < level.size(); ++j) level[j] = along_increment<Tag>(G_, c_[j], MatX<T>(L0_[j] * u));
     if (level.size() == 1) return level[0];
     return de_casteljau_t(G_, std::move(level), u);
   }
@@ -180,6 +194,37 @@ class BezierSampler {
   std::vector<Point> c_;
   std::vector<MatX<T>> L0_;
 };
+
+/// out[0..dim) = scale x the orthonormal coordinates of the covariant
+/// acceleration of a curve with value g and u-derivatives g1, g2 at g.
+template <class Tag, class Geo>
+void acceleration_residual(const Geo& G, const MatX<typename Geo::Scalar>& g, const MatX<typename Geo::Scalar>& g1,
+                           const MatX<typename Geo::Scalar>& g2, double scale, typename Geo::Scalar* out) {
+  using T = typename Geo::Scalar;
+  VecX<T> c;
+  if constexpr (kSO<Tag>) {
+    c = Geo::vee(MatX<T>(g1.transpose() * g1 + g.transpose() * g2), scale);
+  } else {
+    c = G.to_coordinates(g, G.covariant_acceleration(g, g1, g2)) * T(scale);
+  }
+  for (Eigen::Index k = 0; k < c.size(); ++k) out[k] = c(k);
+}
+
+/// out[0..dim) = scale x the coordinates at g_1 of the geodesic second
+/// difference Log_{g_1} g_2 + Log_{g_1} g_0 (on SO(n) in the algebra,
+/// log(g_1^T g_2) - log(g_0^T g_1), the same by log(X^T) = -log(X)).
+template <class Tag, class Geo>
+void second_difference_residual(const Geo& G, const typename Geo::Point& g0, const typename Geo::Point& g1,
+                                const typename Geo::Point& g2, double scale, typename Geo::Scalar* out) {
+  using T = typename Geo::Scalar;
+  VecX<T> c;
+  if constexpr (kSO<Tag>) {
+    c = Geo::vee(MatX<T>(G.log_algebra(g1, g2) - G.log_algebra(g0, g1)), scale);
+  } else {
+    c = G.to_coordinates(g1, MatX<T>(G.log(g1, g2) + G.log(g1, g0))) * T(scale);
+  }
+  for (Eigen::Index k = 0; k < c.size(); ++k) out[k] = c(k);
+}
 
 // ---------------------------------------------------------- residuals -----
 
@@ -193,7 +238,7 @@ struct SegmentSpec {
   double dt = 1.0;     ///< knot spacing
   std::vector<double> nodes, weights;  ///< Gauss-Legendre on [0, 1] (mode Gauss)
   int samples() const { return mode == ceres_detail::MsaDiscretisation::Gauss ? K : K - 1; }
-  int num_residuals(const BlockGeom& g) const { return samples() * g.dim; }
+  int num_residuals(const BlockShape& g) const { return samples() * g.dim; }
 };
 
 /// Weight of interior sample l (1..K-1) of a segment in mode "fd": the
@@ -224,30 +269,6 @@ void gauss_legendre(int Q, std::vector<double>& x, std::vector<double>& w) {
   }
 }
 
-/// The same geometry over another scalar.
-template <class Geo, typename U>
-struct Rebind;
-template <typename T, typename U>
-struct Rebind<SpecialOrthogonal<T>, U> {
-  using type = SpecialOrthogonal<U>;
-};
-template <typename T, typename U>
-struct Rebind<Euclidean<T>, U> {
-  using type = Euclidean<U>;
-};
-
-/// The left-trivialised covariant acceleration from gamma, gamma', gamma''
-/// (see the file comment): gamma'^T gamma' + gamma^T gamma'' on SO(n), the
-/// plain second derivative on R^m.
-template <typename T>
-MatX<T> acceleration_alg(const SpecialOrthogonal<T>&, const MatX<T>& g, const MatX<T>& g1, const MatX<T>& g2) {
-  return g1.transpose() * g1 + g.transpose() * g2;
-}
-template <typename T>
-MatX<T> acceleration_alg(const Euclidean<T>&, const MatX<T>&, const MatX<T>&, const MatX<T>& g2) {
-  return g2;
-}
-
 template <typename T>
 MatX<T2<T>> lift(const MatX<T>& m) {
   MatX<T2<T>> out(m.rows(), m.cols());
@@ -262,69 +283,68 @@ MatX<T> t2_part(const MatX<T2<T>>& m, int k) {
   return out;
 }
 
+template <class Tag>
 struct SegmentFunctor {
-  BlockGeom geom;
+  BlockShape shape;
   SegmentSpec spec;
 
   template <typename T>
   bool operator()(const std::vector<MatX<T>>& Z, T* r) const {
-    return with_geometry<T>(geom, [&](const auto& G) {
-      using Geo = std::decay_t<decltype(G)>;
-      const MatX<T> Ra = spec.Ra.cast<T>(), Rb = spec.Rb.cast<T>();
-      std::vector<MatX<T>> ctrl;
-      switch (spec.kind) {
-        case SegmentSpec::kFirst: ctrl = {Ra, Z[0], Rb}; break;
-        case SegmentSpec::kCubic: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Z[1], Rb}; break;
-        case SegmentSpec::kLast: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Rb}; break;
-      }
-      const int K = spec.K;
-      const double dt = spec.dt;
-      if (spec.mode == ceres_detail::MsaDiscretisation::Gauss) {
-        // Exact acceleration at the Gauss nodes: de Casteljau on T2<T>.
-        using G2 = typename Rebind<Geo, T2<T>>::type;
-        const G2 geo2(G.n());
-        std::vector<MatX<T2<T>>> c2, L0;  // the first logs on T (they do not depend on u), lifted
-        for (std::size_t j = 0; j < ctrl.size(); ++j) c2.push_back(lift(ctrl[j]));
-        for (std::size_t j = 0; j + 1 < ctrl.size(); ++j)
-          L0.push_back(lift(MatX<T>(G.log_algebra(ctrl[j], ctrl[j + 1]))));
-        const BezierSampler<G2> curve(geo2, std::move(c2), std::move(L0));
-        for (int q = 0; q < K; ++q) {
-          const MatX<T2<T>> g = curve(T2<T>(T(spec.nodes[q]), T(1.0), T(0.0)));
-          // Per unit u; d/dt = (1/dt) d/du.
-          const MatX<T> a = acceleration_alg(G, t2_part(g, 0), t2_part(g, 1), t2_part(g, 2));
-          const double scale = std::sqrt(spec.weights[q] * dt) / (dt * dt);
-          vee_into(G, a, scale, r + q * geom.dim);
-        }
-        return true;
-      }
-      // Geodesic finite differences on K + 1 equally spaced samples.
-      const BezierSampler<Geo> curve(G, std::move(ctrl));
-      std::vector<MatX<T>> g(K + 1);
-      g[0] = Ra;
-      g[K] = Rb;
-      for (int l = 1; l < K; ++l) g[l] = curve(T(static_cast<double>(l) / K));
-      // Edge increments e_l = log(g_l^T g_{l+1}); a_l = (e_l - e_{l-1}) / h^2.
-      std::vector<MatX<T>> e(K);
-      for (int l = 0; l < K; ++l) e[l] = G.log_algebra(g[l], g[l + 1]);
-      const double h = dt / K;
-      for (int l = 1; l < K; ++l) {
-        const double scale = std::sqrt(segment_weight(l, K) * h) / (h * h);
-        vee_into(G, MatX<T>(e[l] - e[l - 1]), scale, r + (l - 1) * geom.dim);
+    using Geo = typename Tag::template type<T>;
+    const Geo G(shape.sizes);
+    const MatX<T> Ra = spec.Ra.cast<T>(), Rb = spec.Rb.cast<T>();
+    std::vector<MatX<T>> ctrl;
+    switch (spec.kind) {
+      case SegmentSpec::kFirst: ctrl = {Ra, Z[0], Rb}; break;
+      case SegmentSpec::kCubic: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Z[1], Rb}; break;
+      case SegmentSpec::kLast: ctrl = {Ra, c1_plus_t(G, Ra, Z[0], spec.tie), Rb}; break;
+    }
+    const int K = spec.K;
+    const double dt = spec.dt;
+    if (spec.mode == ceres_detail::MsaDiscretisation::Gauss) {
+      // Exact acceleration at the Gauss nodes: de Casteljau on T2<T>.
+      using G2 = typename Tag::template type<T2<T>>;
+      const G2 geo2(shape.sizes);
+      std::vector<MatX<T2<T>>> c2, L0;  // the first increments on T (they do not depend on u), lifted
+      for (std::size_t j = 0; j < ctrl.size(); ++j) c2.push_back(lift(ctrl[j]));
+      for (std::size_t j = 0; j + 1 < ctrl.size(); ++j)
+        L0.push_back(lift(MatX<T>(first_increment<Tag>(G, ctrl[j], ctrl[j + 1]))));
+      const BezierSampler<Tag, G2> curve(geo2, std::move(c2), std::move(L0));
+      for (int q = 0; q < K; ++q) {
+        const MatX<T2<T>> g = curve(T2<T>(T(spec.nodes[q]), T(1.0), T(0.0)));
+        // Per unit u; d/dt = (1/dt) d/du.
+        const double scale = std::sqrt(spec.weights[q] * dt) / (dt * dt);
+        acceleration_residual<Tag>(G, t2_part(g, 0), t2_part(g, 1), t2_part(g, 2), scale, r + q * shape.dim);
       }
       return true;
-    });
+    }
+    // Geodesic finite differences on K + 1 equally spaced samples.
+    const BezierSampler<Tag, Geo> curve(G, std::move(ctrl));
+    std::vector<MatX<T>> g(K + 1);
+    g[0] = Ra;
+    g[K] = Rb;
+    for (int l = 1; l < K; ++l) g[l] = curve(T(static_cast<double>(l) / K));
+    const double h = dt / K;
+    for (int l = 1; l < K; ++l) {
+      const double scale = std::sqrt(segment_weight(l, K) * h) / (h * h);
+      second_difference_residual<Tag>(G, g[l - 1], g[l], g[l + 1], scale, r + (l - 1) * shape.dim);
+    }
+    return true;
   }
 };
 
-/// vee(log(A^T B)) (the edge increment of a grid), tangent_dim residuals.
-struct EdgeFunctor {
-  BlockGeom geom;
+/// riemannian-cubic's residual at g_1 from g_0, g_1, g_2: the scaled
+/// coordinates of the geodesic second difference.
+template <class Tag>
+struct StencilFunctor {
+  BlockShape shape;
+  double scale = 1.0;
   template <typename T>
   bool operator()(const std::vector<MatX<T>>& X, T* r) const {
-    return with_geometry<T>(geom, [&](const auto& G) {
-      vee_into(G, G.log_algebra(X[0], X[1]), 1.0, r);
-      return true;
-    });
+    using Geo = typename Tag::template type<T>;
+    const Geo G(shape.sizes);
+    second_difference_residual<Tag>(G, X[0], X[1], X[2], scale, r);
+    return true;
   }
 };
 
@@ -333,24 +353,13 @@ struct EdgeFunctor {
 constexpr int kLanes = 6;
 using JetL = ceres::Jet<double, kLanes>;
 
-/// Tangent direction k at X in the ambient shape: X E_k for SO(n), e_k for R^m.
-Mat tangent_direction(const BlockGeom& g, const Mat& X, int k) {
-  Mat D = Mat::Zero(g.rows, g.cols);
-  if (!g.so) {
-    D(k, 0) = 1.0;
-    return D;
-  }
-  const auto [i, j] = SpecialOrthogonalManifold::pair_of(g.rows, k);
-  D.col(i) = X.col(j) * kInvSqrt2;
-  D.col(j) = -X.col(i) * kInvSqrt2;
-  return D;
-}
-
 /// Residuals of f at the points X and, for every block b with want[b], the
-/// Jacobian in the local coordinates of that block (num_residuals x dim).
+/// Jacobian in the local coordinates of that block (num_residuals x dim):
+/// the Jet lanes are seeded along the frame's tangent directions B e_k.
 template <class F>
-bool evaluate_local(const F& f, const BlockGeom& g, const std::vector<Mat>& X, const std::vector<bool>& want,
-                    int num_residuals, double* residuals, std::vector<Mat>* jac_local) {
+bool evaluate_local(const F& f, const BlockShape& g, const std::vector<Mat>& X,
+                    const std::vector<TangentFrame>& frames, const std::vector<bool>& want, int num_residuals,
+                    double* residuals, std::vector<Mat>* jac_local) {
   std::vector<std::pair<int, int>> dirs;  // (block, k)
   for (std::size_t b = 0; b < X.size(); ++b)
     if (want[b])
@@ -371,8 +380,8 @@ bool evaluate_local(const F& f, const BlockGeom& g, const std::vector<Mat>& X, c
     const std::size_t lanes = std::min<std::size_t>(kLanes, dirs.size() - start);
     for (std::size_t lane = 0; lane < lanes; ++lane) {
       const auto [b, k] = dirs[start + lane];
-      const Mat D = tangent_direction(g, X[b], k);
-      for (Eigen::Index i = 0; i < D.size(); ++i) XJ[b](i).v[lane] = D(i);
+      const Mat& B = frames[b].B;
+      for (Eigen::Index i = 0; i < B.rows(); ++i) XJ[b](i).v[lane] = B(i, k);
     }
     if (!f(XJ, r.data())) return false;
     for (int i = 0; i < num_residuals; ++i) {
@@ -387,17 +396,15 @@ bool evaluate_local(const F& f, const BlockGeom& g, const std::vector<Mat>& X, c
   return true;
 }
 
-/// Writes the ambient Jacobian J_local P(X)^T (row-major) that Ceres expects.
-void write_ambient_jacobian(const BlockGeom& g, const Mat& X, const Mat& J_local, double* out) {
+/// Writes the ambient Jacobian J_local C(X) (row-major) that Ceres expects:
+/// Ceres multiplies it by the PlusJacobian B(X), and C B = I gives J_local
+/// back exactly.
+void write_ambient_jacobian(const TangentFrame& frame, const Mat& J_local, double* out) {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::Map<RowMajor> J(out, J_local.rows(), g.ambient());
-  if (g.so)
-    J = J_local * SpecialOrthogonalManifold::tangent_basis(X).transpose();
-  else
-    J = J_local;
+  Eigen::Map<RowMajor>(out, J_local.rows(), frame.C.cols()) = J_local * frame.C;
 }
 
-std::vector<Mat> map_blocks(const BlockGeom& g, double const* const* parameters, int count) {
+std::vector<Mat> map_blocks(const BlockShape& g, double const* const* parameters, int count) {
   std::vector<Mat> X;
   X.reserve(count);
   for (int b = 0; b < count; ++b) X.emplace_back(Eigen::Map<const Mat>(parameters[b], g.rows, g.cols));
@@ -477,11 +484,13 @@ std::exception_ptr check_evaluations(const ceres::Problem& problem) {
 }
 
 /// A cost function whose residuals are f of its point blocks, with exact
-/// Jacobians by evaluate_local.
+/// Jacobians by evaluate_local. Holds a reference to the Manifold (for the
+/// tangent frames): it must outlive the cost function.
 template <class F>
 class LocalJetCost final : public LoggedCost {
  public:
-  LocalJetCost(F f, const BlockGeom& g, int num_blocks, int num_residuals) : f_(std::move(f)), g_(g) {
+  LocalJetCost(F f, const Manifold& M, const BlockShape& g, int num_blocks, int num_residuals)
+      : f_(std::move(f)), M_(M), g_(g) {
     for (int b = 0; b < num_blocks; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
     set_num_residuals(num_residuals);
   }
@@ -490,27 +499,44 @@ class LocalJetCost final : public LoggedCost {
       const int nb = static_cast<int>(parameter_block_sizes().size());
       const std::vector<Mat> X = map_blocks(g_, parameters, nb);
       std::vector<bool> want(nb, false);
-      for (int b = 0; b < nb; ++b) want[b] = jacobians != nullptr && jacobians[b] != nullptr;
+      std::vector<TangentFrame> frames(nb);
+      for (int b = 0; b < nb; ++b) {
+        want[b] = jacobians != nullptr && jacobians[b] != nullptr;
+        if (want[b]) frames[b] = ceres_tangent_frame(M_, X[b]);
+      }
       std::vector<Mat> J;
-      if (!evaluate_local(f_, g_, X, want, num_residuals(), residuals, &J)) return false;
+      if (!evaluate_local(f_, g_, X, frames, want, num_residuals(), residuals, &J)) return false;
       for (int b = 0; b < nb; ++b)
-        if (want[b]) write_ambient_jacobian(g_, X[b], J[b], jacobians[b]);
+        if (want[b]) write_ambient_jacobian(frames[b], J[b], jacobians[b]);
       return true;
     });
   }
 
  private:
   F f_;
-  BlockGeom g_;
+  const Manifold& M_;
+  BlockShape g_;
 };
 
-/// riemannian-cubic's residual at g_j from g_{j-1}, g_j, g_{j+1}:
+/// The edge increment vee(log(A^T B)) of an SO(n) grid, dim residuals.
+struct EdgeFunctor {
+  BlockShape shape;
+  template <typename T>
+  bool operator()(const std::vector<MatX<T>>& X, T* r) const {
+    const SpecialOrthogonal<T> G(shape.sizes);
+    const VecX<T> c = SpecialOrthogonal<T>::vee(G.log_algebra(X[0], X[1]));
+    for (Eigen::Index k = 0; k < c.size(); ++k) r[k] = c(k);
+    return true;
+  }
+};
+
+/// riemannian-cubic's residual on SO(n) at g_j from g_{j-1}, g_j, g_{j+1}:
 /// sqrt(w h) vee(e_j - e_{j-1}) / h^2 with the two edge increments each
 /// differentiated once (2 blocks each) instead of the whole stencil (3).
 class GridAccelerationCost final : public LoggedCost {
  public:
-  GridAccelerationCost(const BlockGeom& g, double h, double weight)
-      : g_(g), scale_(std::sqrt(weight * h) / (h * h)) {
+  GridAccelerationCost(const Manifold& M, const BlockShape& g, double h, double weight)
+      : M_(M), g_(g), scale_(std::sqrt(weight * h) / (h * h)) {
     for (int b = 0; b < 3; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
     set_num_residuals(g.dim);
   }
@@ -518,21 +544,27 @@ class GridAccelerationCost final : public LoggedCost {
     return log_.run([&] {
       const std::vector<Mat> X = map_blocks(g_, parameters, 3);
       auto want = [&](int b) { return jacobians != nullptr && jacobians[b] != nullptr; };
+      std::vector<TangentFrame> F(3);
+      for (int b = 0; b < 3; ++b)
+        if (want(b)) F[b] = ceres_tangent_frame(M_, X[b]);
       const EdgeFunctor f{g_};
       std::vector<double> ea(g_.dim), eb(g_.dim);
       std::vector<Mat> Ja, Jb;
-      if (!evaluate_local(f, g_, {X[0], X[1]}, {want(0), want(1)}, g_.dim, ea.data(), &Ja)) return false;
-      if (!evaluate_local(f, g_, {X[1], X[2]}, {want(1), want(2)}, g_.dim, eb.data(), &Jb)) return false;
+      if (!evaluate_local(f, g_, {X[0], X[1]}, {F[0], F[1]}, {want(0), want(1)}, g_.dim, ea.data(), &Ja))
+        return false;
+      if (!evaluate_local(f, g_, {X[1], X[2]}, {F[1], F[2]}, {want(1), want(2)}, g_.dim, eb.data(), &Jb))
+        return false;
       for (int i = 0; i < g_.dim; ++i) residuals[i] = scale_ * (eb[i] - ea[i]);
-      if (want(0)) write_ambient_jacobian(g_, X[0], Mat(-scale_ * Ja[0]), jacobians[0]);
-      if (want(1)) write_ambient_jacobian(g_, X[1], Mat(scale_ * (Jb[0] - Ja[1])), jacobians[1]);
-      if (want(2)) write_ambient_jacobian(g_, X[2], Mat(scale_ * Jb[1]), jacobians[2]);
+      if (want(0)) write_ambient_jacobian(F[0], Mat(-scale_ * Ja[0]), jacobians[0]);
+      if (want(1)) write_ambient_jacobian(F[1], Mat(scale_ * (Jb[0] - Ja[1])), jacobians[1]);
+      if (want(2)) write_ambient_jacobian(F[2], Mat(scale_ * Jb[1]), jacobians[2]);
       return true;
     });
   }
 
  private:
-  BlockGeom g_;
+  const Manifold& M_;
+  BlockShape g_;
   double scale_;
 };
 
@@ -559,6 +591,12 @@ SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, double dt, cer
 
 namespace ceres_detail {
 
+void check_solve(const ceres::Problem& problem, const SolveReport& rep, const std::string& method) {
+  const std::exception_ptr cut_locus = check_evaluations(problem);
+  if (!rep.usable && cut_locus)
+    rethrow_cut_locus(cut_locus, method + ": Ceres failed (" + rep.message + ") on the cut locus: ");
+}
+
 std::vector<int> segment_blocks(int s, int N) {
   if (s == 0) return {0};
   if (s == N - 1) return {N - 2};
@@ -567,32 +605,43 @@ std::vector<int> segment_blocks(int s, int N) {
 
 ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K, double dt,
                                        MsaDiscretisation mode) {
-  const BlockGeom g = block_geom(M);
+  const BlockShape g = block_shape(M);
   const SegmentSpec spec = segment_spec(R, s, K, dt, mode);
   const int N = static_cast<int>(R.size()) - 1;
-  return new LocalJetCost<SegmentFunctor>(SegmentFunctor{g, spec}, g, static_cast<int>(segment_blocks(s, N).size()),
-                                          spec.num_residuals(g));
+  const int blocks = static_cast<int>(segment_blocks(s, N).size());
+  return visit_geometry(M, [&](auto tag) -> ceres::CostFunction* {
+    using F = SegmentFunctor<decltype(tag)>;
+    return new LocalJetCost<F>(F{g, spec}, M, g, blocks, spec.num_residuals(g));
+  });
 }
 
 ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, double weight) {
-  return new GridAccelerationCost(block_geom(M), h, weight);
+  const BlockShape g = block_shape(M);
+  if (M.is<SpecialOrthogonal>()) return new GridAccelerationCost(M, g, h, weight);
+  const double scale = std::sqrt(weight * h) / (h * h);
+  return visit_geometry(M, [&](auto tag) -> ceres::CostFunction* {
+    using F = StencilFunctor<decltype(tag)>;
+    return new LocalJetCost<F>(F{g, scale}, M, g, 3, g.dim);
+  });
 }
 
 double composite_discrete_energy(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
                                  int K, double dt, MsaDiscretisation mode) {
-  const BlockGeom g = block_geom(M);
+  const BlockShape g = block_shape(M);
   const int N = static_cast<int>(R.size()) - 1;
   if (static_cast<int>(Zminus.size()) != N - 1) throw MethodError("composite_discrete_energy: need N-1 controls");
-  double E = 0.0;
-  for (int s = 0; s < N; ++s) {
-    const SegmentFunctor f{g, segment_spec(R, s, K, dt, mode)};
-    std::vector<Mat> Z;
-    for (int b : segment_blocks(s, N)) Z.push_back(Zminus[b]);
-    std::vector<double> r(f.spec.num_residuals(g));
-    f(Z, r.data());
-    for (double x : r) E += x * x;
-  }
-  return E;
+  return visit_geometry(M, [&](auto tag) {
+    double E = 0.0;
+    for (int s = 0; s < N; ++s) {
+      const SegmentFunctor<decltype(tag)> f{g, segment_spec(R, s, K, dt, mode)};
+      std::vector<Mat> Z;
+      for (int b : segment_blocks(s, N)) Z.push_back(Zminus[b]);
+      std::vector<double> r(f.spec.num_residuals(g));
+      f(Z, r.data());
+      for (double x : r) E += x * x;
+    }
+    return E;
+  });
 }
 
 double composite_discrete_energy_gradient(const Manifold& M, const std::vector<Mat>& R,
@@ -646,8 +695,7 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
   // A bug inside a cost function is rethrown here. A cut locus at a trial
   // step is routine (the step is rejected); one that made Ceres fail (at the
   // start, or with no step left) is the failure of the solve.
-  const std::exception_ptr cut_locus = check_evaluations(problem);
-  if (!rep.usable && cut_locus) rethrow_cut_locus(cut_locus, "msa-ceres: Ceres failed (" + rep.message + ") on the cut locus: ");
+  check_solve(problem, rep, "msa-ceres");
   if (report) *report = rep;
   for (Mat& z : Z) z = M.project_point(z);  // remove the rounding drift of the many Plus steps
   return Z;
@@ -708,7 +756,7 @@ class MsaCeres : public Method {
   std::string name() const override { return "msa-ceres"; }
   std::string description() const override {
     return "full Riemannian MSA: the free control points Z_i^- of the C1 composite Bezier optimised with Ceres "
-           "(Levenberg-Marquardt, sparse Cholesky) on SO(n)^(N-1), discretised covariant acceleration, started from "
+           "(Levenberg-Marquardt, sparse Cholesky) on M^(N-1), discretised covariant acceleration, started from "
            "sa-c1 (its windowed form, sa-c1-local, equal to 1e-12)";
   }
   int min_N() const override { return 3; }
@@ -716,7 +764,7 @@ class MsaCeres : public Method {
     return {"discretisation", "samples_per_segment", "start", "max_iterations", "function_tolerance",
             "gradient_tolerance", "parameter_tolerance", "num_threads"};
   }
-  void check_manifold(const Manifold& M) const override { (void)block_geom(M); }
+  void check_manifold(const Manifold& M) const override { (void)block_shape(M); }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {

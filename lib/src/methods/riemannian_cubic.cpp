@@ -101,10 +101,10 @@ class GridHermiteCurve final : public Taylor2Curve {
     if (per_block < 1 || Mg % per_block != 0) throw MethodError("grid curve: per_block must divide the grid");
     so_ = M_->is<SpecialOrthogonal>();
     // Velocity and covariant acceleration at every grid point (per unit
-    // time, in the algebra at g_j): derivatives at 0 of the normal
-    // coordinates xi(o) = log(g_j^T g_{j+o}), from a 6-point stencil (exact
-    // for quintics) inside a block, averaged over the two blocks at a block
-    // end.
+    // time; in the algebra at g_j on SO(n), as ambient tangent vectors at
+    // g_j elsewhere): derivatives at 0 of the normal coordinates
+    // xi(o) = Log_{g_j} g_{j+o}, from a 6-point stencil (exact for
+    // quintics) inside a block, averaged over the two blocks at a block end.
     std::vector<Mat> v(Mg + 1), a(Mg + 1);
     const int P = std::min(6, per_block + 1);
     const int nblocks = Mg / per_block;
@@ -145,20 +145,21 @@ class GridHermiteCurve final : public Taylor2Curve {
       D_[j] = log_alg(g_[j], g_[j + 1]);
       V_[j] = h_ * v[j];
       A_[j] = (h_ * h_) * a[j];
+      // The curve near g_{j+1} is Exp_{g_{j+1}}(s v + s^2 a / 2 + O(s^3))
+      // (normal coordinates there); its normal coordinates at g_j,
+      // differentiated twice exactly, give the Hermite data at s = 1, so
+      // the two intervals share the 2-jet at g_{j+1}.
+      const Taylor2 s = Taylor2::variable(0.0);
+      const MatT2 eta = to_taylor2(v[j + 1]) * s + to_taylor2(a[j + 1]) * (0.5 * s * s);
+      MatT2 xi;
       if (so_) {
-        // The curve near g_{j+1} is g_{j+1} exp(s v + s^2 a / 2 + O(s^3))
-        // (normal coordinates there); its normal coordinates at g_j,
-        // log(g_j^T g_{j+1} exp(...)), differentiated twice exactly.
-        const Taylor2 s = Taylor2::variable(0.0);
-        const MatT2 eta = to_taylor2(v[j + 1]) * s + to_taylor2(a[j + 1]) * (0.5 * s * s);
         const MatT2 X = to_taylor2(Mat(g_[j].transpose() * g_[j + 1])) * so::exp_skew(eta);
-        const MatT2 xi = so::log_rotation(X);
-        E_[j] = h_ * taylor2_part(xi, 1);
-        F_[j] = (h_ * h_) * taylor2_part(xi, 2);
+        xi = so::log_rotation(X);
       } else {
-        E_[j] = h_ * v[j + 1];
-        F_[j] = (h_ * h_) * a[j + 1];
+        xi = M_->log(to_taylor2(g_[j]), M_->exp(to_taylor2(g_[j + 1]), eta));
       }
+      E_[j] = h_ * taylor2_part(xi, 1);
+      F_[j] = (h_ * h_) * taylor2_part(xi, 2);
     }
   }
 
@@ -176,7 +177,7 @@ class GridHermiteCurve final : public Taylor2Curve {
     double c[6];
     quintic_basis(s, c);
     const Mat H = c[1] * V_[j] + c[2] * A_[j] + c[3] * F_[j] + c[4] * E_[j] + c[5] * D_[j];
-    return so_ ? Mat(g_[j] * so::exp_skew(H)) : Mat(g_[j] + H);
+    return so_ ? Mat(g_[j] * so::exp_skew(H)) : M_->exp(g_[j], H);
   }
 
  protected:
@@ -187,14 +188,15 @@ class GridHermiteCurve final : public Taylor2Curve {
     quintic_basis(s, c);
     const MatT2 H = to_taylor2(V_[j]) * c[1] + to_taylor2(A_[j]) * c[2] + to_taylor2(F_[j]) * c[3] +
                     to_taylor2(E_[j]) * c[4] + to_taylor2(D_[j]) * c[5];
-    return so_ ? MatT2(to_taylor2(g_[j]) * so::exp_skew(H)) : MatT2(to_taylor2(g_[j]) + H);
+    return so_ ? MatT2(to_taylor2(g_[j]) * so::exp_skew(H)) : M_->exp(to_taylor2(g_[j]), H);
   }
 
  private:
   int intervals() const { return static_cast<int>(g_.size()) - 1; }
   int alg_rows() const { return M_->rows(); }
   int alg_cols() const { return M_->cols(); }
-  Mat log_alg(const Mat& x, const Mat& y) const { return M_->to_algebra(x, M_->log(x, y)); }
+  /// Normal coordinates of y at x: in the algebra on SO(n), Log_x y elsewhere.
+  Mat log_alg(const Mat& x, const Mat& y) const { return so_ ? M_->to_algebra(x, M_->log(x, y)) : M_->log(x, y); }
 
   /// Interval index and local parameter s in [0, 1]; at a grid time, side
   /// picks the interval. No extrapolation.
@@ -298,6 +300,7 @@ class RiemannianCubic : public Method {
                                grid[j].data(), grid[j + 1].data());
     // Mg = N K >= 2, so there is at least one free grid point.
     const ceres_detail::SolveReport rep = ceres_detail::solve_least_squares(problem, settings, &sol.trace);
+    ceres_detail::check_solve(problem, rep, name());
     for (int j = 0; j <= Mg; ++j)
       if (j % K != 0) grid[j] = M.project_point(grid[j]);  // the rounding drift of the Plus steps
 

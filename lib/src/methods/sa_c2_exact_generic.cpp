@@ -38,26 +38,7 @@ using J = ceres::Jet<double, kChunk>;
 using T2J = Taylor2T<J>;
 using T2D = Taylor2;
 
-/// The linear maps of coordinates at p: ambient = B c, c = C ambient.
-struct Frame {
-  Mat B;  ///< ambient (rows*cols) x dim
-  Mat C;  ///< dim x ambient
-};
-
-Frame frame_at(const Manifold& M, const Mat& p) {
-  const int d = M.dim(), a = M.rows() * M.cols();
-  Frame f{Mat(a, d), Mat(d, a)};
-  for (int k = 0; k < d; ++k) {
-    const Mat v = M.from_coordinates(p, Eigen::VectorXd::Unit(d, k));
-    f.B.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), a);
-  }
-  for (int k = 0; k < a; ++k) {
-    Mat e = Mat::Zero(M.rows(), M.cols());
-    e.data()[k] = 1.0;
-    f.C.col(k) = M.to_coordinates(p, e);
-  }
-  return f;
-}
+using Frame = TangentFrame;
 
 template <typename S>
 MatX<S> lift(const Mat& m) {
@@ -153,7 +134,7 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
   const Geo<Taylor2T<J>> gjt(sizes);
   const int N = static_cast<int>(R.size()) - 1, n = N - 1, d = M.dim();
   std::vector<Frame> F(R.size());
-  for (int j = 1; j <= n; ++j) F[static_cast<std::size_t>(j)] = frame_at(M, R[static_cast<std::size_t>(j)]);
+  for (int j = 1; j <= n; ++j) F[static_cast<std::size_t>(j)] = tangent_frame(M, R[static_cast<std::size_t>(j)]);
   out.r.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(d));
   if (jacobian) {
     out.lower.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(d, d));

@@ -1,7 +1,7 @@
-// SO(n) as a ceres::Manifold (see ceres_methods.hpp for the conventions):
-// column-major n x n ambient blocks, right perturbation R exp(hat(delta)),
-// hat/vee in a Frobenius-orthonormal basis of so(n), analytic Jacobians at
-// delta = 0. No automatic differentiation here.
+// The ceres::Manifolds of ceres_methods.hpp: SO(n) with analytic
+// Jacobians (column-major n x n ambient blocks, right perturbation
+// R exp(hat(delta)), hat/vee those of SpecialOrthogonal), and any other
+// space through its runtime Manifold. No automatic differentiation here.
 #include <cmath>
 #include <sstream>
 
@@ -19,56 +19,24 @@
 namespace riembez {
 
 namespace {
-constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
-}
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using SO = SpecialOrthogonal<double>;
+}  // namespace
 
 SpecialOrthogonalManifold::SpecialOrthogonalManifold(int n) : n_(n) {
   if (n < 2) throw MethodError("SpecialOrthogonalManifold: need n >= 2, got " + std::to_string(n));
 }
 
-std::pair<int, int> SpecialOrthogonalManifold::pair_of(int n, int k) {
-  for (int i = 0; i < n; ++i) {
-    const int row = n - 1 - i;  // pairs (i, i+1..n-1)
-    if (k < row) return {i, i + 1 + k};
-    k -= row;
-  }
-  throw MethodError("SpecialOrthogonalManifold: basis index out of range");
-}
-
-Mat SpecialOrthogonalManifold::hat(int n, const Eigen::VectorXd& delta) {
-  Mat W = Mat::Zero(n, n);
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j, ++k) {
-      W(j, i) = delta(k) * kInvSqrt2;
-      W(i, j) = -delta(k) * kInvSqrt2;
-    }
-  return W;
-}
-
-Eigen::VectorXd SpecialOrthogonalManifold::vee(const Mat& W) {
-  const int n = static_cast<int>(W.rows());
-  Eigen::VectorXd v(n * (n - 1) / 2);
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j, ++k) v(k) = (W(j, i) - W(i, j)) * kInvSqrt2;
-  return v;
-}
-
 Mat SpecialOrthogonalManifold::tangent_basis(const Mat& R) {
   const int n = static_cast<int>(R.rows());
   const int d = n * (n - 1) / 2;
-  Mat P = Mat::Zero(n * n, d);
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j, ++k) {
-      // R E_k = (R e_j e_i^T - R e_i e_j^T) / sqrt 2: column i of the result
-      // is R(:, j)/sqrt 2, column j is -R(:, i)/sqrt 2.
-      for (int r = 0; r < n; ++r) {
-        P(r + n * i, k) = R(r, j) * kInvSqrt2;
-        P(r + n * j, k) = -R(r, i) * kInvSqrt2;
-      }
-    }
+  Mat P(n * n, d);
+  for (int k = 0; k < d; ++k) {
+    // R E_k: E_k has one entry +-1/sqrt 2 per nonzero column, so the product
+    // is exact (a column of R, scaled).
+    const Mat RE = R * SO::hat(n, Eigen::VectorXd::Unit(d, k));
+    P.col(k) = Eigen::Map<const Eigen::VectorXd>(RE.data(), n * n);
+  }
   return P;
 }
 
@@ -76,13 +44,12 @@ bool SpecialOrthogonalManifold::Plus(const double* x, const double* delta, doubl
   const Eigen::Map<const Mat> R(x, n_, n_);
   const Eigen::Map<const Eigen::VectorXd> d(delta, TangentSize());
   Eigen::Map<Mat> out(x_plus_delta, n_, n_);
-  out = R * so::exp_skew(hat(n_, d));
+  out = R * so::exp_skew(SO::hat(n_, d));
   return out.allFinite();
 }
 
 bool SpecialOrthogonalManifold::PlusJacobian(const double* x, double* jacobian) const {
   const Eigen::Map<const Mat> R(x, n_, n_);
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::Map<RowMajor>(jacobian, AmbientSize(), TangentSize()) = tangent_basis(R);
   return true;
 }
@@ -91,17 +58,14 @@ bool SpecialOrthogonalManifold::RightMultiplyByPlusJacobian(const double* x, int
                                                             const double* ambient_matrix,
                                                             double* tangent_matrix) const {
   // (num_rows x n^2) * P, both row-major, without forming P: entry k of a
-  // row A is <A, R E_k> = (sum_r A(r, i) R(r, j) - A(r, j) R(r, i)) / sqrt 2,
-  // where A(r, c) = row[r + n c].
+  // row A is <A, R E_k>_F = vee(R^T A)_k = vee(G^T)_k with G = A^T R.
   const Eigen::Map<const Mat> R(x, n_, n_);
   const int amb = AmbientSize(), tan = TangentSize();
   for (int row = 0; row < num_rows; ++row) {
     const Eigen::Map<const Mat> A(ambient_matrix + static_cast<std::ptrdiff_t>(row) * amb, n_, n_);
-    const Mat G = A.transpose() * R;  // G(c, c') = sum_r A(r, c) R(r, c')
-    double* out = tangent_matrix + static_cast<std::ptrdiff_t>(row) * tan;
-    int k = 0;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i + 1; j < n_; ++j, ++k) out[k] = (G(i, j) - G(j, i)) * kInvSqrt2;
+    const Mat G = A.transpose() * R;
+    Eigen::Map<Eigen::VectorXd>(tangent_matrix + static_cast<std::ptrdiff_t>(row) * tan, tan) =
+        SO::vee(Mat(G.transpose()));
   }
   return true;
 }
@@ -110,8 +74,8 @@ bool SpecialOrthogonalManifold::Minus(const double* y, const double* x, double* 
   const Eigen::Map<const Mat> R2(y, n_, n_), R1(x, n_, n_);
   try {
     const Mat W = so::log_rotation(Mat(R1.transpose() * R2));
-    Eigen::Map<Eigen::VectorXd>(y_minus_x, TangentSize()) = vee(W);
-  } catch (const Error&) {
+    Eigen::Map<Eigen::VectorXd>(y_minus_x, TangentSize()) = SO::vee(W);
+  } catch (const CutLocusError&) {
     return false;  // cut locus: the difference is not unique
   }
   return Eigen::Map<Eigen::VectorXd>(y_minus_x, TangentSize()).allFinite();
@@ -119,8 +83,46 @@ bool SpecialOrthogonalManifold::Minus(const double* y, const double* x, double* 
 
 bool SpecialOrthogonalManifold::MinusJacobian(const double* x, double* jacobian) const {
   const Eigen::Map<const Mat> R(x, n_, n_);
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::Map<RowMajor>(jacobian, TangentSize(), AmbientSize()) = tangent_basis(R).transpose();
+  return true;
+}
+
+bool GeometryManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
+  const Eigen::Map<const Mat> X(x, M_.rows(), M_.cols());
+  const Eigen::Map<const Eigen::VectorXd> d(delta, TangentSize());
+  Eigen::Map<Mat> out(x_plus_delta, M_.rows(), M_.cols());
+  try {
+    const Mat P(X);
+    out = M_.exp(P, M_.from_coordinates(P, d));
+  } catch (const InvalidPointError&) {
+    return false;  // e.g. an SPD step so long that the result is not positive definite in doubles
+  }
+  return out.allFinite();
+}
+
+bool GeometryManifold::PlusJacobian(const double* x, double* jacobian) const {
+  const Mat X = Eigen::Map<const Mat>(x, M_.rows(), M_.cols());
+  Eigen::Map<RowMajor>(jacobian, AmbientSize(), TangentSize()) = tangent_frame(M_, X).B;
+  return true;
+}
+
+bool GeometryManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
+  const Mat Y = Eigen::Map<const Mat>(y, M_.rows(), M_.cols());
+  const Mat X = Eigen::Map<const Mat>(x, M_.rows(), M_.cols());
+  Eigen::Map<Eigen::VectorXd> out(y_minus_x, TangentSize());
+  try {
+    out = M_.to_coordinates(X, M_.log(X, Y));
+  } catch (const CutLocusError&) {
+    return false;
+  } catch (const InvalidPointError&) {
+    return false;
+  }
+  return out.allFinite();
+}
+
+bool GeometryManifold::MinusJacobian(const double* x, double* jacobian) const {
+  const Mat X = Eigen::Map<const Mat>(x, M_.rows(), M_.cols());
+  Eigen::Map<RowMajor>(jacobian, TangentSize(), AmbientSize()) = tangent_frame(M_, X).C;
   return true;
 }
 
@@ -128,12 +130,23 @@ std::unique_ptr<ceres::Manifold> make_ceres_manifold(const Manifold& M) {
   if (M.is<SpecialOrthogonal>()) return std::make_unique<SpecialOrthogonalManifold>(M.rows());
   if (M.is<Euclidean>())
     return std::make_unique<ceres::EuclideanManifold<ceres::DYNAMIC>>(M.rows());
-  throw MethodError("no ceres::Manifold for " + M.name() + " (SO(n) and R^m only)");
+  return std::make_unique<GeometryManifold>(M);
+}
+
+TangentFrame ceres_tangent_frame(const Manifold& M, const Mat& X) {
+  if (M.is<SpecialOrthogonal>()) {
+    Mat P = SpecialOrthogonalManifold::tangent_basis(X);
+    Mat C = P.transpose();
+    return {std::move(P), std::move(C)};
+  }
+  if (M.is<Euclidean>()) {
+    const Mat I = Mat::Identity(M.rows(), M.rows());
+    return {I, I};
+  }
+  return tangent_frame(M, X);
 }
 
 namespace ceres_detail {
-
-int tangent_dim(const Manifold& M) { return M.dim(); }
 
 SolverSettings read_solver_settings(const Options& o, const SolverSettings& d) {
   SolverSettings s;

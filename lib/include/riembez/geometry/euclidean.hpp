@@ -55,7 +55,7 @@ class Euclidean {
   Tangent covariant_acceleration(const Point&, const Tangent&, const MatX<S>& a) const { return a; }
   double injectivity_radius() const { return std::numeric_limits<double>::infinity(); }
   double injectivity_fraction(const Mat&, const Mat&) const { return 0.0; }
-  Eigen::VectorXd to_coordinates(const Mat&, const Mat& v) const { return v.col(0); }
+  VecX<S> to_coordinates(const Point&, const Tangent& v) const { return v.col(0); }
   Mat from_coordinates(const Mat&, const Eigen::VectorXd& c) const { return c; }
 
   Mat project_point(const Mat& x) const { return x; }

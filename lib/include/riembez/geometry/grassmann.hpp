@@ -130,9 +130,9 @@ class Grassmann {
   /// Coordinates (column-major) of B = Yperp^T D, where [Y Yperp] is the
   /// full Householder QR factor of Y with its first k columns' signs matched
   /// to Y (so the basis depends on Y only).
-  Eigen::VectorXd to_coordinates(const Mat& Y, const Mat& D) const {
-    const Mat B = complement(Y).transpose() * D;
-    return Eigen::Map<const Eigen::VectorXd>(B.data(), B.size());
+  VecX<S> to_coordinates(const Point& Y, const Tangent& D) const {
+    const MatX<S> B = complement(Y).transpose() * D;
+    return Eigen::Map<const VecX<S>>(B.data(), B.size());
   }
   Mat from_coordinates(const Mat& Y, const Eigen::VectorXd& c) const {
     return complement(Y) * Eigen::Map<const Mat>(c.data(), n_ - k_, k_);
@@ -202,9 +202,13 @@ class Grassmann {
     return T * acc * S(std::ldexp(1.0, m));
   }
 
-  Mat complement(const Mat& Y) const {
-    Eigen::HouseholderQR<Mat> qr(Y);
-    const Mat Q = qr.householderQ();
+  /// An orthonormal basis of the complement of span(Y): the last n - k
+  /// columns of the Householder QR's Q, smooth in Y away from the sign
+  /// switches of the reflections (the residuals differentiate through it).
+  template <typename T>
+  MatX<T> complement(const MatX<T>& Y) const {
+    Eigen::HouseholderQR<MatX<T>> qr(Y);
+    const MatX<T> Q = qr.householderQ();
     return Q.rightCols(n_ - k_);
   }
 

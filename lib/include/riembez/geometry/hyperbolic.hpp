@@ -96,9 +96,9 @@ class Hyperbolic {
   double injectivity_radius() const { return std::numeric_limits<double>::infinity(); }
   double injectivity_fraction(const Mat&, const Mat&) const { return 0.0; }
 
-  Eigen::VectorXd to_coordinates(const Mat& p, const Mat& v) const {
-    Eigen::VectorXd c(d_);
-    for (int i = 0; i < d_; ++i) c(i) = Hyperbolic<double>::mink(boost_column(p, i + 1), v);
+  VecX<S> to_coordinates(const Point& p, const Tangent& v) const {
+    VecX<S> c(d_);
+    for (int i = 0; i < d_; ++i) c(i) = mink(boost_column(p, i + 1), v);
     return c;
   }
   Mat from_coordinates(const Mat& p, const Eigen::VectorXd& c) const {
@@ -140,8 +140,9 @@ class Hyperbolic {
   }
   /// Column j (1..d) of the boost B(p) with B e_0 = p:
   /// (p_j, e_j + p_bar p_j / (1 + p_0)) with p_bar = (p_1..p_d).
-  static Mat boost_column(const Mat& p, int j) {
-    Mat c = p * (p(j, 0) / (1.0 + p(0, 0)));
+  template <typename T>
+  static MatX<T> boost_column(const MatX<T>& p, int j) {
+    MatX<T> c = p * (p(j, 0) / (1.0 + p(0, 0)));
     c(0, 0) = p(j, 0);
     c(j, 0) += 1.0;
     return c;

@@ -13,3 +13,14 @@ struct ScalarValue<ceres::Jet<T, N>> {
   static double get(const ceres::Jet<T, N>& x) { return ScalarValue<T>::get(x.a); }
 };
 }  // namespace riembez
+
+namespace ceres {
+/// asinh for Jets (H^d's log and distance use it): Ceres 2.1 (Debian 12)
+/// has none. d asinh(a) = da / sqrt(1 + a^2).
+template <typename T, int N>
+inline Jet<T, N> asinh(const Jet<T, N>& f) {
+  using std::asinh;
+  using std::sqrt;
+  return Jet<T, N>(asinh(f.a), f.v / sqrt(T(1.0) + f.a * f.a));
+}
+}  // namespace ceres

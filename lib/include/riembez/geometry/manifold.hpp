@@ -32,6 +32,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "riembez/core/random.hpp"
 #include "riembez/core/taylor2.hpp"
@@ -120,12 +121,26 @@ class Manifold {
 
 using ManifoldPtr = std::shared_ptr<const Manifold>;
 
+/// The coordinate maps at p as matrices on the column-major ambient vector:
+/// B (ambient x dim), column k = from_coordinates(p, e_k), and C (dim x
+/// ambient), column a = to_coordinates(p, project_tangent(p, e_a)). C B = I,
+/// and C is the left inverse that vanishes on the normal space: the
+/// Jacobian of "ambient perturbation -> tangent coordinates".
+struct TangentFrame {
+  Mat B;
+  Mat C;
+};
+TangentFrame tangent_frame(const Manifold& M, const Mat& p);
+
 /// From a spec: "SO(3)", "R^2", "S^2", "SPD(3)", "Gr(4,2)", "H^2" (spaces,
 /// case and the punctuation are not significant: "so3", "r2" work too).
 /// Throws InputError naming the spec and the known forms.
 ManifoldPtr make_manifold(const std::string& spec);
 /// The spec forms of every geometry of the type list ("SO(n)", "S^d", ...).
 std::vector<std::string> manifold_spec_forms();
+/// For every form, the specs of its small valid sizes (1..5; Gr(n,k) with
+/// k < n <= 5): what `riembez methods` probes to say where a method runs.
+std::vector<std::pair<std::string, std::vector<std::string>>> manifold_probe_specs();
 /// SO(n), n >= 2, and R^m, m >= 1 (shorthands for make_manifold).
 ManifoldPtr make_special_orthogonal(int n);
 ManifoldPtr make_euclidean(int m);

@@ -32,6 +32,8 @@ namespace riembez {
 template <typename S>
 using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 using Mat = MatX<double>;
+template <typename S>
+using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 using MatT2 = MatX<Taylor2>;
 
 /// Value part of a matrix of any supported scalar.

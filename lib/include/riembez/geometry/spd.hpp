@@ -111,13 +111,13 @@ class SymmetricPositiveDefinite {
   double injectivity_radius() const { return std::numeric_limits<double>::infinity(); }
   double injectivity_fraction(const Mat&, const Mat&) const { return 0.0; }
 
-  Eigen::VectorXd to_coordinates(const Mat& P, const Mat& V) const {
-    const Mat W = whiten(cholesky(P), matfun::sym(V));
-    Eigen::VectorXd c(dim());
+  VecX<S> to_coordinates(const Point& P, const Tangent& V) const {
+    const MatX<S> W = whiten(cholesky(P), matfun::sym(V));
+    VecX<S> c(dim());
     int k = 0;
     for (int i = 0; i < n_; ++i) c(k++) = W(i, i);
     for (int i = 0; i < n_; ++i)
-      for (int j = i + 1; j < n_; ++j) c(k++) = std::sqrt(2.0) * W(i, j);
+      for (int j = i + 1; j < n_; ++j) c(k++) = W(i, j) * std::sqrt(2.0);
     return c;
   }
   Mat from_coordinates(const Mat& P, const Eigen::VectorXd& c) const {

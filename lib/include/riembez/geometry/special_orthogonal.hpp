@@ -109,26 +109,41 @@ class SpecialOrthogonal {
     return angle / so::kPi;
   }
 
-  /// Coordinates in the orthonormal basis R (e_ij - e_ji)/sqrt(2), i < j,
-  /// pairs in row-major order.
-  Eigen::VectorXd to_coordinates(const Mat& R, const Mat& H) const {
-    const Mat W = R.transpose() * H;
-    Eigen::VectorXd c(dim());
+  /// Coordinates in the orthonormal basis R E_k of T_R, with
+  ///     E_k = (e_j e_i^T - e_i e_j^T) / sqrt(2)   (E_k(j, i) = +1/sqrt 2)
+  /// for the pairs (i, j), i < j, in lexicographic order ((0,1), (0,2), ...,
+  /// (0,n-1), (1,2), ...): the one basis of so(n) in riembez (the Ceres
+  /// manifold of SO(n) perturbs along it). Orthonormal for the Frobenius
+  /// metric. SO(2): c = sqrt(2) theta, theta the counter-clockwise angle;
+  /// SO(3): c = sqrt(2) (w_z, -w_y, w_x) for Omega = hat3(w).
+  /// Scalar-generic: the Ceres residuals take coordinates at points that
+  /// carry derivatives.
+  VecX<S> to_coordinates(const Point& R, const Tangent& H) const { return vee(Point(R.transpose() * H)); }
+  Mat from_coordinates(const Mat& R, const Eigen::VectorXd& c) const { return R * SpecialOrthogonal<double>::hat(n_, c); }
+  /// c_k = scale <E_k, W>_F = (W(j, i) - W(i, j)) (scale / sqrt 2): the
+  /// coordinates of the skew part of any square W (scale folded into the
+  /// constant, so that a scaled residual rounds once).
+  static VecX<S> vee(const MatX<S>& W, double scale = 1.0) {
+    const int n = static_cast<int>(W.rows());
+    const double f = scale * kInvSqrt2;
+    VecX<S> c(n * (n - 1) / 2);
     int k = 0;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i + 1; j < n_; ++j) c(k++) = (W(i, j) - W(j, i)) / std::sqrt(2.0);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) c(k++) = (W(j, i) - W(i, j)) * f;
     return c;
   }
-  Mat from_coordinates(const Mat& R, const Eigen::VectorXd& c) const {
-    Mat W = Mat::Zero(n_, n_);
+  /// sum_k c_k E_k.
+  static MatX<S> hat(int n, const VecX<S>& c) {
+    MatX<S> W = MatX<S>::Zero(n, n);
     int k = 0;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i + 1; j < n_; ++j, ++k) {
-        W(i, j) = c(k) / std::sqrt(2.0);
-        W(j, i) = -W(i, j);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j, ++k) {
+        W(j, i) = c(k) * kInvSqrt2;
+        W(i, j) = -W(j, i);
       }
-    return R * W;
+    return W;
   }
+  static constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
 
   /// The nearest rotation: the orthogonal polar factor, det fixed to +1.
   Mat project_point(const Mat& x) const {

@@ -110,14 +110,14 @@ class Sphere {
   double injectivity_radius() const { return so::kPi; }
   double injectivity_fraction(const Mat& p, const Mat& v) const { return project_tangent(p, v).norm() / so::kPi; }
 
-  Eigen::VectorXd to_coordinates(const Mat& p, const Mat& v) const {
-    return householder(p, v).tail(d_);
+  VecX<S> to_coordinates(const Point& p, const Tangent& v) const {
+    return householder<S>(p, v.col(0)).tail(d_);
   }
   Mat from_coordinates(const Mat& p, const Eigen::VectorXd& c) const {
     Eigen::VectorXd x(d_ + 1);
     x(0) = 0.0;
     x.tail(d_) = c;
-    return householder(p, x);
+    return householder<double>(p, x);
   }
 
   Mat project_point(const Mat& x) const { return x / x.norm(); }
@@ -141,10 +141,11 @@ class Sphere {
   /// H x for the Householder reflection H = I - 2 u u^T / u^T u,
   /// u = p + sign(p_0) e_0, which maps e_0 to -sign(p_0) p; H is symmetric
   /// and orthogonal, so its columns 1..d span T_p orthonormally.
-  static Eigen::VectorXd householder(const Mat& p, const Eigen::VectorXd& x) {
-    Eigen::VectorXd u = p.col(0);
-    u(0) += p(0, 0) >= 0.0 ? 1.0 : -1.0;
-    return x - u * (2.0 * u.dot(x) / u.squaredNorm());
+  template <typename T>
+  static VecX<T> householder(const MatX<T>& p, const VecX<T>& x) {
+    VecX<T> u = p.col(0);
+    u(0) += value_of(p(0, 0)) >= 0.0 ? 1.0 : -1.0;
+    return x - u * (T(2.0) * u.dot(x) / u.squaredNorm());
   }
 
   int d_;

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
-/// The two Ceres-based methods and the ceres::Manifold of SO(n) they use.
+/// The two Ceres-based methods and the ceres::Manifolds they use, on every
+/// space of the type list.
 ///
 ///  - `msa-ceres` (msa_ceres.cpp): the full Riemannian minimum mean square
 ///    acceleration C1 composite Bezier. The paper's segment structure
 ///    (quadratic first and last segment, cubics inside) and C1 ties
 ///    (ERRATA 9); the free control points Z_1^-, ..., Z_{N-1}^- are optimised
-///    by Levenberg-Marquardt on a product of SO(n) (one parameter block each),
+///    by Levenberg-Marquardt on a product of copies of the space (one
+///    parameter block each),
 ///    minimising the discretised covariant acceleration of the curve itself
 ///    (by default exact at Gauss-Legendre nodes), started from `sa-c1`
 ///    (paper Algorithm 1); never returns a curve of higher msa than its start.
@@ -16,21 +18,24 @@
 ///    minimising the same discrete acceleration; its Solution.curve is a
 ///    C2 piecewise quintic Hermite in normal coordinates through the grid.
 ///
-/// Discrete acceleration (Boumal & Absil 2011), left-trivialised: on a grid
-/// g_0, ..., g_M with step h,
-///     a_j = [ log(g_j^T g_{j+1}) + log(g_j^T g_{j-1}) ] / h^2
-///         = [ l_j - l_{j-1} ] / h^2,     l_j = log(g_j^T g_{j+1}),
-/// (the two forms agree because log(X^T) = -log(X) for the principal log),
-/// and |g_j a_j|_F = |a_j|_F is the covariant acceleration's norm to O(h^2).
-/// On R^m, a_j = (x_{j+1} - 2 x_j + x_{j-1}) / h^2. The residual of sample j
-/// is sqrt(w_j h) vee(a_j), vee the orthonormal coordinates below, so that
-/// sum |r_j|^2 = sum_j w_j h |a_j|_F^2 approximates int |D_t gamma'|_F^2 dt.
+/// Discrete acceleration (Boumal & Absil 2011): on a grid g_0, ..., g_M
+/// with step h,
+///     a_j = [ Log_{g_j} g_{j+1} + Log_{g_j} g_{j-1} ] / h^2   in T_{g_j},
+/// whose norm is the covariant acceleration's to O(h^2). On SO(n) it is
+/// computed left-trivialised, a_j = [ l_j - l_{j-1} ] / h^2 with
+/// l_j = log(g_j^T g_{j+1}) (the same vector, as log(X^T) = -log(X) for the
+/// principal log); on R^m, a_j = (x_{j+1} - 2 x_j + x_{j-1}) / h^2. The
+/// residual of sample j is sqrt(w_j h) times the orthonormal coordinates of
+/// a_j at g_j (Manifold::to_coordinates; on SO(n) SpecialOrthogonal::vee of
+/// the algebra element), so that sum |r_j|^2 = sum_j w_j h |a_j|^2
+/// approximates int |D_t gamma'|^2 dt in the space's metric.
 ///
 /// msa-ceres integrates per segment (each residual depends on one segment's
 /// control points: block-tridiagonal normal equations), by default with the
 /// EXACT covariant acceleration at K Gauss-Legendre nodes (second-order
-/// forward-mode in u through the de Casteljau; exact on flat spaces,
-/// spectrally accurate on SO(n)), optionally ("fd") with the geodesic finite
+/// forward-mode in u through the de Casteljau, then the space's
+/// covariant_acceleration of that ambient jet; exact on flat spaces,
+/// spectrally accurate on curved ones), optionally ("fd") with the geodesic finite
 /// differences above on K+1 samples per segment, not across the knots where
 /// the C1 composite's acceleration jumps (see msa_ceres.cpp for why "gauss"
 /// is the default: the O(h^2) bias of "fd" exceeds the gain over sa-c1).
@@ -66,8 +71,10 @@
 ///                     start_is_sa_c1 = 1), msa_optimised (the optimised
 ///                     curve's msa, also when it was rejected), iterations,
 ///                     converged, returned_start, start_is_sa_c1,
-///                     samples_per_segment. Status always "ok": a failed or
-///                     worse optimisation returns the start (with a note).
+///                     samples_per_segment. Status "ok" when Ceres
+///                     converged (a worse optimum returns the start, with
+///                     returned_start = 1 and a note); "not_converged" when
+///                     Ceres failed or hit its iteration cap.
 ///   riemannian-cubic: msa_discrete, msa_discrete_start, iterations,
 ///                     converged, start_is_sa_c1, points_per_segment. Status
 ///                     "not_converged" unless Ceres reports CONVERGENCE.
@@ -82,7 +89,9 @@
 /// Cost: linear in N (sparse normal equations; measured exponent ~1.0 for
 /// N = 10..640 on SO(3)). On SO(n), n >= 4, the Jets go through the Pade
 /// exp and the Cayley / inverse-scaling-and-squaring log on dynamic-size
-/// matrices: ~15x (n = 4) and ~50x (n = 5) the SO(3) time per Jacobian.
+/// matrices: ~15x (n = 4) and ~50x (n = 5) the SO(3) time per Jacobian; on
+/// SPD(n) and Gr(n,k) through the Pade exp and the inverse scaling and
+/// squaring log on Jets as well.
 #include <memory>
 #include <string>
 #include <utility>
@@ -102,24 +111,19 @@ class Problem;
 namespace riembez {
 
 
-/// SO(n), n >= 2, as a ceres::Manifold (so_manifold_ceres.cpp).
-///
-/// Ambient parameterisation: the n x n rotation matrix R stored COLUMN-MAJOR
-/// (x[i + n j] = R(i, j)), the memory layout of Eigen's default matrices, so
-/// a riembez Mat's data() is a parameter block as it stands.
-///
-/// Tangent coordinates: delta in R^d, d = n(n-1)/2, with right perturbation
+/// The ceres::Manifolds (so_manifold_ceres.cpp). Ambient parameterisation:
+/// a point's matrix stored COLUMN-MAJOR (x[i + rows j] = X(i, j)), the
+/// memory layout of Eigen's default matrices, so a riembez Mat's data() is a
+/// parameter block as it stands. Tangent coordinates: the space's own
+/// orthonormal coordinates (Manifold::to_coordinates), so the step norms,
+/// gradients and residual norms Ceres reports are in the space's metric.
+
+/// SO(n), n >= 2: the fast path. Right perturbation
 ///     Plus(R, delta) = R exp(hat(delta)),   Minus(R2, R1) = vee(log(R1^T R2)),
-///     hat(delta) = sum_k delta_k E_k,
-/// E_k for the pairs (i, j), i < j, in lexicographic order
-/// ((0,1), (0,2), ..., (0,n-1), (1,2), ...):
-///     E_k = (e_j e_i^T - e_i e_j^T) / sqrt(2)   (E_k(j, i) = +1/sqrt 2).
-/// The basis is ORTHONORMAL for the paper's Frobenius metric (ERRATA 8):
-/// |hat(delta)|_F = |delta|, <hat(a), hat(b)>_F = a . b, and
-/// vee(W)_k = <E_k, W>_F = (W(j,i) - W(i,j)) / sqrt(2). So the step norms,
-/// gradients and residual norms Ceres reports are Frobenius quantities. For
-/// SO(2), delta = sqrt(2) theta (theta the counter-clockwise angle); for
-/// SO(3), delta = sqrt(2) (w_z, -w_y, w_x) with W = hat3(w).
+/// hat and vee those of SpecialOrthogonal (the basis E_k documented there:
+/// Frobenius-orthonormal, so for SO(2) delta = sqrt(2) theta, theta the
+/// counter-clockwise angle, and for SO(3) delta = sqrt(2) (w_z, -w_y, w_x)
+/// with W = hat3(w)).
 ///
 /// Jacobians at delta = 0 (analytic): PlusJacobian is the n^2 x d matrix P
 /// with column k = vec(R E_k) (Ceres layout: row-major); MinusJacobian is
@@ -140,12 +144,6 @@ class SpecialOrthogonalManifold final : public ceres::Manifold {
   bool Minus(const double* y, const double* x, double* y_minus_x) const override;
   bool MinusJacobian(const double* x, double* jacobian) const override;
 
-  /// hat: R^d -> so(n) and vee: so(n) -> R^d in the basis above (vee takes
-  /// the skew part of any square matrix).
-  static Mat hat(int n, const Eigen::VectorXd& delta);
-  static Eigen::VectorXd vee(const Mat& W);
-  /// The pair (i, j), i < j, of basis element k.
-  static std::pair<int, int> pair_of(int n, int k);
   /// P(R): n^2 x d, column k = vec(R E_k) (column-major vec). Orthonormal
   /// columns for orthogonal R.
   static Mat tangent_basis(const Mat& R);
@@ -154,17 +152,41 @@ class SpecialOrthogonalManifold final : public ceres::Manifold {
   int n_;
 };
 
+/// Any other space, through its runtime Manifold:
+///     Plus(X, delta) = Exp_X(from_coordinates(X, delta)),
+///     Minus(Y, X) = to_coordinates(X, Log_X(Y)),
+/// PlusJacobian = B(X) and MinusJacobian = C(X) of tangent_frame (exact at
+/// delta = 0: d/d delta Exp_X(B delta) = B; C B = I). Minus across the cut
+/// locus, and a Plus whose point is not valid, return false (Ceres rejects
+/// the step). Holds a reference: the Manifold must outlive it.
+class GeometryManifold final : public ceres::Manifold {
+ public:
+  explicit GeometryManifold(const riembez::Manifold& M) : M_(M) {}
+  int AmbientSize() const override { return M_.rows() * M_.cols(); }
+  int TangentSize() const override { return M_.dim(); }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
+  bool PlusJacobian(const double* x, double* jacobian) const override;
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override;
+  bool MinusJacobian(const double* x, double* jacobian) const override;
+
+ private:
+  const riembez::Manifold& M_;
+};
+
 /// The ceres::Manifold for points of `M`: SpecialOrthogonalManifold for SO(n),
-/// ceres::EuclideanManifold of size m for R^m. Throws MethodError otherwise.
+/// ceres::EuclideanManifold of size m for R^m, GeometryManifold otherwise
+/// (holding a reference to M).
 std::unique_ptr<ceres::Manifold> make_ceres_manifold(const Manifold& M);
+
+/// The maps between a block's tangent coordinates and its ambient entries
+/// that the cost functions use (tangent_frame, or P(R) and P(R)^T on SO(n),
+/// bit for bit the Jacobians of the ceres::Manifold above).
+TangentFrame ceres_tangent_frame(const Manifold& M, const Mat& X);
 
 /// Pieces shared by the two methods and exposed for the tests. All Ceres
 /// automatic differentiation (ceres::Jet through the scalar-generic
 /// geometry) is in msa_ceres.cpp, the only slow-to-compile file.
 namespace ceres_detail {
-
-/// Tangent coordinates of point blocks: d = n(n-1)/2 for SO(n), m for R^m.
-int tangent_dim(const Manifold& M);
 
 /// Solver settings read from the method options (keys max_iterations,
 /// function_tolerance, gradient_tolerance, parameter_tolerance, num_threads;
@@ -194,6 +216,13 @@ struct SolveReport {
 /// `trace` (iteration 0 = the start).
 SolveReport solve_least_squares(ceres::Problem& problem, const SolverSettings& settings,
                                 std::vector<IterationRecord>* trace);
+/// After a solve with the cost functions of this file: rethrows, as it was
+/// thrown, the first bug a cost function kept (anything but a cut locus:
+/// no exception may cross Ceres, so they keep it); and when Ceres failed
+/// with a cut locus among its evaluations, throws that CutLocusError with
+/// "<method>: Ceres failed (...) on the cut locus: " in front. A cut locus
+/// at a rejected trial step of a usable solve is routine and ignored.
+void check_solve(const ceres::Problem& problem, const SolveReport& rep, const std::string& method);
 /// sol.extra["msa_discrete_start"] = the report's start energy, or, when
 /// Ceres failed before evaluating the start (initial_cost -1), a note that
 /// it is unknown.
