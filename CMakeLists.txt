@@ -52,27 +52,6 @@ endif()
 # The library: every .cpp under lib/src is part of it (one file per method or
 # manifold, so adding one needs no CMake edit).
 file(GLOB_RECURSE RIEMBEZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/src/*.cpp)
-if(RIEMBEZ_FUZZ)
-  # clang 14 rejects a lambda that captures a structured binding, which C++17
-  # does not allow (GCC accepts it as an extension): config.cpp's merge() has
-  # one. The fuzz build compiles a copy with that capture spelled as an
-  # init-capture, the same code otherwise; once config.cpp is fixed the copy
-  # is not made and the file itself is compiled.
-  set(RIEMBEZ_CONFIG_CPP ${CMAKE_SOURCE_DIR}/lib/src/experiments/config.cpp)
-  file(READ ${RIEMBEZ_CONFIG_CPP} RIEMBEZ_CONFIG_TEXT)
-  set(RIEMBEZ_CAPTURE "[&](const auto& kv) { return kv.first == key; }")
-  string(FIND "${RIEMBEZ_CONFIG_TEXT}" "${RIEMBEZ_CAPTURE}" RIEMBEZ_CAPTURE_AT)
-  if(NOT RIEMBEZ_CAPTURE_AT EQUAL -1)
-    string(REPLACE "${RIEMBEZ_CAPTURE}" "[&key = key](const auto& kv) { return kv.first == key; }"
-      RIEMBEZ_CONFIG_TEXT "${RIEMBEZ_CONFIG_TEXT}")
-    set(RIEMBEZ_CONFIG_COPY ${CMAKE_BINARY_DIR}/clang14/config.cpp)
-    file(WRITE ${RIEMBEZ_CONFIG_COPY}.new "${RIEMBEZ_CONFIG_TEXT}")
-    configure_file(${RIEMBEZ_CONFIG_COPY}.new ${RIEMBEZ_CONFIG_COPY} COPYONLY)
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RIEMBEZ_CONFIG_CPP})
-    list(REMOVE_ITEM RIEMBEZ_SOURCES ${RIEMBEZ_CONFIG_CPP})
-    list(APPEND RIEMBEZ_SOURCES ${RIEMBEZ_CONFIG_COPY})
-  endif()
-endif()
 add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
 target_include_directories(riembez PUBLIC

@@ -79,7 +79,10 @@ CNode merge(const CNode& base, const CNode& over) {
   CNode out = base;
   out.loc = over.loc;
   for (std::size_t i = 0; i < over.map.size(); ++i) {
-    const auto& [key, value] = over.map[i];
+    const std::string& key = over.map[i].first;
+    const CNode& value = over.map[i].second;
+    // Named references, not a structured binding: C++17 does not let a lambda
+    // capture a structured binding (clang rejects it; GCC takes it as an extension).
     auto it = std::find_if(out.map.begin(), out.map.end(), [&](const auto& kv) { return kv.first == key; });
     if (value.kind == CNode::Kind::Null) {  // `key: null` (or `key: ~`) deletes the base's key
       if (it != out.map.end()) {
