@@ -1,20 +1,62 @@
 // Inputs found by the libFuzzer harnesses of fuzz/ (scripts/fuzz.sh), each
 // reduced to the lines that matter, and held to the harness's contract:
 // bad input is refused with a typed InputError, never an internal failure.
-#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/config.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/geometry/manifold.hpp"
 #include "riembez/methods/method.hpp"
+#include "test_support.hpp"
 
 namespace riembez {
 namespace {
+
+using ::testing::HasSubstr;
+
+struct CliResult {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+/// Runs `prefix` then the CLI with `args` (a /bin/sh command line; the
+/// temporary paths need no quoting) and returns its exit code and output.
+/// A regression that reads without end must fail the test, not exhaust the
+/// machine: the run is limited to 60 s and, outside the sanitizer builds
+/// (ASan reserves terabytes of address space at start), to 4 GiB of it.
+CliResult run_cli(const std::string& args, const testing::TempDir& tmp, const std::string& prefix = "") {
+#if defined(__SANITIZE_ADDRESS__)
+  const bool sanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  const bool sanitized = true;
+#else
+  const bool sanitized = false;
+#endif
+#else
+  const bool sanitized = false;
+#endif
+  const std::string log = tmp / "cli.log";
+  const std::string cmd = std::string(sanitized ? "" : "ulimit -v 4194304; ") + prefix + "timeout -k 5 60 " +
+                          RIEMBEZ_CLI + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::slurp(log)};
+  if (r.code == 124) ADD_FAILURE() << "timed out after 60 s: " << cmd;
+  return r;
+}
 
 // fuzz_data_csv: two points that each pass SPD(3)'s check_point (one with
 // an entry of 1.1e17 beside entries near 1), whose log the space cannot
@@ -44,15 +86,11 @@ TEST(FuzzRegressions, SpdPointsWhoseLogFailsAreAnInputErrorNamingTheLine) {
   }
 }
 
-// Found by fuzz_config; NOT FIXED: the fault is in
-// lib/src/experiments/config.cpp (reported to its owner). A config whose
-// text is not UTF-8 (here a Latin-1 e-acute in the description) parses, and
-// resolved_config_json then throws nlohmann's type_error 316, so
-// `riembez run` reports an internal failure (exit 1) for bad input. Disabled
-// so that the suite stays green until config.cpp refuses such text with an
-// InputError naming the line; enable it with that fix. fuzz/fuzz_config.cpp
-// skips non-UTF-8 inputs until then.
-TEST(FuzzRegressions, DISABLED_ConfigWithInvalidUtf8IsAnInputError) {
+// Found by fuzz_config: a config whose text is not UTF-8 (here a Latin-1
+// e-acute in the description) parsed, and resolved_config_json then threw
+// nlohmann's type_error 316, so `riembez run` called bad input an internal
+// failure (exit 1). The tree builder refuses it, naming the line and byte.
+TEST(FuzzRegressions, ConfigWithInvalidUtf8IsAnInputError) {
   const std::string text =
       "name: x\nmethods: [sa-c1]\ndescription: \"caf\xe9\"\ngenerator: random-walk\n"
       "grid: {N: [4], sigma: [0.5]}\n";
@@ -63,19 +101,108 @@ TEST(FuzzRegressions, DISABLED_ConfigWithInvalidUtf8IsAnInputError) {
     FAIL() << "expected an InputError for a config that is not UTF-8";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "latin1.yaml:3");
+    EXPECT_THAT(e.problem(), HasSubstr("not valid UTF-8: byte 18 of the line (0xE9"));
   }
+  // The same bytes in a comment: nothing reaches the JSON, but the file is
+  // still not UTF-8 text, and the check does not depend on where they are.
+  const std::string plain = "name: x\nmethods: [sa-c1]\ngenerator: random-walk\ngrid: {N: [4], sigma: [0.5]}\n";
+  EXPECT_NO_THROW((void)experiments::parse_config("# cafe\n" + plain, "comment.yaml"));
+  try {
+    (void)experiments::parse_config("# caf\xe9\n" + plain, "comment.yaml");
+    FAIL() << "expected an InputError for a comment that is not UTF-8";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "comment.yaml:1");
+  }
+  // Well-formed UTF-8 (2, 3 and 4 bytes) is taken as it is; a UTF-8
+  // encoded surrogate (ED A0 80) and an overlong '/' (C0 AF) are not UTF-8.
+  const std::string good = "name: x\nmethods: [sa-c1]\ndescription: \"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"\n"
+                           "generator: random-walk\ngrid: {N: [4], sigma: [0.5]}\n";
+  EXPECT_NO_THROW((void)experiments::resolved_config_json(experiments::parse_config(good, "good.yaml")));
+  for (const std::string& bad : {std::string("\xed\xa0\x80"), std::string("\xc0\xaf")}) {
+    std::string t = text;
+    t.replace(t.find('\xe9'), 1, bad);
+    EXPECT_THROW((void)experiments::parse_config(t, "bad.yaml"), InputError) << "bytes of " << bad.size();
+  }
+  // A YAML escape of a lone surrogate would decode to bytes a JSON writer
+  // refuses; yaml-cpp refuses it itself ("invalid unicode").
+  std::string escaped = text;
+  escaped.replace(escaped.find('\xe9'), 1, "\\ud800");
+  try {
+    (void)experiments::resolved_config_json(experiments::parse_config(escaped, "escape.yaml"));
+    FAIL() << "expected an InputError for the escape of a lone surrogate";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "escape.yaml:3");
+  }
+
+  // Through the CLI: exit 2, the file and line on stderr, nothing written.
+  testing::TempDir tmp("riembez-test-fuzz-regressions");
+  const std::string cfg = tmp.write("latin1.yaml", text);
+  const CliResult r = run_cli("run " + cfg + " --out " + (tmp / "out"), tmp);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(cfg + ":3: not valid UTF-8"));
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out"));
 }
 
-// Found while writing fuzz_config's seeds; NOT FIXED: config.cpp reads a
-// `base:` file with no size cap and no check of its kind, so `base: /dev/zero`
-// reads until memory runs out (std::bad_alloc, exit 1, after allocating
-// gigabytes). Disabled: today it would exhaust the test machine's memory.
-// Enable it once the base file is read like the data CSV (regular files or
-// pipes only, a size cap).
-TEST(FuzzRegressions, DISABLED_ConfigBaseThatIsADeviceIsAnInputError) {
-  const std::string text =
-      "base: /dev/zero\nname: x\nmethods: [sa-c1]\ngenerator: random-walk\ngrid: {N: [4], sigma: [0.5]}\n";
-  EXPECT_THROW((void)experiments::parse_config(text, "device.yaml"), InputError);
+// Found while writing fuzz_config's seeds: a `base:` file (and the data file
+// of a `generator: {kind: file}`) was read with no size cap and no check of
+// its kind, so `base: /dev/zero` read until memory ran out (std::bad_alloc,
+// exit 1, after allocating gigabytes), and a FIFO with no writer blocked
+// forever. Every file a config names must be a regular file within the
+// input cap; the config named on the command line may also be a pipe.
+TEST(FuzzRegressions, ConfigBaseThatIsADeviceIsAnInputError) {
+  testing::TempDir tmp("riembez-test-fuzz-regressions");
+  const std::string rest = "name: x\nmethods: [sa-c1]\ngenerator: random-walk\ngrid: {N: [4], sigma: [0.5]}\n";
+  // In process, only what cannot exhaust the machine if the check were lost:
+  // a directory (which read as an empty config before).
+  std::filesystem::create_directories(tmp / "dir");
+  try {
+    (void)experiments::parse_config("base: " + (tmp / "dir") + "\n" + rest, "dir.yaml");
+    FAIL() << "expected an InputError for a base that is a directory";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "dir.yaml:1");
+    EXPECT_THAT(e.problem(), HasSubstr("it is a directory, not a regular file"));
+  }
+
+  // The others through the CLI, each under run_cli's time and memory limits.
+  const std::string fifo = tmp / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // One byte over the default cap of 1 GiB, sparse: no disk, and refused
+  // from its size before a byte is read.
+  const std::string big = tmp / "big.yaml";
+  { std::ofstream(big) << "name: big\n"; }
+  std::filesystem::resize_file(big, io::kDefaultMaxInputBytes + 1);
+  struct Case {
+    std::string name, text, message;
+  };
+  const std::vector<Case> cases = {
+      {"base-device", "base: /dev/zero\n" + rest,
+       ":1: cannot read the base config '/dev/zero': it is a character device, not a regular file"},
+      {"base-fifo", "base: " + fifo + "\n" + rest,
+       ":1: cannot read the base config '" + fifo + "': it is a pipe, not a regular file"},
+      {"base-too-big", "base: " + big + "\n" + rest,
+       ":1: the base config '" + big + "' has 1073741825 bytes, more than the input cap of 1073741824"},
+      {"data-device",
+       "name: x\nmethods: [sa-c1]\ngenerator: {kind: file, path: /dev/zero}\n",
+       ":3: generator.path: cannot read the data file '/dev/zero': it is a character device, not a regular file"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string cfg = tmp.write(c.name + ".yaml", c.text);
+    const std::string out = tmp / ("out-" + c.name);
+    const CliResult r = run_cli("run " + cfg + " --out " + out, tmp);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(cfg + c.message));
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  // The config itself may come through a pipe, as <(...) gives it.
+  const std::string cfg = tmp.write("piped.yaml", "name: piped\nmethods: [sa-c1]\ngenerator: paper-fig1\n");
+  const CliResult piped = run_cli("run /dev/stdin --quiet --out " + (tmp / "piped") + " < " + cfg, tmp);
+  EXPECT_EQ(piped.code, 0) << piped.output;
+  EXPECT_TRUE(std::filesystem::exists(tmp / "piped/table.csv"));
+  const CliResult fifo_config =
+      run_cli("run " + fifo + " --quiet --out " + (tmp / "from-fifo"), tmp, "cat " + cfg + " > " + fifo + " & ");
+  EXPECT_EQ(fifo_config.code, 0) << fifo_config.output;
+  EXPECT_TRUE(std::filesystem::exists(tmp / "from-fifo/table.csv"));
 }
 
 // Found by fuzz_config: a YAML node that contains itself through an alias

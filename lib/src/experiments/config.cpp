@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -281,17 +280,19 @@ GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std
         ro.format = g.format;
         if (const CNode* v = n.find("t0")) ro.t0 = g.t0 = as_double(*v, sub(path, "t0"));
         if (const CNode* v = n.find("dt")) ro.dt = g.dt = as_double(*v, sub(path, "dt"));
-        std::ifstream in(g.file_path, std::ios::binary);
-        if (!in) fail(p->loc, sub(path, "path"), "cannot read the data file '" + g.file_path + "'");
-        std::ostringstream text;
-        text << in.rdbuf();
+        std::string text;
         try {
-          g.data = std::make_shared<const io::DataSet>(io::parse_data_csv(text.str(), g.file_path, ro));
+          text = detail::read_text(g.file_path, p->loc.str(), "the data file");
+        } catch (const InputError& e) {
+          fail(p->loc, sub(path, "path"), e.problem());
+        }
+        try {
+          g.data = std::make_shared<const io::DataSet>(io::parse_data_csv(text, g.file_path, ro));
         } catch (const InputError& e) {
           // The data file's own FILE:LINE is the precise place; say which config used it.
           throw InputError(e.where(), e.problem() + " (data of " + p->loc.str() + ")");
         }
-        g.file_hash = fnv1a64_hex(text.str());
+        g.file_hash = fnv1a64_hex(text);
         if (family != "SO") fail(n.loc, path, "the file generator reads rotations: it needs manifold: SO");
         break;
       }
@@ -627,7 +628,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
 }
 
 SweepConfig load_config(const std::string& path) {
-  return parse_config(detail::read_text(path, path), path);
+  return parse_config(detail::read_text(path, path, "the config", /*pipes=*/true), path);
 }
 
 SweepConfig smoke_variant(const SweepConfig& config) {

@@ -1,11 +1,17 @@
 // The YAML tree of a sweep config (config_tree.hpp).
 #include "config_tree.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,6 +30,62 @@ Loc mark_loc(const YAML::Mark& m, const std::string& file) {
 /// instead of expanding them all. No shipped config comes near either.
 constexpr std::size_t kMaxConfigNodes = 1000000;
 constexpr int kMaxConfigDepth = 64;
+
+/// The offset of the first byte of `s` that does not belong to a well-formed
+/// UTF-8 sequence, or npos. Strict, as the resolved JSON's writer
+/// (nlohmann::json) is: no overlong forms, no UTF-16 surrogates
+/// (U+D800-DFFF), nothing above U+10FFFF.
+std::size_t first_invalid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    // The sequence length, and the range of its second byte (which rules out
+    // the overlong forms, the surrogates and code points above U+10FFFF).
+    std::size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) len = 3, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC) len = 3;
+    else if (c == 0xED) len = 3, hi = 0x9F;
+    else if (c >= 0xEE && c <= 0xEF) len = 3;
+    else if (c == 0xF0) len = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else if (c == 0xF4) len = 4, hi = 0x8F;
+    else return i;
+    if (i + len > s.size()) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
+std::string hex_byte(char c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(c)));
+  return buf;
+}
+
+/// Refuses text that is not UTF-8, naming the line and the byte in it. A
+/// config's strings end up in the resolved JSON (meta.json, the hash), and a
+/// JSON writer cannot write bytes that are not UTF-8: such text must be an
+/// input error here, not an internal failure when the run starts.
+void require_utf8(const std::string& text, const std::string& file) {
+  const std::size_t at = first_invalid_utf8(text);
+  if (at == std::string::npos) return;
+  const std::size_t line_start = text.rfind('\n', at == 0 ? 0 : at - 1);
+  const std::size_t column = at - (line_start == std::string::npos || at == 0 ? 0 : line_start + 1) + 1;
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  throw InputError(Loc{file, line}.str(), "not valid UTF-8: byte " + std::to_string(column) + " of the line (" +
+                                               hex_byte(text[at]) + ", byte " + std::to_string(at + 1) +
+                                               " of the file); a config must be UTF-8 text (saved as Latin-1?)");
+}
 
 struct BuildBudget {
   std::size_t nodes = 0;
@@ -108,6 +170,7 @@ std::string dir_of(const std::string& path) {
 }
 
 CNode parse_yaml(const std::string& text, const std::string& source) {
+  require_utf8(text, source);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -123,12 +186,57 @@ CNode parse_yaml(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-std::string read_text(const std::string& path, const std::string& where) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where, "cannot read config file '" + path + "'");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+std::string read_text(const std::string& path, const std::string& where, const std::string& what, bool pipes,
+                      std::uint64_t max_bytes) {
+  const std::string name = what + " '" + path + "'";
+  // O_NONBLOCK: opening a FIFO that nobody writes to would otherwise wait
+  // for a writer before fstat could refuse it. It changes nothing for a
+  // regular file; a pipe that is accepted is made blocking again below.
+  int fd = -1;
+  do fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  while (fd < 0 && errno == EINTR);
+  if (fd < 0) throw InputError(where, "cannot read " + name + ": " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(where, "cannot read " + name + ": " + std::strerror(errno));
+  // Regular files only (a device such as /dev/zero never ends, a directory
+  // has no text); the config named on the command line may also be a pipe,
+  // so that process substitution, <(...), works.
+  const bool pipe = S_ISFIFO(st.st_mode);
+  if (!S_ISREG(st.st_mode) && !(pipes && pipe)) {
+    const std::string kind = S_ISDIR(st.st_mode)   ? "a directory"
+                             : S_ISCHR(st.st_mode) ? "a character device"
+                             : S_ISBLK(st.st_mode) ? "a block device"
+                             : pipe                ? "a pipe"
+                             : S_ISSOCK(st.st_mode) ? "a socket"
+                                                   : "not a regular file";
+    throw InputError(where, "cannot read " + name + ": it is " + kind + ", not a regular file");
+  }
+  if (pipe) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    throw InputError(where, name + " has " + std::to_string(st.st_size) + " bytes, more than the input cap of " +
+                                std::to_string(max_bytes));
+  std::string text;
+  std::vector<char> buf(std::size_t{1} << 16);
+  while (true) {
+    // Never more than max_bytes + 1 bytes: one past the cap proves the
+    // input is over it (a pipe, or a file that grew after fstat).
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), max_bytes + 1 - text.size()));
+    const ssize_t got = ::read(fd, buf.data(), want);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(where, "cannot read " + name + ": " + std::strerror(errno));
+    }
+    if (got == 0) break;
+    text.append(buf.data(), static_cast<std::size_t>(got));
+    if (text.size() > max_bytes)
+      throw InputError(where, name + " has more than " + std::to_string(max_bytes) +
+                                  " bytes, the input cap; stopped reading there");
+  }
+  return text;
 }
 
 /// `path` relative to the folder of `relative_to_file`, lexically normalised
@@ -164,7 +272,7 @@ CNode load_tree(const std::string& text, const std::string& source, std::vector<
   const std::string base_path = resolve_path(source, base->scalar);
   if (std::find(files.begin(), files.end(), base_path) != files.end())
     throw InputError(base->loc.str(), "base: cycle ('" + base->scalar + "' includes this config again)");
-  CNode parent = load_tree(read_text(base_path, base->loc.str()), base_path, files, depth + 1);
+  CNode parent = load_tree(read_text(base_path, base->loc.str(), "the base config"), base_path, files, depth + 1);
   for (const char* own : {"base", "name"}) {
     auto it = std::find_if(parent.map.begin(), parent.map.end(), [&](const auto& kv) { return kv.first == own; });
     if (it != parent.map.end()) {

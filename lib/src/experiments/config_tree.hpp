@@ -6,9 +6,12 @@
 // `null` deletes the base's key), so that an error in an inherited value
 // still names the file and line where it was written. The schema reads it
 // (config.cpp).
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "riembez/experiments/io.hpp"
 
 namespace riembez::experiments::detail {
 
@@ -39,8 +42,13 @@ struct CNode {
   }
 };
 
-/// The text of a config file; InputError at `where` if it cannot be read.
-std::string read_text(const std::string& path, const std::string& where);
+/// The text of a file a config reads (`what` names it in messages: "the
+/// config", "the base config", "the data file"): a regular file, or with
+/// `pipes` also a pipe, of at most `max_bytes` bytes, read in one pass that
+/// stops at the cap. InputError at `where` otherwise (a device, a
+/// directory, a file over the cap, a read error).
+std::string read_text(const std::string& path, const std::string& where, const std::string& what, bool pipes = false,
+                      std::uint64_t max_bytes = io::kDefaultMaxInputBytes);
 /// `path` relative to the folder of `relative_to_file`, lexically normalised.
 std::string resolve_path(const std::string& relative_to_file, const std::string& path);
 /// The file name without folder and extension ("configs/x.yaml" -> "x").
@@ -49,7 +57,7 @@ std::string stem_of(const std::string& path);
 /// The tree of `source` with its `base:` chain merged in (`files` receives
 /// the config file, then its bases). `name` and `base` are never inherited:
 /// a derived config is a different sweep with its own name (and output
-/// folder). InputError for bad YAML, a cycle, a chain deeper than 16, more
+/// folder). InputError for text that is not UTF-8, bad YAML, a cycle, a chain deeper than 16, more
 /// than 10^6 values once aliases are expanded, nesting deeper than 64.
 CNode load_tree(const std::string& text, const std::string& source, std::vector<std::string>& files, int depth = 0);
 
