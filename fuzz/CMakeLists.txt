@@ -6,5 +6,3 @@ foreach(harness fuzz_data_csv fuzz_config fuzz_interpolate)
   target_compile_options(${harness} PRIVATE ${RIEMBEZ_WARNINGS} -fsanitize=fuzzer)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
 endforeach()
-# fuzz_config parses the YAML itself to tell self-referential aliases apart.
-target_link_libraries(fuzz_config PRIVATE yaml-cpp)

@@ -474,9 +474,17 @@ TEST(ConfigHostile, YamlAliasBombsStopAtTheNodeLimit) {
     for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
     text += "]\n";
   }
+  // The expansion is measured from the parser's events before any tree is
+  // built: the error names the line of the alias that takes what aliases
+  // add past 10^5 nodes (l4's: those of l1 to l3 add about 1.2 * 10^4, each
+  // *l3 adds 11111), in time linear in the text (measured: milliseconds;
+  // counting while building, as before, took 2 s and 260 MB to reach 10^6).
   const auto start = std::chrono::steady_clock::now();
-  expect_error(text, 4, {"more than 1000000 values once its YAML aliases are expanded"});
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  expect_error(text, 9, {"the config's YAML aliases expand to more than 100000 values"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  // A node that contains itself is refused at its alias, not followed.
+  expect_error("name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid: &g\n  N: [4]\n  sigma: [0.5]\n  self: *g\n", 7,
+               {"a YAML alias of a node that contains it"});
   // Aliases themselves are fine.
   const SweepConfig c = parse_config(
       "name: t\nmethods: sa-c1\ngenerator: random-walk\ngrid:\n  N: &n [4, 6]\n  sigma: 1\n"

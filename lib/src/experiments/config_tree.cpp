@@ -10,9 +10,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
+#include <sstream>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "riembez/core/error.hpp"
@@ -26,9 +29,14 @@ Loc mark_loc(const YAML::Mark& m, const std::string& file) {
 
 /// Limits of one config's tree. yaml-cpp keeps an alias as a reference to
 /// its anchor, so a file of a few lines can name 10^9 nodes (nested aliases
-/// of aliases); the tree is built node by node, so it stops at the limit
-/// instead of expanding them all. No shipped config comes near either.
-constexpr std::size_t kMaxConfigNodes = 1000000;
+/// of aliases), and a node can contain itself. ExpansionCheck measures the
+/// expanded tree from the parser's events, in time linear in the text,
+/// before any of it is built. What is written costs time and memory in
+/// proportion to the text (which the reader caps); the limit is on what the
+/// aliases add. The largest shipped config has under 100 nodes in all; 10^5
+/// added nodes build in about 0.05 s and 30 MB (10^6 took 0.4 s and 200 MB
+/// in Release, several seconds instrumented).
+constexpr std::uint64_t kMaxAliasNodes = 100000;
 constexpr int kMaxConfigDepth = 64;
 
 /// The offset of the first byte of `s` that does not belong to a well-formed
@@ -87,22 +95,95 @@ void require_utf8(const std::string& text, const std::string& file) {
                                                " of the file); a config must be UTF-8 text (saved as Latin-1?)");
 }
 
-struct BuildBudget {
-  std::size_t nodes = 0;
-  /// The top-level key being built: an aliased node carries the line of its
-  /// anchor, so messages name the key whose value expands instead.
-  Loc top;
+/// The depth of the first document of a YAML text, and the nodes (keys
+/// included) its aliases add, with every alias expanded, from the parser's
+/// events, which name an alias by the anchor it refers to: each anchored
+/// node's expanded size and height are recorded when it ends, and an alias
+/// adds them. InputError at the line of the event that passes a limit, and
+/// for an alias of a node that has not ended yet: the node contains itself.
+class ExpansionCheck : public YAML::EventHandler {
+ public:
+  explicit ExpansionCheck(const std::string& file) : file_(file) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t anchor) override { leaf(m, anchor); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    leaf(m, anchor);
+  }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t anchor) override {
+    const auto it = ended_.find(anchor);
+    if (it == ended_.end())
+      throw InputError(mark_loc(m, file_).str(), "a YAML alias of a node that contains it (the node would be infinite)");
+    check_depth(m, it->second.height);
+    // Stops a bomb at the alias that passes the limit. No overflow: an
+    // alias adds at most what is written plus what the limit let through.
+    alias_nodes_ += it->second.nodes;
+    if (alias_nodes_ > kMaxAliasNodes)
+      throw InputError(mark_loc(m, file_).str(), "the config's YAML aliases expand to more than " +
+                                                     std::to_string(kMaxAliasNodes) + " values (nested aliases?)");
+    attach(it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(m, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(m, anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Size {
+    std::uint64_t nodes = 0;
+    int height = 0;  ///< 0 for a scalar
+  };
+  struct Open {
+    YAML::anchor_t anchor;
+    Size size;
+  };
+
+  /// A node of height `height` met under the innermost open collection (or
+  /// as the document) must not reach below the depth limit.
+  void check_depth(const YAML::Mark& m, int height) const {
+    if (static_cast<int>(open_.size()) + height > kMaxConfigDepth)
+      throw InputError(mark_loc(m, file_).str(), "the config nests deeper than " + std::to_string(kMaxConfigDepth) +
+                                                     " levels once its YAML aliases are expanded");
+  }
+  /// A finished child joins its parent's size.
+  void attach(const Size& child) {
+    if (open_.empty()) return;
+    Size& parent = open_.back().size;
+    parent.nodes += child.nodes;
+    parent.height = std::max(parent.height, child.height + 1);
+  }
+  void leaf(const YAML::Mark& m, YAML::anchor_t anchor) {
+    check_depth(m, 0);
+    if (anchor != YAML::NullAnchor) ended_[anchor] = Size{1, 0};
+    attach(Size{1, 0});
+  }
+  void open(const YAML::Mark& m, YAML::anchor_t anchor) {
+    check_depth(m, 0);
+    open_.push_back(Open{anchor, Size{1, 0}});
+  }
+  void close() {
+    const Open done = open_.back();
+    open_.pop_back();
+    if (done.anchor != YAML::NullAnchor) ended_[done.anchor] = done.size;
+    attach(done.size);
+  }
+
+  std::string file_;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, Size> ended_;
+  std::uint64_t alias_nodes_ = 0;
 };
 
-CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, BuildBudget& budget, int depth = 0) {
+CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
   CNode n;
   n.loc = mark_loc(y.Mark(), file);
   if (n.loc.line == 0) n.loc = fallback;
-  if (++budget.nodes > kMaxConfigNodes)
-    throw InputError((budget.top.line > 0 ? budget.top : n.loc).str(), "the config has more than " + std::to_string(kMaxConfigNodes) +
-                                      " values once its YAML aliases are expanded (nested aliases?)");
-  if (depth > kMaxConfigDepth)
-    throw InputError(n.loc.str(), "the config nests deeper than " + std::to_string(kMaxConfigDepth) + " levels");
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -115,7 +196,7 @@ CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, B
       break;
     case YAML::NodeType::Sequence:
       n.kind = CNode::Kind::Sequence;
-      for (const auto& item : y) n.items.push_back(build(item, file, n.loc, budget, depth + 1));
+      for (const auto& item : y) n.items.push_back(build(item, file, n.loc));
       break;
     case YAML::NodeType::Map: {
       n.kind = CNode::Kind::Map;
@@ -125,8 +206,7 @@ CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback, B
         if (!kv.first.IsScalar()) throw InputError(kloc.str(), "a key must be a plain name");
         const std::string key = kv.first.Scalar();
         if (!keys.insert(key).second) throw InputError(kloc.str(), "duplicate key '" + key + "'");
-        if (depth == 0) budget.top = kloc;
-        n.map.emplace_back(key, build(kv.second, file, kloc, budget, depth + 1));
+        n.map.emplace_back(key, build(kv.second, file, kloc));
         n.key_locs.push_back(kloc);
       }
       break;
@@ -173,12 +253,17 @@ CNode parse_yaml(const std::string& text, const std::string& source) {
   require_utf8(text, source);
   YAML::Node root;
   try {
+    // The same parser and document as YAML::Load, measured first: the
+    // recursive build below then walks a tree known to be finite and small.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    ExpansionCheck check(source);
+    parser.HandleNextDocument(check);
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(mark_loc(e.mark, source).str(), "not valid YAML: " + e.msg);
   }
-  BuildBudget budget;
-  CNode n = build(root, source, Loc{source, 1}, budget);
+  CNode n = build(root, source, Loc{source, 1});
   if (n.kind == CNode::Kind::Null) throw InputError(source, "the config is empty");
   if (n.kind != CNode::Kind::Map) throw InputError(n.loc.str(), "a config must be a map of keys (name:, methods:, ...)");
   return n;

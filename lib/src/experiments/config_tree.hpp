@@ -57,8 +57,10 @@ std::string stem_of(const std::string& path);
 /// The tree of `source` with its `base:` chain merged in (`files` receives
 /// the config file, then its bases). `name` and `base` are never inherited:
 /// a derived config is a different sweep with its own name (and output
-/// folder). InputError for text that is not UTF-8, bad YAML, a cycle, a chain deeper than 16, more
-/// than 10^6 values once aliases are expanded, nesting deeper than 64.
+/// folder). InputError for text that is not UTF-8, bad YAML, a cycle of
+/// bases, a chain deeper than 16, a YAML alias of a node that contains it,
+/// aliases that add more than 10^5 values (keys included) when expanded,
+/// nesting deeper than 64.
 CNode load_tree(const std::string& text, const std::string& source, std::vector<std::string>& files, int depth = 0);
 
 }  // namespace riembez::experiments::detail
