@@ -20,6 +20,7 @@
 #include "riembez/experiments/io.hpp"
 #include "riembez/geometry/manifold.hpp"
 #include "riembez/methods/method.hpp"
+#include "riembez/metrics/metrics.hpp"
 #include "test_support.hpp"
 
 namespace riembez {
@@ -257,6 +258,58 @@ TEST(FuzzRegressions, SaC2PrintedOverflowOnFlatDataIsARiembezError) {
   } catch (const std::exception& e) {
     FAIL() << "untyped exception: " << e.what();
   }
+}
+
+// Found by fuzz_interpolate (slow units, 1.6 s each instrumented):
+// riemannian-cubic through two R^2 points 8 * 10^6 apart is a straight
+// line, so its acceleration is pure rounding, and that rounding grows with
+// the coordinates (about eps |gamma| / h^2). The msa quadrature's absolute
+// floor was sized for rotation matrices, so it bisected the noise to its
+// depth limit and evaluation budget and then refused the curve: `riembez
+// interpolate` exited 1 (internal failure) on every method for data on a
+// line through points of size 10^3 or more. The floor now scales with the
+// points' size: such a line's msa is zero to rounding, found quickly.
+TEST(FuzzRegressions, MsaOfALineFarFromTheOriginIsZeroToRoundingAndQuick) {
+  io::DataReadOptions options;
+  options.manifold = make_manifold("R^2");
+  struct Case {
+    std::string text;
+    std::vector<std::string> methods;  // empty: every method that runs on R^2
+  };
+  const std::vector<Case> cases = {
+      {"8118655,-0\n55,-0\n", {"riemannian-cubic"}},
+      {"8000,3000\n9000,5000\n10000,7000\n11000,9000\n12000,11000\n13000,13000\n", {}},
+  };
+  int solved = 0;
+  for (const Case& c : cases) {
+    const io::DataSet data = io::parse_data_csv(c.text, "line.csv", options);
+    const InterpolationProblem problem = io::make_problem(data);
+    const std::vector<std::string> names = c.methods.empty() ? MethodRegistry::builtin().names() : c.methods;
+    for (const std::string& name : names) {
+      const Method& method = MethodRegistry::builtin().get(name);
+      try {
+        method.check_manifold(*problem.manifold);
+      } catch (const MethodError&) {
+        continue;  // SO(3) only
+      }
+      SCOPED_TRACE(name + " on " + c.text);
+      const Solution solution = method.solve(problem);
+      ASSERT_TRUE(solution.curve);
+      MsaResult msa;
+      ASSERT_NO_THROW(msa = mean_square_acceleration(*solution.curve));
+      // Observed: at most 1.2e-12 (the pair) and 1.5e-18 (the line); the
+      // speeds are 8 * 10^6 and 2236, so these are rounding. The paper's
+      // printed recursion does not reproduce a line (its msa is 1.46e9):
+      // only its quadrature is checked.
+      if (name != "sa-c2-printed") {
+        EXPECT_LT(msa.value, 1e-9);
+      }
+      // Bisecting the noise took the whole budget of 2 * 10^5 evaluations.
+      EXPECT_LT(msa.evaluations, 20000);
+      ++solved;
+    }
+  }
+  EXPECT_GE(solved, 10);  // the pair, and the nine methods that run on R^2
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "riembez/core/error.hpp"
@@ -52,10 +53,12 @@ constexpr double kGLw[kMsaGaussPoints] = {0.1012285362903763, 0.2223810344533745
                                           0.2223810344533745, 0.1012285362903763};
 
 constexpr int kMaxDepth = 12;
+constexpr double kNoiseFactor = 100.0;
 
 struct Quad {
-  double sq = 0.0;   // int |a|^2
-  double abs = 0.0;  // int |a|
+  double sq = 0.0;     // int |a|^2
+  double abs = 0.0;    // int |a|
+  double point = 0.0;  // max |gamma|_F at the nodes (the ambient size of the points)
 };
 
 Quad gauss(const Curve& c, double a, double b, int& evals) {
@@ -66,6 +69,7 @@ Quad gauss(const Curve& c, double a, double b, int& evals) {
     const double n = c.manifold().norm(j.value, j.acceleration);
     q.sq += kGLw[k] * n * n;
     q.abs += kGLw[k] * n;
+    q.point = std::max(q.point, j.value.norm());
   }
   evals += kMsaGaussPoints;
   q.sq *= half;
@@ -95,16 +99,26 @@ MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
   // First pass: one Gauss rule per piece gives the scale for the absolute
   // tolerance; then each piece is refined to its share of it.
   std::vector<Quad> first(b.size() - 1);
-  double total = 0.0;
+  double total = 0.0, noise = 0.0;
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
     first[i] = gauss(curve, b[i], b[i + 1], res.evaluations);
     total += first[i].sq;
+    // An acceleration is a second difference of point coordinates over a
+    // piece of length h, so it carries rounding noise of about
+    // eps |gamma|_F / h^2 (measured: 5 eps |gamma|_F on sa-c1's lines in R^2
+    // at h = 1); kNoiseFactor keeps a margin above that.
+    const double h = b[i + 1] - b[i];
+    const double a_noise = kNoiseFactor * std::numeric_limits<double>::epsilon() * first[i].point / (h * h);
+    noise += h * a_noise * a_noise;
   }
-  // Absolute floor: accelerations carry rounding noise of ~1e-13 (jets of
-  // rotation matrices), i.e. ~1e-26 in |a|^2; without a floor a geodesic
-  // (msa = 0) would be bisected to the depth limit.
+  // Absolute floors: without one, a geodesic (msa = 0, the computed
+  // integrand pure rounding) would be bisected to the depth limit and the
+  // evaluation budget, and then refused. Jets of rotation matrices carry
+  // noise of ~1e-13, i.e. ~1e-26 in |a|^2 (the fixed floor); points far from
+  // the origin of R^n (a line through 10^3 was refused) carry noise in
+  // proportion to their coordinates (the scaled floor).
   const double span = curve.t_end() - curve.t_begin();
-  const double abs_tol = std::max(rel_tol * total, 1e-20 * span) / static_cast<double>(first.size());
+  const double abs_tol = std::max({rel_tol * total, 1e-20 * span, noise}) / static_cast<double>(first.size());
   double err = 0.0, sum_abs = 0.0;
   const int budget = kMsaEvaluationBudget + 32 * static_cast<int>(first.size());
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
