@@ -25,7 +25,7 @@ using namespace riembez::experiments;
 std::size_t cell_bound(const SweepConfig& c, std::size_t cap) {
   std::size_t total = 0;
   for (const StudySpec& s : c.studies) {
-    std::size_t p = std::max<std::size_t>(1, c.specs.size());
+    std::size_t p = std::max<std::size_t>(1, s.specs.size());
     for (std::size_t axis : {s.grid.n.size(), s.grid.N.size(), s.grid.sigma.size(), s.grid.h.size(),
                              s.grid.seeds.size()}) {
       p *= std::max<std::size_t>(1, axis);

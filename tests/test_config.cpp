@@ -2,6 +2,7 @@
 // the key and the line, ranges, grid expansion (counts, order, stable ids),
 // shards, smoke grids, `base:` inheritance and the config hash.
 #include <stdlib.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +13,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/config.hpp"
@@ -374,6 +376,116 @@ studies:
   EXPECT_EQ(smoke[2].N, 5);
   EXPECT_EQ(*smoke[3].h, 0.5);
   EXPECT_EQ(smoke[3].n, 2);
+}
+
+TEST(GridExpansion, AStudyCanNameItsOwnManifold) {
+  // A convergence config comparing spaces: SO(n) sized by n (the config's
+  // family), then S^2 and SPD(3) with a grid of their own.
+  const char* text = R"(name: t
+methods: sa-c1
+manifold: SO
+studies:
+  - name: so
+    generator: {kind: smooth, span: 2}
+    grid: {n: [2, 3], h: [0.5, 0.25]}
+  - name: curved
+    manifold: [S^2, SPD(3)]
+    generator: {kind: smooth, span: 2}
+    grid: {h: [0.5, 0.25, 0.125]}
+    smoke: {h: 0.5}
+  - name: flat
+    manifold: R
+    generator: random-walk
+    grid: {n: 4, N: 3, sigma: 1}
+)";
+  const SweepConfig c = parse_config(text, "cfg.yaml");
+  ASSERT_EQ(c.studies.size(), 3u);
+  EXPECT_FALSE(c.studies[0].own_manifold);
+  EXPECT_EQ(c.studies[0].family, "SO");
+  EXPECT_TRUE(c.studies[1].own_manifold);
+  EXPECT_EQ(c.studies[1].family, "");
+  EXPECT_EQ(c.studies[1].specs, (std::vector<std::string>{"S^2", "SPD(3)"}));
+  EXPECT_EQ(c.studies[2].family, "R");
+  const std::vector<Cell> cells = expand_grid(c);
+  ASSERT_EQ(cells.size(), 4u + 6u + 1u);
+  EXPECT_EQ(count_cells(c), 11.0);
+  EXPECT_EQ(cells[0].manifold, "SO(2)");
+  EXPECT_EQ(cells[3].manifold, "SO(3)");
+  EXPECT_EQ(cells[4].manifold, "S^2");
+  EXPECT_EQ(cells[4].n, 2);
+  EXPECT_EQ(cells[6].N, 16);  // span 2 / h 0.125
+  EXPECT_EQ(cells[7].manifold, "SPD(3)");
+  EXPECT_EQ(cells[7].n, 3);
+  EXPECT_EQ(cells[10].manifold, "R^4");
+  EXPECT_EQ(expand_grid(smoke_variant(c)).size(), 1u + 2u + 1u);  // the first n and h; both specs
+  // The resolved JSON names a study's manifold only when the study gives one
+  // (configs without one keep their hash).
+  const nlohmann::json j = nlohmann::json::parse(resolved_config_json(c));
+  EXPECT_FALSE(j["studies"][0].contains("manifold"));
+  EXPECT_EQ(j["studies"][1]["manifold"], nlohmann::json({"S^2", "SPD(3)"}));
+  EXPECT_EQ(j["studies"][2]["manifold"], "R");
+  EXPECT_EQ(j["manifold"], "SO");
+  // A cell's id depends on its data only: the same study under a top-level
+  // manifold gives the same ids.
+  const SweepConfig top = parse_config(R"(name: t
+methods: sa-c1
+manifold: [S^2, SPD(3)]
+studies:
+  - name: curved
+    generator: {kind: smooth, span: 2}
+    grid: {h: [0.5, 0.25, 0.125]}
+)",
+                                       "cfg.yaml");
+  const std::vector<Cell> same = expand_grid(top);
+  ASSERT_EQ(same.size(), 6u);
+  EXPECT_EQ(count_cells(top), 6.0);  // a list of specs is the manifold axis, with no n axis to multiply
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(same[k].id, cells[4 + k].id) << k;
+  // Giving a study its own manifold is a different sweep.
+  EXPECT_NE(config_hash(c), config_hash(parse_config(std::string(text).replace(std::string(text).find("[S^2, SPD(3)]"),
+                                                                                13, "[S^2]"),
+                                                     "cfg.yaml")));
+}
+
+TEST(ConfigErrors, BadStudyManifoldsNameTheKeyAndTheLine) {
+  const std::string head = "name: t\nmethods: sa-c1\nstudies:\n  - name: a\n    generator: {kind: smooth, span: 2}\n"
+                           "    grid: {h: 0.5}\n  - name: b\n";
+  const std::string gen = "    generator: {kind: smooth, span: 2}\n    grid: {h: 0.5}\n";
+  expect_error(head + "    manifold: Q\n" + gen, 8, {"studies[1].manifold", "expected a family", "got 'Q'"});
+  expect_error(head + "    manifold: [S^2, T^2]\n" + gen, 8, {"studies[1].manifold[1]", "expected a family", "T^2"});
+  expect_error(head + "    manifold: [S^2, S^2]\n" + gen, 8, {"studies[1].manifold", "listed twice"});
+  expect_error(head + "    manifold: []\n" + gen, 8, {"studies[1].manifold", "empty list"});
+  expect_error(head + "    manifold: {S: 2}\n" + gen, 8, {"studies[1].manifold", "expected a text value"});
+  expect_error(head + "    manifold: SPD(0)\n" + gen, 8, {"studies[1].manifold", "SPD(0)"});
+  // The study's own manifold governs its axes and generators.
+  expect_error(head + "    manifold: S^2\n    generator: {kind: smooth, span: 2}\n    grid: {n: [2], h: 0.5}\n", 10,
+               {"studies[1].grid.n", "no n axis"});
+  expect_error(head + "    manifold: S^2\n    generator: paper-fig1\n", 9, {"studies[1].generator", "manifold: SO"});
+  expect_error(head + "    manifold: S\n" + gen.substr(0, gen.find("    grid")) + "    grid: {n: 0, h: 0.5}\n", 10,
+               {"studies[1].grid.n", ">= 1"});
+  // The short form has no studies: its manifold is the top-level key.
+  expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nstudy_manifold: S^2\n", 4, {"unknown key"});
+}
+
+TEST(ConfigErrors, TheCliExitsWith2OnABadStudyManifold) {
+  TempDir dir;
+  const std::string cfg = dir.write("bad.yaml", R"(name: bad
+methods: sa-c1
+studies:
+  - name: a
+    manifold: [S^2, SO(1)]
+    generator: {kind: smooth, span: 2}
+    grid: {h: 0.5}
+)");
+  const std::string out = dir / "out", err = dir / "stderr";
+  const std::string cmd = std::string("'") + RIEMBEZ_CLI + "' run '" + cfg + "' --quiet --out '" + out + "' 2> '" + err +
+                          "' > /dev/null";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << cmd;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << cmd;
+  std::ifstream in(err);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(message, AllOf(HasSubstr(cfg + ":5: studies[0].manifold[1]: "), HasSubstr("SO(1)")));
+  EXPECT_FALSE(std::filesystem::exists(out + "/table.csv"));
 }
 
 TEST(GridExpansion, ShardsPartitionTheCells) {

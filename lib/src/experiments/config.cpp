@@ -408,18 +408,61 @@ GridSpec first_values(const GridSpec& g) {
   return s;
 }
 
-StudySpec parse_study(const CNode& root, const std::string& path, const std::string& family, bool short_form) {
+/// `manifold:` (at `path`): a family sized by the grid's n, or one spec or a
+/// list of specs (the manifold axis; then `family` is empty and `specs` holds
+/// them, canonical).
+void parse_manifold(const CNode& v, const std::string& path, std::string& family, std::vector<std::string>& specs) {
+  const std::vector<std::string> families = {"SO", "R", "S", "SPD", "H"};
+  auto spec_of = [&](const CNode& node, const std::string& where) {
+    const std::string text = as_string(node, where);
+    try {
+      return make_manifold(text)->name();
+    } catch (const InputError& e) {
+      fail(node.loc, where,
+           "expected a family (" + join(families) + ", sized by the grid's n) or a manifold spec (" +
+               join(manifold_spec_forms()) + "), got '" + text + "': " + e.problem());
+    }
+    return std::string();
+  };
+  specs.clear();
+  if (v.kind == CNode::Kind::Sequence) {
+    if (v.items.empty()) fail(v.loc, path, "an empty list of manifolds");
+    for (std::size_t i = 0; i < v.items.size(); ++i) specs.push_back(spec_of(v.items[i], item(path, i)));
+    family = "";
+  } else {
+    const std::string text = as_string(v, path);
+    if (std::find(families.begin(), families.end(), text) != families.end()) {
+      family = text;
+    } else {
+      specs.push_back(spec_of(v, path));
+      family = "";
+    }
+  }
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (specs[i] == specs[j]) fail(v.loc, path, "'" + specs[i] + "' is listed twice");
+}
+
+/// A study; `config` gives the manifold axis unless the study has its own.
+StudySpec parse_study(const CNode& root, const std::string& path, const SweepConfig& config, bool short_form) {
   StudySpec s;
+  s.family = config.family;
+  s.specs = config.specs;
   const std::string p = short_form ? "" : path;
   if (short_form) {
     s.name = "main";
   } else {
-    check_keys(root, path, {"name", "description", "generator", "grid", "smoke"});
+    check_keys(root, path, {"name", "description", "manifold", "generator", "grid", "smoke"});
     const CNode* name = root.find("name");
     if (!name) fail(root.loc, path, "missing key 'name'");
     s.name = as_string(*name, sub(path, "name"));
     check_name(*name, sub(path, "name"), s.name);
+    if (const CNode* v = root.find("manifold")) {
+      parse_manifold(*v, sub(path, "manifold"), s.family, s.specs);
+      s.own_manifold = true;
+    }
   }
+  const std::string& family = s.family;
   const CNode* gen = root.find("generator");
   if (!gen) fail(root.loc, sub(p, "generator"), "missing (one of " + join(generator_names()) + ")");
   s.generator = parse_generator(*gen, sub(p, "generator"), family);
@@ -514,36 +557,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
     check_name(root, "name (from the file name)", c.name);
   }
   if (const CNode* v = root.find("description")) c.description = as_string(*v, "description");
-  if (const CNode* v = root.find("manifold")) {
-    const std::vector<std::string> families = {"SO", "R", "S", "SPD", "H"};
-    auto spec_of = [&](const CNode& node, const std::string& where) {
-      const std::string text = as_string(node, where);
-      try {
-        return make_manifold(text)->name();
-      } catch (const InputError& e) {
-        fail(node.loc, where,
-             "expected a family (" + join(families) + ", sized by the grid's n) or a manifold spec (" +
-                 join(manifold_spec_forms()) + "), got '" + text + "': " + e.problem());
-      }
-      return std::string();
-    };
-    if (v->kind == CNode::Kind::Sequence) {
-      if (v->items.empty()) fail(v->loc, "manifold", "an empty list of manifolds");
-      for (std::size_t i = 0; i < v->items.size(); ++i) c.specs.push_back(spec_of(v->items[i], item("manifold", i)));
-      c.family = "";
-    } else {
-      const std::string text = as_string(*v, "manifold");
-      if (std::find(families.begin(), families.end(), text) != families.end()) {
-        c.family = text;
-      } else {
-        c.specs.push_back(spec_of(*v, "manifold"));
-        c.family = "";
-      }
-    }
-    for (std::size_t i = 0; i < c.specs.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (c.specs[i] == c.specs[j]) fail(v->loc, "manifold", "'" + c.specs[i] + "' is listed twice");
-  }
+  if (const CNode* v = root.find("manifold")) parse_manifold(*v, "manifold", c.family, c.specs);
   if (const CNode* v = root.find("output")) {
     c.output = as_string(*v, "output");
     c.output_where = v->loc.str();
@@ -573,13 +587,13 @@ SweepConfig parse_config(const std::string& text, const std::string& source) {
     if (studies->kind != CNode::Kind::Sequence || studies->items.empty())
       fail(studies->loc, "studies", "expected a non-empty list of studies, got " + kind_name(*studies));
     for (std::size_t i = 0; i < studies->items.size(); ++i) {
-      c.studies.push_back(parse_study(studies->items[i], item("studies", i), c.family, false));
+      c.studies.push_back(parse_study(studies->items[i], item("studies", i), c, false));
       for (std::size_t j = 0; j < i; ++j)
         if (c.studies[j].name == c.studies[i].name)
           fail(studies->items[i].loc, item("studies", i), "study name '" + c.studies[i].name + "' appears twice");
     }
   } else {
-    c.studies.push_back(parse_study(root, "", c.family, true));
+    c.studies.push_back(parse_study(root, "", c, true));
   }
 
   if (const CNode* v = root.find("metrics")) {

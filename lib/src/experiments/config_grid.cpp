@@ -74,6 +74,9 @@ Json config_json(const SweepConfig& c, bool for_hash) {
   Json studies = Json::array();
   for (const StudySpec& s : c.studies) {
     Json js = {{"name", s.name}, {"generator", generator_json(s.generator)}, {"grid", grid_json(s.grid)}};
+    // Only a study's own manifold is written: a config without one keeps
+    // the resolved JSON (and the hash) it had before studies could name one.
+    if (s.own_manifold) js["manifold"] = s.specs.empty() ? Json(s.family) : Json(s.specs);
     // The smoke grid does not change the results of a full run (and a smoke
     // run's grid IS its smoke grid), so it is not hashed.
     if (!for_hash) js["smoke_grid"] = grid_json(s.smoke);
@@ -120,10 +123,16 @@ std::string config_hash(const SweepConfig& config) {
   return "fnv1a64:" + fnv1a64_hex(config_json(config, true).dump());
 }
 
-std::string SweepConfig::family_spec(int n) const {
+namespace {
+/// "SO" and 3 -> "SO(3)", "S" and 2 -> "S^2".
+std::string spec_of_family(const std::string& family, int n) {
   const std::string s = std::to_string(n);
   return family == "SO" || family == "SPD" ? family + "(" + s + ")" : family + "^" + s;
 }
+}  // namespace
+
+std::string SweepConfig::family_spec(int n) const { return spec_of_family(family, n); }
+std::string StudySpec::family_spec(int n) const { return spec_of_family(family, n); }
 
 namespace {
 /// The first size of a canonical spec: the n column of the tables.
@@ -135,19 +144,19 @@ int first_size(const std::string& spec) {
 
 std::vector<Cell> expand_grid(const SweepConfig& config) {
   std::vector<Cell> cells;
-  auto manifold_name = [&](int n) { return config.family_spec(n); };
-  // The manifold axis as (n column, spec): the family sized by the grid's n,
-  // or the listed specs (which have no n axis).
-  auto spaces = [&](const GridSpec& g) {
-    std::vector<std::pair<int, std::string>> axis;
-    if (config.specs.empty())
-      for (int n : g.n) axis.emplace_back(n, manifold_name(n));
-    else
-      for (const std::string& spec : config.specs) axis.emplace_back(first_size(spec), spec);
-    return axis;
-  };
   for (std::size_t si = 0; si < config.studies.size(); ++si) {
     const StudySpec& s = config.studies[si];
+    auto manifold_name = [&](int n) { return s.family_spec(n); };
+    // The study's manifold axis as (n column, spec): the family sized by the
+    // grid's n, or the listed specs (which have no n axis).
+    auto spaces = [&](const GridSpec& g) {
+      std::vector<std::pair<int, std::string>> axis;
+      if (s.specs.empty())
+        for (int n : g.n) axis.emplace_back(n, manifold_name(n));
+      else
+        for (const std::string& spec : s.specs) axis.emplace_back(first_size(spec), spec);
+      return axis;
+    };
     auto push = [&](Cell c) {
       c.index = static_cast<int>(cells.size());
       c.study = static_cast<int>(si);
@@ -209,16 +218,17 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
 
 double count_cells(const SweepConfig& config) {
   double total = 0.0;
-  const double spaces = config.specs.empty() ? 1.0 : static_cast<double>(config.specs.size());
   for (const StudySpec& s : config.studies) {
     const GridSpec& g = s.grid;
     const auto size = [](const auto& v) { return static_cast<double>(v.size()); };
+    // The manifold axis: the family's n values, or the listed specs (no n axis).
+    const double spaces = s.specs.empty() ? size(g.n) : size(s.specs);
     switch (s.generator.kind) {
       case GeneratorKind::PaperFig1:
       case GeneratorKind::File: total += 1.0; break;
-      case GeneratorKind::RandomWalk: total += size(g.n) * spaces * size(g.N) * size(g.sigma) * size(g.seeds); break;
+      case GeneratorKind::RandomWalk: total += spaces * size(g.N) * size(g.sigma) * size(g.seeds); break;
       case GeneratorKind::Smooth:
-        total += size(g.n) * spaces * (s.generator.span ? 1.0 : size(g.N)) * size(g.h) * size(g.seeds);
+        total += spaces * (s.generator.span ? 1.0 : size(g.N)) * size(g.h) * size(g.seeds);
         break;
     }
   }

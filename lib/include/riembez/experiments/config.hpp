@@ -64,6 +64,15 @@ struct GridSpec {
 /// table's `study` column tells them apart.
 struct StudySpec {
   std::string name;  ///< "main" in the short form
+  /// The study's manifold axis, as SweepConfig's `family` and `specs`: the
+  /// config's, unless the study gives its own `manifold:` (own_manifold), so
+  /// that one config can compare spaces whose grids differ (the h range
+  /// that a space's metrics can afford).
+  std::string family = "SO";
+  std::vector<std::string> specs;
+  bool own_manifold = false;
+  /// The spec of family sized n ("SO(3)", "S^2").
+  std::string family_spec(int n) const;
   GeneratorSpec generator;
   GridSpec grid;
   GridSpec smoke;    ///< the grid with the `smoke:` overrides applied
@@ -92,6 +101,8 @@ struct SweepConfig {
   /// "S", "SPD", "H": SO(n), R^n, S^n, SPD(n), H^n), or one spec or a list
   /// of specs ("S^2", "Gr(4,2)", ...), each a value of the manifold axis
   /// (then the grid has no n axis, and `specs` holds them, canonical).
+  /// The default of every study; a study's own `manifold:` replaces it for
+  /// that study (StudySpec::family, specs).
   std::string family = "SO";
   std::vector<std::string> specs;
   /// The spec of family sized n ("SO(3)", "S^2").
