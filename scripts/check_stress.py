@@ -22,8 +22,9 @@ import pathlib
 import sys
 
 STATUSES = {"ok", "not_converged", "error", "unsupported"}
-METRICS = ["interp_err_max", "interp_err_last", "c1_defect_max", "c2_defect_max", "c2_defect_rel", "msa",
-           "msa_ratio", "truth_err_max", "moved_dist_max", "construct_s", "eval_ns"]
+METRICS = ["interp_err_max", "interp_err_last", "c1_defect_max", "c2_defect_max", "c2_defect_rel",
+           "c2_defect_cubic_max", "c2_defect_cubic_rel", "c2_defect_end_max", "msa", "msa_ratio", "truth_err_max",
+           "moved_dist_max", "construct_s", "eval_ns"]
 ALWAYS = ["interp_err_max", "msa"]
 
 

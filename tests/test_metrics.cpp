@@ -167,12 +167,78 @@ TEST(Metrics, ComputeMetricsHasEveryName) {
   InterpolationProblem p{make_special_orthogonal(3), g.points, g.t0, g.dt, {}};
   const Solution s = run("sa-c1", p);
   const auto m = compute_metrics(*s.curve, p, {}, &g.truth);
-  for (const char* k : {"interp_err_max", "interp_err_last", "c1_defect_max", "c2_defect_max", "c2_defect_rel", "msa",
-                        "truth_err_max", "eval_ns"})
+  for (const char* k : {"interp_err_max", "interp_err_last", "c1_defect_max", "c2_defect_max", "c2_defect_rel",
+                        "c2_defect_cubic_max", "c2_defect_cubic_rel", "c2_defect_end_max", "msa", "truth_err_max",
+                        "eval_ns"})
     EXPECT_EQ(m.count(k), 1u) << k;
   EXPECT_LE(m.at("interp_err_max"), 1e-12);
   EXPECT_GT(m.at("truth_err_max"), 0.0);
   EXPECT_LT(m.at("truth_err_max"), 1e-2);
+}
+
+TEST(Metrics, KnotsCarryTheirPieceDegreesAndTheC2DefectSplitsByKind) {
+  // The Euclidean C1 optimum (quadratic end pieces, cubics between) has its
+  // acceleration jumps at knots 1 and N-1 only: the split must put them in
+  // c2_defect_end_max and leave c2_defect_cubic_max at rounding.
+  auto M = make_euclidean(2);
+  Rng rng(5);
+  const int N = 8;
+  InterpolationProblem p;
+  p.manifold = M;
+  for (int k = 0; k <= N; ++k) p.points.push_back(M->random_point(rng));
+  const Solution s = run("sa-c1", p);
+  const auto d = knot_defects(*s.curve);
+  ASSERT_EQ(static_cast<int>(d.size()), N - 1);
+  double cubic = 0.0, end = 0.0, scale = 0.0;
+  for (int i = 1; i <= N - 1; ++i) {
+    const KnotDefect& k = d[i - 1];
+    EXPECT_EQ(k.degree_left, i == 1 ? 2 : 3) << "knot " << i;
+    EXPECT_EQ(k.degree_right, i == N - 1 ? 2 : 3) << "knot " << i;
+    EXPECT_EQ(k.cubic_cubic(), i != 1 && i != N - 1) << "knot " << i;
+    double& kind = k.cubic_cubic() ? cubic : end;
+    kind = std::max(kind, k.acceleration_jump);
+    scale = std::max({scale, k.acceleration_left, k.acceleration_right});
+  }
+  const auto m = compute_metrics(*s.curve, p);
+  EXPECT_EQ(m.at("c2_defect_cubic_max"), cubic);
+  EXPECT_EQ(m.at("c2_defect_end_max"), end);
+  EXPECT_EQ(m.at("c2_defect_max"), std::max(cubic, end));
+  EXPECT_LE(m.at("c2_defect_cubic_max"), 1e-10 * scale);
+  EXPECT_GT(m.at("c2_defect_end_max"), 1e-3 * scale);
+  // The relative form divides by the same mean acceleration as c2_defect_rel.
+  EXPECT_DOUBLE_EQ(m.at("c2_defect_cubic_rel") * m.at("c2_defect_max"), m.at("c2_defect_rel") * cubic);
+}
+
+TEST(Metrics, TheSplitIsLeftOutWhereItDoesNotApply) {
+  // N = 3: knots 1 and 2 both touch a quadratic end piece, no cubic-cubic knot.
+  auto M = make_special_orthogonal(3);
+  const GeneratedData g = generate_smooth(*M, 3, 0.25, 7);
+  InterpolationProblem p{M, g.points, g.t0, g.dt, {}};
+  const auto three = compute_metrics(*run("sa-c1", p).curve, p);
+  EXPECT_EQ(three.count("c2_defect_cubic_max"), 0u);
+  EXPECT_EQ(three.count("c2_defect_cubic_rel"), 0u);
+  EXPECT_EQ(three.at("c2_defect_end_max"), three.at("c2_defect_max"));
+  // Degrees 1, 3, 2 along a geodesic: no knot joins two cubics.
+  Rng rng(1);
+  const Mat q = M->random_point(rng);
+  const Mat v = M->random_unit_tangent(q, rng) * 0.7;
+  auto at = [&](double x) { return M->exp(q, v * x); };
+  const BezierSpline c(M, 2.0, 0.5, {{at(0), at(1)}, {at(1), at(4.0 / 3), at(5.0 / 3), at(2)}, {at(2), at(2.5), at(3)}});
+  const auto d = knot_defects(c);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].degree_left, 1);
+  EXPECT_EQ(d[1].degree_right, 2);
+  EXPECT_FALSE(d[0].cubic_cubic() || d[1].cubic_cubic());
+  // A curve that is not a Bezier spline reports no degrees and no split.
+  const Mat e = Mat::Identity(3, 3);
+  const Mat V = M->to_algebra(e, M->random_unit_tangent(e, rng));
+  const JumpCurve jump(q, V, Mat(0.5 * V), Mat(-0.5 * V));
+  EXPECT_EQ(knot_defects(jump)[0].degree_left, 0);
+  EXPECT_FALSE(knot_defects(jump)[0].cubic_cubic());
+  InterpolationProblem pj{M, {jump.evaluate(-1.0), jump.evaluate(0.0), jump.evaluate(1.0)}, -1.0, 1.0, {}};
+  const auto mj = compute_metrics(jump, pj);
+  EXPECT_EQ(mj.count("c2_defect_cubic_max") + mj.count("c2_defect_end_max"), 0u);
+  EXPECT_GT(mj.at("c2_defect_max"), 0.5);
 }
 
 TEST(Metrics, TruthErrorOfTheTruthIsZeroAndOfAShiftIsTheShift) {

@@ -302,4 +302,10 @@ std::vector<double> BezierSpline::breakpoints() const {
   return b;
 }
 
+std::vector<int> BezierSpline::piece_degrees() const {
+  std::vector<int> d;
+  for (int i = 0; i < segment_count(); ++i) d.push_back(degree(i));
+  return d;
+}
+
 }  // namespace riembez

@@ -11,6 +11,10 @@ namespace riembez {
 
 std::vector<KnotDefect> knot_defects(const Curve& curve) {
   const std::vector<double> b = curve.breakpoints();
+  const std::vector<int> degrees = curve.piece_degrees();
+  if (!degrees.empty() && degrees.size() + 1 != b.size())
+    throw MethodError("knot_defects: the curve reports " + std::to_string(degrees.size()) + " piece degrees for " +
+                      std::to_string(b.size() - 1) + " pieces");
   std::vector<KnotDefect> out;
   for (std::size_t i = 1; i + 1 < b.size(); ++i) {
     const CurveJet l = curve.jet(b[i], Side::Left);
@@ -29,6 +33,10 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
     d.acceleration_jump = M.norm(l.value, Mat(r.acceleration - l.acceleration));
     d.acceleration_left = M.norm(l.value, l.acceleration);
     d.acceleration_right = M.norm(l.value, r.acceleration);
+    if (!degrees.empty()) {
+      d.degree_left = degrees[i - 1];
+      d.degree_right = degrees[i];
+    }
     out.push_back(d);
   }
   return out;
@@ -145,15 +153,28 @@ std::map<std::string, double> compute_metrics(const Curve& curve, const Interpol
   m["interp_err_max"] = *std::max_element(e.begin(), e.end());
   m["interp_err_last"] = e.back();
   double c1 = 0.0, c2 = 0.0;
+  // The same maximum split by kind of knot (Bezier splines only): -1 = no
+  // knot of that kind, the column does not apply.
+  double c2_cubic = -1.0, c2_end = -1.0;
+  const bool has_degrees = !curve.piece_degrees().empty();
   for (const KnotDefect& k : knot_defects(curve)) {
     c1 = std::max(c1, k.velocity_jump);
     c2 = std::max(c2, k.acceleration_jump);
+    if (!has_degrees) continue;
+    double& kind = k.cubic_cubic() ? c2_cubic : c2_end;
+    kind = std::max(kind, k.acceleration_jump);
   }
   m["c1_defect_max"] = c1;
   m["c2_defect_max"] = c2;
   const MsaResult msa = mean_square_acceleration(curve, options.msa_rel_tol);
   m["msa"] = msa.value;
-  m["c2_defect_rel"] = msa.mean_acceleration > 0.0 ? c2 / msa.mean_acceleration : 0.0;
+  const auto relative = [&](double jump) { return msa.mean_acceleration > 0.0 ? jump / msa.mean_acceleration : 0.0; };
+  m["c2_defect_rel"] = relative(c2);
+  if (c2_cubic >= 0.0) {
+    m["c2_defect_cubic_max"] = c2_cubic;
+    m["c2_defect_cubic_rel"] = relative(c2_cubic);
+  }
+  if (c2_end >= 0.0) m["c2_defect_end_max"] = c2_end;
   if (truth) m["truth_err_max"] = truth_error_max(curve, *truth, options.truth_per_piece);
   if (options.eval_samples > 0) {
     const int K = options.eval_samples;

@@ -48,6 +48,7 @@ class BezierSpline : public Curve {
   void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
   CurveJet jet(double t, Side side) const override;
   std::vector<double> breakpoints() const override;
+  std::vector<int> piece_degrees() const override;
 
   double t0() const { return t0_; }
   double dt() const { return dt_; }

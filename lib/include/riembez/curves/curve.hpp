@@ -45,6 +45,12 @@ class Curve {
   virtual CurveJet jet(double t, Side side) const = 0;
   /// Where the curve may be non-smooth (the knots), in increasing order.
   virtual std::vector<double> breakpoints() const = 0;
+  /// The Bezier degree of each piece between consecutive breakpoints (one
+  /// per piece), or empty when the pieces are not Bezier segments. The
+  /// metrics use it to tell the knots of a composite apart: the paper's C2
+  /// claim is about knots between two cubics, and its quadratic end pieces
+  /// meet cubics at knots 1 and N-1 by another rule.
+  virtual std::vector<int> piece_degrees() const { return {}; }
 };
 
 /// A curve defined by one scalar-generic formula: subclasses implement

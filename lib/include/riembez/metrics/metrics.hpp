@@ -19,6 +19,12 @@ struct KnotDefect {
   double acceleration_jump = 0.0;   ///< |xi''(0+) - xi''(0-)|_F
   double acceleration_left = 0.0;   ///< |xi''(0-)|_F
   double acceleration_right = 0.0;  ///< |xi''(0+)|_F
+  /// Bezier degrees of the pieces left and right of the knot (0 when the
+  /// curve does not report them: Curve::piece_degrees is empty).
+  int degree_left = 0;
+  int degree_right = 0;
+  /// Both neighbouring pieces are cubic Bezier segments.
+  bool cubic_cubic() const { return degree_left == 3 && degree_right == 3; }
 };
 
 /// Defects at every interior breakpoint of the curve, in order.
@@ -68,7 +74,13 @@ struct MetricOptions {
 ///   interp_err_max, interp_err_last, c1_defect_max, c2_defect_max,
 ///   c2_defect_rel (c2_defect_max / the mean acceleration norm along the
 ///   curve, from the msa integral), msa, truth_err_max (if truth is given),
-///   eval_ns (if options.eval_samples > 0).
+///   eval_ns (if options.eval_samples > 0). On a curve that reports its
+///   piece degrees (a Bezier spline), c2_defect_max split by kind of knot:
+///   c2_defect_cubic_max over the interior knots between two cubic pieces
+///   (and c2_defect_cubic_rel, it divided as c2_defect_rel is), and
+///   c2_defect_end_max over the other interior knots (the paper's
+///   composites: knots 1 and N-1, where a quadratic end piece meets a
+///   cubic); each is left out when the curve has no such knot.
 /// construct_s is the Solution's and is added by the caller.
 std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem,
                                               const MetricOptions& options = {},
