@@ -452,11 +452,121 @@ def section_limits(res, tests):
     return L + [""]
 
 
-def section_beyond(res):
-    """Beyond SO(n): configs/sweep-manifolds.yaml, the same random walks on every space."""
-    rows = supported(res.tables.get("sweep-manifolds", []))
-    if not rows:
+# The C2 defect split by kind of knot (table.csv columns, configs/README.md):
+# the cubic-cubic knots t_2 .. t_{N-2}, and the end knots t_1, t_{N-1} where a
+# quadratic end piece meets a cubic.
+CUBIC, CUBIC_REL, END = "c2_defect_cubic_max", "c2_defect_cubic_rel", "c2_defect_end_max"
+# The note sa-c2 records when a step of its recursion leaves the injectivity
+# radius, where the curve cannot follow it (lib/src/methods/sa_c2.cpp).
+LEFT_INJ_NOTE = "leaves the injectivity radius"
+
+
+def cubic_verdict(rel):
+    """Whether the largest relative cubic-cubic jump is round-off. The exact C2
+    solve, C2 by construction, reaches about 1e-9 relative at N = 256 on
+    SPD(3) (convergence-order; its column is printed beside), so below 1e-9
+    a jump is rounding; above 1e-6 of the mean acceleration it is a real
+    discontinuity."""
+    if rel is None:
+        return "n/a"
+    if rel < 1e-9:
+        return "yes (round-off)"
+    if rel < 1e-6:
+        return f"to {fmt(rel)} relative"
+    return "no"
+
+
+def cubic_knot_rows(res):
+    """Per (config, space): the sa-c2 rows with cubic-cubic knots (N >= 4), split into those whose recursion
+    stayed inside the injectivity radius and those that left it, for every table that has the split columns."""
+    out = []
+    for config in sorted(res.tables):
+        table = res.tables[config]
+        if not table or CUBIC not in table[0]:
+            continue
+        spaces = []
+        for r in table:
+            if r["manifold"] not in spaces:
+                spaces.append(r["manifold"])
+        for sp in spaces:
+            rows = [r for r in supported(res.rows(config, manifold=sp, method="sa-c2")) if int(r["N"]) >= 4]
+            if not rows:
+                continue
+            ok = [r for r in rows if r["status"] == "ok" and ps.num(r, CUBIC) is not None]
+            inside = [r for r in ok if LEFT_INJ_NOTE not in (r.get("notes") or "")]
+            left = [r for r in ok if LEFT_INJ_NOTE in (r.get("notes") or "")]
+            ex = [r for r in res.rows(config, manifold=sp, method="sa-c2-exact") if int(r["N"]) >= 4]
+            out.append({"config": config, "space": sp, "rows": rows, "inside": inside, "left": left,
+                        "exact_rel": mx(ex, CUBIC_REL)})
+    return out
+
+
+def n_range(rows):
+    Ns = sorted({int(r["N"]) for r in rows})
+    return "none" if not Ns else (str(Ns[0]) if len(Ns) == 1 else f"{Ns[0]}..{Ns[-1]}")
+
+
+def section_cubic_knots(res):
+    """Is the corrected Algorithm 2 (sa-c2) C2 at the cubic-cubic knots? From every table with the split columns."""
+    found = cubic_knot_rows(res)
+    if not found:
         return []
+    L = ["**Is the corrected Algorithm 2 (`sa-c2`) C2 at the cubic-cubic knots?** Measured knot by knot: "
+         f"`{CUBIC}` is the largest covariant-acceleration jump over the interior knots between two cubic pieces "
+         f"(t_2 .. t_{{N-2}}), `{END}` the largest at the two knots where a quadratic end piece meets a cubic "
+         f"(t_1 and t_{{N-1}}); `{CUBIC_REL}` divides the first by the mean |D_t gamma'| along the curve, as "
+         "c2_defect_rel does. The `sa-c2` rows with N >= 4 (N <= 3 has no cubic-cubic knot) that succeeded are "
+         "split by whether the recursion stayed inside the injectivity radius: where a step leaves it, the geodesic "
+         "the curve follows is not the step the recursion took (sa-c2 notes it in the row). `sa-c2-exact`, C2 by "
+         "construction, gives the round-off level.", ""]
+    body = []
+    for f in found:
+        ins, left = f["inside"], f["left"]
+        body.append([f["config"], f["space"], len(f["rows"]), failed(f["rows"]), f"{len(ins)} (N = {n_range(ins)})",
+                     fmt(mx(ins, CUBIC)), fmt(mx(ins, CUBIC_REL)), fmt(mx(ins, END)), cubic_verdict(mx(ins, CUBIC_REL)),
+                     f"{len(left)} (N = {n_range(left)})", fmt(mx(left, CUBIC_REL)), fmt(f["exact_rel"])])
+    L += [md_table(["config", "space", "sa-c2 rows", "failed", "inside the inj. radius", f"max {CUBIC}",
+                    f"max {CUBIC_REL}", f"max {END}", "C2 at cubic-cubic knots?", "left it",
+                    f"max {CUBIC_REL} (left)", f"sa-c2-exact max {CUBIC_REL}"], body), ""]
+    for sp in ("S^2", "SO(3)"):
+        fs = [f for f in found if f["space"] == sp]
+        ins = [r for f in fs for r in f["inside"]]
+        left = [r for f in fs for r in f["left"]]
+        if not ins and not left:
+            L.append(f"- On {sp}: no `sa-c2` row with a cubic-cubic knot succeeded in these results.")
+            continue
+        where = ", ".join(f["config"] for f in fs)
+        text = f"- On {sp} ({where}): "
+        if ins:
+            verdict = cubic_verdict(mx(ins, CUBIC_REL))
+            answer = {"yes (round-off)": "yes, to round-off", "no": "no"}.get(verdict, f"only {verdict}")
+            knots = sum(int(r["N"]) - 3 for r in ins)  # t_2 .. t_{N-2} of each row
+            text += (f"{answer}, in the {len(ins)} rows whose recursion stayed inside the injectivity radius "
+                     f"(N = {n_range(ins)}; {knots} cubic-cubic knots in all): the largest cubic-cubic jump is "
+                     f"{fmt(mx(ins, CUBIC))} "
+                     f"({fmt(mx(ins, CUBIC_REL))} relative), against {fmt(mx(ins, END))} at the quadratic-cubic end "
+                     "knots.")
+        else:
+            text += "no row's recursion stayed inside the injectivity radius."
+        if left:
+            lv = cubic_verdict(mx(left, CUBIC_REL))
+            # A step that leaves the radius only at the last knot's C1 tie spoils the end knot, not the cubic ones.
+            still = sum(cubic_verdict(ps.num(r, CUBIC_REL)) == "yes (round-off)" for r in left)
+            text += (f" In the {len(left)} rows where a step left it (N = {n_range(left)}) the cubic-cubic jumps "
+                     f"reach {fmt(mx(left, CUBIC))} ({fmt(mx(left, CUBIC_REL))} relative): "
+                     + ("not C2" if lv == "no" else f"C2 {lv}")
+                     + f"; {still} of those rows are still C2 to round-off at every cubic-cubic knot.")
+        L.append(text)
+    return L + [""]
+
+
+def section_beyond(res):
+    """Beyond SO(n): configs/sweep-manifolds.yaml, the same random walks on every space, and the C2 defect of
+    sa-c2 at the cubic-cubic knots wherever the tables split it."""
+    rows = supported(res.tables.get("sweep-manifolds", []))
+    cubic = section_cubic_knots(res)
+    if not rows:
+        return ["## Beyond SO(n)", ""] + cubic if cubic else []
     spaces = []
     for r in rows:
         if r["manifold"] not in spaces:
@@ -519,10 +629,11 @@ def section_beyond(res):
     L += ["**How far Theorem 1 reaches**: `sa-c1` rows that succeeded and their largest C1 defect, by sigma (the "
           "data's diameter grows like sigma sqrt(N) on a random walk; the cut locus is at pi on S^d, pi/2 on "
           "Gr(4,2), absent on SPD(3) and H^2):", "", md_table(["space"] + [f"sigma = {fmt(s)}" for s in sig], reach),
-          "",
-          "Not measured here yet: whether the corrected Algorithm 2 is C2 at the cubic-cubic knots alone on S^2 "
-          "(the table's c2_defect_max is the maximum over all knots, knots 1 and N-1 included).", ""]
-    return L
+          ""]
+    if CUBIC not in rows[0]:
+        L += ["The sweep-manifolds table predates the split of the C2 defect by kind of knot (no "
+              f"`{CUBIC}` column): its cubic-cubic knots are measured once it is rerun.", ""]
+    return L + cubic
 
 
 def section_rerun():

@@ -34,6 +34,11 @@ studies:
     grid:
       n: [3]
       h: {from: 0.5, to: 0.125, factor: 0.5}
+  - name: sphere
+    manifold: S^2
+    generator: {kind: smooth, span: 2}
+    grid:
+      h: [0.5, 0.25]
 """
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -146,6 +151,34 @@ class ScriptsOnASmallResultsFolder(unittest.TestCase):
         self.assertGreater(len(noted), 0)
         self.assertLess(len(noted), len(rows))
         self.assertIn(f"| scripts-smoke | {len(rows)} | {len(noted)} |", text)
+
+    def test_report_answers_c2_at_the_cubic_cubic_knots_from_the_table(self):
+        out = os.path.join(self.tmp, "paper-cubic", "reproduction.md")
+        r = run([PY, self.script("make_report.py"), "--results", self.results, "--out", out,
+                 "--tests", os.path.join(SRC, "tests")])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f:
+            text = f.read()
+        with open(os.path.join(self.results, "scripts-smoke", "table.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        for row in rows:  # the split covers every knot: c2_defect_max is the larger part
+            parts = [float(row[k]) for k in ("c2_defect_cubic_max", "c2_defect_end_max") if row[k] != ""]
+            if row["status"] == "ok" and row["method"].startswith("sa-"):
+                self.assertEqual(row["c2_defect_end_max"] != "", True, row["cell"])
+                self.assertEqual(row["c2_defect_cubic_max"] != "", int(row["N"]) >= 4, row["cell"])
+                self.assertEqual(max(parts), float(row["c2_defect_max"]), row["cell"])
+            if row["method"] in ("rotation-spline", "riemannian-cubic"):  # not Bezier pieces: no split
+                self.assertEqual(parts, [], row["method"])
+        beyond = text.split("## Beyond SO(n)")[1]
+        self.assertIn("C2 at the cubic-cubic knots?**", beyond)
+        for space in ("S^2", "SO(3)"):
+            sa = [row for row in rows if row["manifold"] == space and row["method"] == "sa-c2" and int(row["N"]) >= 4]
+            ok = [row for row in sa if row["status"] == "ok" and row["c2_defect_cubic_max"] != ""]
+            inside = [row for row in ok if "leaves the injectivity radius" not in row["notes"]]
+            self.assertGreater(len(inside), 0, space)  # N = 4 with h = 0.5 stays inside
+            failed = sum(row["status"] != "ok" for row in sa)
+            self.assertIn(f"| scripts-smoke | {space} | {len(sa)} | {failed} | {len(inside)} (N = ", beyond, space)
+            self.assertIn(f"- On {space} (scripts-smoke): yes, to round-off, in the {len(inside)} rows", beyond, space)
 
 
 if __name__ == "__main__":
