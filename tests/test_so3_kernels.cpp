@@ -261,7 +261,7 @@ TEST(RotationSpline, EvaluateBatchEqualsRiExpThetaOnEveryIsa) {
       const std::vector<Mat> batch = c.evaluate_batch(*times);
       for (std::size_t k = 0; k < times->size(); ++k) {
         const double x = (*times)[k];
-        const auto [i, tau] = so3::locate_piece(t, x, Side::Right);
+        const auto [i, tau] = knots::locate_piece(t, x, Side::Right);
         const Eigen::Vector3d th = c.segment_rotvec(i, tau);
         const Mat ref = R[static_cast<std::size_t>(i)] * so::exp_skew(so::hat3(th(0), th(1), th(2)));
         const double d = (batch[k] - ref).norm();

@@ -151,26 +151,7 @@ std::vector<Mat> BezierSpline::control_points(int i) const {
 Mat BezierSpline::evaluate_generic(int i, double u) const { return de_casteljau(*manifold_, control_points(i), u); }
 
 std::pair<int, double> BezierSpline::locate(double t, Side side) const {
-  const int S = segment_count();
-  if (!(t >= t_begin() - 1e-12 * std::max(1.0, std::abs(t_begin())) &&
-        t <= t_end() + 1e-12 * std::max(1.0, std::abs(t_end())))) {
-    std::ostringstream os;
-    os << "BezierSpline: t = " << t << " is outside [" << t_begin() << ", " << t_end() << "]";
-    throw MethodError(os.str());
-  }
-  const double x = (t - t0_) / dt_;
-  int i = static_cast<int>(std::floor(x));
-  // A knot (x integral up to rounding): choose by side.
-  const double r = std::round(x);
-  if (std::abs(x - r) <= 1e-12 * std::max(1.0, std::abs(x))) {
-    i = static_cast<int>(r) - (side == Side::Left ? 1 : 0);
-    if (i < 0) i = 0;
-    if (i > S - 1) i = S - 1;
-    return {i, static_cast<double>(static_cast<int>(r) - i)};
-  }
-  if (i < 0) i = 0;
-  if (i > S - 1) i = S - 1;
-  return {i, x - i};
+  return knots::locate_uniform(t0_, dt_, segment_count(), t, side, "BezierSpline");
 }
 
 Mat BezierSpline::evaluate(double t) const {

@@ -3,6 +3,7 @@
 #include "riembez/methods/flat_paper.hpp"
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/knots.hpp"
 
 #include <cmath>
 #include <string>
@@ -352,11 +353,8 @@ FlatJet evaluate(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const 
                                 std::to_string(N) + "], got " + std::to_string(t));
   }
   // Segment s covers [s, s+1]. At a knot, `right` picks [k, k+1].
-  int s = static_cast<int>(std::floor(t));
-  if (!right && static_cast<double>(s) == t) --s;
-  if (s < 0) s = 0;
-  if (s > N - 1) s = N - 1;
-  const double u = t - s, v = 1.0 - u;
+  const auto [s, u] = knots::locate_uniform(0.0, 1.0, N, t, right ? Side::Right : Side::Left, "riembez::flat::evaluate");
+  const double v = 1.0 - u;
   FlatJet j;
   if (s == 0 || s == N - 1) {
     const Eigen::RowVectorXd b0 = P.row(s), b2 = P.row(s + 1);

@@ -449,11 +449,9 @@ Mat RotationSplineCurve::evaluate(double t) const {
 void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double* out) const {
   constexpr std::size_t kChunk = 256;
   const int S = static_cast<int>(times_.size()) - 1;
-  // locate_piece's knot snapping tolerance: a time farther than this from
-  // both ends of the current segment is inside it, with no snapping.
-  const double a = times_.front(), b = times_.back();
-  const double tol =
-      1e-12 * (b - a) + 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b));
+  // A time farther than locate_piece's tolerance from both ends of the
+  // current segment is inside it, with no snapping: no lookup needed.
+  const double tol = knots::piece_tolerance(times_.front(), times_.back());
   std::int32_t seg[kChunk];
   double theta[3 * kChunk];
   unsigned char bad[kChunk];
@@ -466,7 +464,7 @@ void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double
       if (t > times_[static_cast<std::size_t>(i)] + tol && t < times_[static_cast<std::size_t>(i) + 1] - tol) {
         tau = t - times_[static_cast<std::size_t>(i)];
       } else {
-        const auto located = locate_piece(times_, t, Side::Right);
+        const auto located = knots::locate_piece(times_, t, Side::Right);
         i = located.first;
         tau = located.second;
       }
@@ -486,7 +484,7 @@ void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double
 }
 
 MatT2 RotationSplineCurve::evaluate_t2(const Taylor2& t, Side side) const {
-  const int i = locate_piece(times_, t.v, side).first;
+  const int i = knots::locate_piece(times_, t.v, side).first;
   const Taylor2 tau = t - Taylor2(times_[i]);
   quat::Vec3<Taylor2> half;
   for (int c = 0; c < 3; ++c)

@@ -58,13 +58,13 @@ class ShoemakeCurve : public Taylor2Curve {
   std::vector<double> breakpoints() const override { return knots_; }
 
   Mat evaluate(double t) const override {
-    const auto [i, tau] = so3::locate_piece(knots_, t, Side::Right);
+    const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
     return quat::to_rotation(quat::de_casteljau(segments_[i], tau / dt_));
   }
 
  protected:
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
-    const int i = so3::locate_piece(knots_, t.v, side).first;
+    const int i = knots::locate_piece(knots_, t.v, side).first;
     // u(t) = (t - t_i)/dt: the derivatives are in t, not in u.
     const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
     std::vector<Quaternion<Taylor2>> ctrl;

@@ -47,13 +47,13 @@ class SquadCurve : public Taylor2Curve {
   std::vector<double> breakpoints() const override { return knots_; }
 
   Mat evaluate(double t) const override {
-    const auto [i, tau] = so3::locate_piece(knots_, t, Side::Right);
+    const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
     return quat::to_rotation(squad(q_[i], q_[i + 1], s_[i], s_[i + 1], tau / dt_));
   }
 
  protected:
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
-    const int i = so3::locate_piece(knots_, t.v, side).first;
+    const int i = knots::locate_piece(knots_, t.v, side).first;
     const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
     return quat::to_rotation(squad(q_[i].cast<Taylor2>(), q_[i + 1].cast<Taylor2>(), s_[i].cast<Taylor2>(),
                                    s_[i + 1].cast<Taylor2>(), u));

@@ -4,12 +4,10 @@
 #include <cstddef>
 #include <vector>
 
+#include "riembez/curves/knots.hpp"
 #include "riembez/geometry/manifold.hpp"
 
 namespace riembez {
-
-/// Which one-sided limit to take at a breakpoint.
-enum class Side { Left, Right };
 
 /// Value and exact derivatives of a curve at t, in normal coordinates
 /// centred at c = gamma(t): xi(s) = Log_c(gamma(t + s)) (for SO(n) this is

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "riembez/curves/curve.hpp"
+#include "riembez/curves/knots.hpp"
 #include "riembez/methods/builtin.hpp"  // the factories
 #include "riembez/methods/method.hpp"
 #include "riembez/geometry/quaternion.hpp"
@@ -34,14 +35,6 @@ namespace so3 {
 /// Throws MethodError "<method> works on SO(3) only, got <manifold>" unless
 /// M is SO(3).
 void require_so3(const Manifold& M, const std::string& method);
-
-/// Piece lookup on strictly increasing knots t_0 < ... < t_S: the piece i
-/// with t in [t_i, t_{i+1}] and the offset tau = t - t_i (not clamped, so
-/// that a t a rounding error outside the piece stays exact). At a knot (to
-/// 1e-12 of the span) `side` picks the piece; Left at t_0 and Right at t_S
-/// give the only piece there. t outside [t_0, t_S] by more than that is a
-/// MethodError (no extrapolation).
-std::pair<int, double> locate_piece(const std::vector<double>& knots, double t, Side side);
 
 // ------------------------------------------------------------- shoemake ---
 
