@@ -165,10 +165,11 @@ TEST(C2System, AnalyticJacobianMatchesFiniteDifferences) {
   };
   // The generic SO(n) path differentiates dexpinv(A) in A by a central
   // difference (~1e-10); everything else is analytic. sigma 0.7 keeps every
-  // control angle |x_j| below 0.5 rad, where so3f's coefficients use their
-  // series; sigma 2.0 and 2.5 reach 1-1.8 rad, the closed-form branches
-  // (theta_minus_sin_over_cube, jrinv_coefficient and its derivative dc)
-  // with the sa-c1 controls' angles doubled.
+  // control angle |x_j| below 0.5 rad, where the SO(3) Jacobians' coefficients
+  // (numerics.hpp) use their series; sigma 2.0 and 2.5 reach 1-1.8 rad, the
+  // closed-form branches (past the series threshold t = 1: (t - sin t)/t^3,
+  // the J_r^{-1} coefficient k and its derivative) with the sa-c1 controls'
+  // angles doubled.
   // Besides the global check, every 3x3 (d x d) block must match to 1e-6
   // relative: the term 2 dc (a x (a x b)) a^T of D(a, b) is ~1e-3 of a
   // block there, so dropping it fails this.

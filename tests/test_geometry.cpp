@@ -4,6 +4,8 @@
 // differences; the cut locus as a typed error; the algorithms of exp and log
 // against each other.
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "riembez/core/error.hpp"
 #include "riembez/core/taylor2.hpp"
@@ -296,6 +298,155 @@ TEST(SO3, KnownAnswers) {
   // a rotation by angle a from I is sqrt(2) a.
   auto M = make_special_orthogonal(3);
   EXPECT_NEAR(M->distance(Mat::Identity(3, 3), R), std::sqrt(2.0) * so::kPi / 2, 1e-15);
+}
+
+// ------------------------------------------------ Jacobians of exp -----
+
+/// Bernoulli numbers B_0..B_m in long double by the recurrence
+/// sum_{j<=m} C(m+1, j) B_j = 0 (independent of the double tables).
+std::vector<long double> bernoulli(int m) {
+  std::vector<long double> B(m + 1, 0.0L);
+  B[0] = 1.0L;
+  for (int n = 1; n <= m; ++n) {
+    long double acc = 0.0L, binom = 1.0L;  // C(n+1, j)
+    for (int j = 0; j < n; ++j) {
+      acc += binom * B[j];
+      binom = binom * (n + 1 - j) / (j + 1);
+    }
+    B[n] = -acc / (n + 1);
+  }
+  return B;
+}
+
+/// k(t) = (1 - (t/2) cot(t/2))/t^2 and dk/d(t^2) in long double: the series
+/// sum |B_2n| t^(2n-2)/(2n)! (14 terms) for small t, where the closed forms
+/// cancel; the closed forms above (their cancellation, <= 1e3 ulps of long
+/// double, stays below 1e-16 of the result).
+struct HalfCotReference {
+  std::vector<long double> c;  // c[n-1] = |B_2n| / (2n)!
+  HalfCotReference() {
+    const std::vector<long double> B = bernoulli(28);
+    long double f = 1.0L;
+    for (int n = 1; n <= 14; ++n) {
+      f *= (2 * n - 1) * (2 * n);
+      c.push_back(std::fabs(B[2 * n]) / f);
+    }
+  }
+  long double k(long double t) const {
+    if (t < 0.3L) {
+      long double acc = 0.0L;
+      for (int n = static_cast<int>(c.size()) - 1; n >= 0; --n) acc = acc * t * t + c[n];
+      return acc;
+    }
+    return 1.0L / (t * t) - std::cos(t / 2) / (2 * t * std::sin(t / 2));
+  }
+  long double dk(long double t) const {
+    if (t < 0.6L) {
+      long double acc = 0.0L;
+      for (int n = static_cast<int>(c.size()) - 1; n >= 1; --n) acc = acc * t * t + n * c[n];
+      return acc;
+    }
+    const long double h = t / 2, sh = std::sin(h), cot = std::cos(h) / sh;
+    return (-2.0L / (t * t * t) + (t / (sh * sh) + 2 * cot) / (4 * t * t)) / (2 * t);
+  }
+};
+
+const std::vector<double>& jacobian_angles() {
+  static const std::vector<double> a = {0.0,  1e-12, 1e-8, 1e-4,   0.01,   0.3,   0.4999, 0.5001, 0.9,
+                                        0.999999, 1.000001, 1.3,  2.0, 2.7, 3.0, so::kPi - 1e-4, so::kPi - 1e-8};
+  return a;
+}
+
+TEST(SO3Jacobians, InverseCoefficientAndItsDerivativeMatchHighPrecision) {
+  // Near 0 (series), on both sides of the series threshold t = 1 and of
+  // the former thresholds t = 0.1 and 0.5, at moderate angles and near pi.
+  // The closed form of k cancels ~1/(k t^2) ~ 12 ulps at t = 1; that of
+  // dk/d(t^2) ~700 ulps there (-2/t^3 against a term of the same size).
+  const HalfCotReference ref;
+  double worst_k = 0.0, worst_dk = 0.0;
+  for (double t : jacobian_angles()) {
+    const double t2 = t * t;
+    const long double k = ref.k(t), dk = ref.dk(t);
+    const double ek = static_cast<double>(std::fabs((numerics::one_minus_half_cot_half_over_sq(t2) - k) / k));
+    const double edk =
+        static_cast<double>(std::fabs((numerics::one_minus_half_cot_half_over_sq_derivative(t2) - dk) / dk));
+    // The half-angle form (sine and cosine of t/2 given) is the same function.
+    const double ek_half = static_cast<double>(std::fabs(
+        (numerics::one_minus_half_cot_half_over_sq(t2, std::sin(0.5 * t), std::cos(0.5 * t)) - k) / k));
+    EXPECT_LE(ek, 4e-15) << "t " << t;
+    EXPECT_LE(ek_half, 4e-15) << "t " << t;
+    EXPECT_LE(edk, t2 < numerics::kSeriesThresholdSq ? 4e-15 : 3e-13) << "t " << t;
+    worst_k = std::max(worst_k, ek);
+    worst_dk = std::max(worst_dk, edk);
+  }
+  std::printf("k: max relative error %.1e, dk/d(t^2): %.1e\n", worst_k, worst_dk);
+}
+
+TEST(SO3Jacobians, RightJacobianAndInverseAreThoseOfExp) {
+  // exp(w + e d) = exp(w) exp(e J_r(w) d) + O(e^2), J_r^{-1} J_r = I, and
+  // log(exp(w) exp(s x)) = w + s J_r^{-1}(w) x + O(s^2) (dexpinv), by
+  // central differences, near 0, at moderate angles and near pi.
+  Rng rng(5);
+  auto log3 = [](const Eigen::Matrix3d& R) { return Eigen::Vector3d(so::vee3(so::log_rotation(Mat(R)))); };
+  for (double t : jacobian_angles()) {
+    Eigen::Vector3d w(rng.normal(), rng.normal(), rng.normal()), d(rng.normal(), rng.normal(), rng.normal());
+    w *= t / w.norm();
+    const so::So3ExpJacobians<double> J(w);
+    const Eigen::Matrix3d Jr = J.right_jacobian(), Ji = J.right_jacobian_inverse();
+    EXPECT_MAT_NEAR(Mat(Ji * Jr), Mat::Identity(3, 3), 1e-14) << "t " << t;
+    EXPECT_LE((J.right_jacobian_times(d) - Jr * d).norm(), 1e-15 * d.norm()) << "t " << t;
+    EXPECT_LE((J.right_jacobian_inverse_times(d) - Ji * d).norm(), 2e-15 * d.norm()) << "t " << t;
+    // J_l^{-1}(w) = J_r^{-1}(-w).
+    EXPECT_MAT_NEAR(Mat(J.left_jacobian_inverse()), Mat(so::So3ExpJacobians<double>(Eigen::Vector3d(-w)).right_jacobian_inverse()),
+                    1e-15)
+        << "t " << t;
+    // The left Jacobian is J_r(-w): exp(w + e d) = exp(e J_r(-w) d) exp(w).
+    if (so::kPi - t < 1e-6) continue;  // the differences below would cross the cut locus
+    const double e = 1e-6;
+    const Eigen::Matrix3d E = so::exp3(w), Et = E.transpose();
+    const Eigen::Vector3d fd_r =
+        (log3(Et * so::exp3(Eigen::Vector3d(w + e * d))) - log3(Et * so::exp3(Eigen::Vector3d(w - e * d)))) / (2 * e);
+    EXPECT_LE((fd_r - Jr * d).norm(), 1e-9 * d.norm()) << "t " << t;
+    const Eigen::Vector3d fd_l =
+        (log3(so::exp3(Eigen::Vector3d(w + e * d)) * Et) - log3(so::exp3(Eigen::Vector3d(w - e * d)) * Et)) / (2 * e);
+    EXPECT_LE((fd_l - so::So3ExpJacobians<double>(Eigen::Vector3d(-w)).right_jacobian() * d).norm(), 1e-9 * d.norm())
+        << "t " << t;
+    const Eigen::Vector3d fd_inv =
+        (log3(E * so::exp3(Eigen::Vector3d(e * d))) - log3(E * so::exp3(Eigen::Vector3d(-e * d)))) / (2 * e);
+    EXPECT_LE((fd_inv - Ji * d).norm(), 1e-9 * (Ji * d).norm()) << "t " << t;
+  }
+}
+
+TEST(SO3Jacobians, DerivativeOfTheInverseMatchesFiniteDifferencesAndTaylor2) {
+  // D(a, b) = d/da [J_r^{-1}(a) b]: against central differences, and
+  // against the exact first derivative of the same function evaluated on
+  // Taylor2 along a direction (scalar-generic: the series branch and the
+  // closed form both see Taylor2 arithmetic).
+  Rng rng(6);
+  for (double t : jacobian_angles()) {
+    Eigen::Vector3d a(rng.normal(), rng.normal(), rng.normal()), b(rng.normal(), rng.normal(), rng.normal()),
+        d(rng.normal(), rng.normal(), rng.normal());
+    a *= t / a.norm();
+    const Eigen::Matrix3d D = so::So3ExpJacobians<double>(a).right_jacobian_inverse_derivative(b);
+    const double h = 1e-6;
+    Eigen::Matrix3d fd;
+    for (int p = 0; p < 3; ++p) {
+      const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(p);
+      fd.col(p) = (so::So3ExpJacobians<double>(Eigen::Vector3d(a + e)).right_jacobian_inverse_times(b) -
+                   so::So3ExpJacobians<double>(Eigen::Vector3d(a - e)).right_jacobian_inverse_times(b)) /
+                  (2 * h);
+    }
+    EXPECT_LE((fd - D).norm(), 1e-8 * (1.0 + D.norm())) << "t " << t;
+    so::Vec3<Taylor2> at, bt;
+    for (int i = 0; i < 3; ++i) {
+      at(i) = Taylor2(a(i), d(i), 0.0);
+      bt(i) = Taylor2(b(i));
+    }
+    const so::Vec3<Taylor2> y = so::So3ExpJacobians<Taylor2>(at).right_jacobian_inverse_times(bt);
+    const Eigen::Vector3d dy(y(0).d, y(1).d, y(2).d);
+    // At t = 0 exactly the first derivative is -[b] d / 2 + O(|a|): exact.
+    EXPECT_LE((dy - D * d).norm(), 1e-12 * (1.0 + (D * d).norm())) << "t " << t;
+  }
 }
 
 TEST(Manifold, FactoryRejectsBadNames) {

@@ -13,6 +13,8 @@ namespace riembez {
 template class SpecialOrthogonal<ceres::Jet<double, 3>>;
 template class Euclidean<ceres::Jet<double, 3>>;
 template class SpecialOrthogonal<Taylor2>;
+template struct so::So3ExpJacobians<ceres::Jet<double, 3>>;
+template struct so::So3ExpJacobians<Taylor2>;
 
 namespace {
 using J = ceres::Jet<double, 1>;
@@ -89,6 +91,28 @@ TEST_P(JetDerivatives, GeodesicAndDistanceOnJets) {
                   1e-8);
   const double dfd = (M->distance(Ap, B) - M->distance(Am, B)) / (2 * h);
   EXPECT_NEAR(G.distance(seed_direction(A, D), seed_direction(B, Mat::Zero(n, n))).v(0), dfd, 1e-8);
+}
+
+TEST(JetSo3ExpJacobians, InverseRightJacobianDerivativeIsTheAnalyticD) {
+  // d/da [J_r^{-1}(a) b] along a direction, through the Jet arithmetic of the
+  // series branch (|a| < 1) and of the closed form (|a| >= 1, up to near pi),
+  // equals the analytic D(a, b) applied to that direction.
+  Rng rng(41);
+  for (double t : {0.0, 1e-8, 0.3, 0.99, 1.01, 2.0, 3.1}) {
+    Eigen::Vector3d a(rng.normal(), rng.normal(), rng.normal()), b(rng.normal(), rng.normal(), rng.normal()),
+        d(rng.normal(), rng.normal(), rng.normal());
+    a *= t / a.norm();
+    so::Vec3<J> aj, bj;
+    for (int i = 0; i < 3; ++i) {
+      aj(i) = J(a(i));
+      aj(i).v(0) = d(i);
+      bj(i) = J(b(i));
+    }
+    const so::Vec3<J> y = so::So3ExpJacobians<J>(aj).right_jacobian_inverse_times(bj);
+    const Eigen::Vector3d dy(y(0).v(0), y(1).v(0), y(2).v(0));
+    const Eigen::Vector3d expected = so::So3ExpJacobians<double>(a).right_jacobian_inverse_derivative(b) * d;
+    EXPECT_LE((dy - expected).norm(), 1e-12 * (1.0 + expected.norm())) << "t " << t;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SO2to6, JetDerivatives, ::testing::Values(2, 3, 4, 5, 6));

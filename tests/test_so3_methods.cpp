@@ -492,25 +492,28 @@ TEST(RotationSplineCore, HelpersMatchTheirDefinitions) {
   Rng rng(72);
   for (double angle : {1e-6, 0.05, 0.0999, 0.1001, 0.7, 0.999, 1.001, 2.5, 3.1}) {
     const Vec3 th = angle * random_unit(rng), thd(rng.normal(), rng.normal(), rng.normal());
-    EXPECT_MAT_NEAR(Mat(so3::rate_to_rotvec_dot(th) * so3::rotvec_dot_to_rate(th)), Mat::Identity(3, 3), 1e-14);
+    const so::So3ExpJacobians<double> J(th);
+    EXPECT_MAT_NEAR(Mat(J.right_jacobian_inverse() * J.right_jacobian()), Mat::Identity(3, 3), 1e-14);
     const double e = 1e-5;
-    const Mat fd = (so3::rotvec_dot_to_rate(Vec3(th + e * thd)) - so3::rotvec_dot_to_rate(Vec3(th - e * thd))) / (2 * e);
+    const Mat fd = (so::So3ExpJacobians<double>(Vec3(th + e * thd)).right_jacobian() -
+                    so::So3ExpJacobians<double>(Vec3(th - e * thd)).right_jacobian()) /
+                   (2 * e);
     const Vec3 expected = fd * thd;
     EXPECT_LE((so3::angular_acceleration_quadratic_term(th, thd) - expected).norm(), 1e-9) << "angle " << angle;
     // J_r(theta) is the right Jacobian: exp(hat(theta + e d)) ~ exp(hat(theta)) exp(hat(e J_r d)).
     const double e2 = 1e-7;  // first-order identity: error O(e2^2)
     const Mat lhs = rotation(Vec3(th + e2 * thd));
-    const Mat rhs = rotation(th) * rotation(Vec3(e2 * (so3::rotvec_dot_to_rate(th) * thd)));
+    const Mat rhs = rotation(th) * rotation(Vec3(e2 * (J.right_jacobian() * thd)));
     EXPECT_MAT_NEAR(lhs, rhs, 1e-12) << "angle " << angle;
   }
 }
 
 TEST(RotationSplineCore, PrecomputedCoefficientsEqualTheDirectFormulas) {
-  // rotvec_coefficients (from t^2 and sin, cos of t/2, as the solver gets
-  // them from a quaternion) in J_r x, A x and the quadratic term equal the
-  // direct functions (matrices and trig of t) to round-off, on both sides of
-  // every series threshold (t = 0.1 for k, t = 1 for the others), below
-  // 1e-4 (scipy's own series region) and near pi.
+  // rotvec_coefficients from t^2 and the half-angle sine and cosine of a
+  // unit quaternion (as the solver gets them) in J_r x, A x and the
+  // quadratic term equal the direct functions (from t^2 alone, trig of t/2)
+  // to round-off, on both sides of the series threshold (t = 1), below 1e-4
+  // (scipy's own series region) and near pi.
   Rng rng(78);
   std::vector<double> angles = {0.0,    1e-12,  1e-8,   1e-6,   3e-5,   9.9e-5, 1.01e-4, 1e-3,       0.05,
                                 0.0999, 0.1001, 0.5,    0.9999, 1.0001, 1.7,    2.5,     3.0,        3.14,
@@ -520,25 +523,26 @@ TEST(RotationSplineCore, PrecomputedCoefficientsEqualTheDirectFormulas) {
   for (double angle : angles) {
     const Vec3 th = angle * random_unit(rng), x(rng.normal(), rng.normal(), rng.normal()),
                thd(rng.normal(), rng.normal(), rng.normal());
-    const so3::RotvecCoefficients c =
-        so3::rotvec_coefficients(th.squaredNorm(), std::sin(0.5 * th.norm()), std::cos(0.5 * th.norm()));
-    const double e_jr = (so3::apply_rotvec_dot_to_rate(c, th, x) - so3::rotvec_dot_to_rate(th) * x).norm() / x.norm();
-    const double e_a = (so3::apply_rate_to_rotvec_dot(c, th, x) - so3::rate_to_rotvec_dot(th) * x).norm() / x.norm();
+    const quat::Quaternion<double> q = quat::exp_pure(Vec3(0.5 * th));
+    const so3::RotvecCoefficients c = so3::rotvec_coefficients(th, q.vec().norm(), q.w);
+    const so::So3ExpJacobians<double> J(th);
+    const double e_jr = (c.right_jacobian_times(x) - J.right_jacobian() * x).norm() / x.norm();
+    const double e_a = (c.right_jacobian_inverse_times(x) - J.right_jacobian_inverse() * x).norm() / x.norm();
     // The quadratic term is of size |theta| |theta'|^2 (times O(1)).
-    const double e_q = (so3::angular_acceleration_quadratic_term(c, th, thd) -
+    const double e_q = (so3::angular_acceleration_quadratic_term(c, thd) -
                         so3::angular_acceleration_quadratic_term(th, thd))
                            .norm() /
                        (std::max(angle, 1e-300) * thd.squaredNorm());
     // The matrix forms (W^2 = theta theta^T - t^2 I), as the factorisation uses them.
-    EXPECT_MAT_NEAR(Mat(so3::rotvec_dot_to_rate(c, th)), Mat(so3::rotvec_dot_to_rate(th)), 1e-15) << "angle " << angle;
-    EXPECT_MAT_NEAR(Mat(so3::rate_to_rotvec_dot(c, th)), Mat(so3::rate_to_rotvec_dot(th)), 2e-15) << "angle " << angle;
+    EXPECT_MAT_NEAR(Mat(c.right_jacobian()), Mat(J.right_jacobian()), 1e-15) << "angle " << angle;
+    EXPECT_MAT_NEAR(Mat(c.right_jacobian_inverse()), Mat(J.right_jacobian_inverse()), 2e-15) << "angle " << angle;
     worst_jr = std::max(worst_jr, e_jr);
     worst_a = std::max(worst_a, e_a);
     worst_q = std::max(worst_q, e_q);
     EXPECT_LE(e_jr, 1e-15) << "angle " << angle;
     EXPECT_LE(e_a, 2e-15) << "angle " << angle;
     EXPECT_LE(e_q, 1e-14) << "angle " << angle;
-    if (angle < 1e-4) {
+    if (angle < 1.0) {
       // Both on the series side: the same formulas, bit for bit up to the
       // order of operations.
       EXPECT_LE(e_q, 1e-16) << "angle " << angle;
@@ -605,7 +609,7 @@ TEST(RotationSplineCore, SegmentsAreTheHermiteCubicsAndEvaluateIsRiExpTheta) {
     const Vec3 dh = (c.segment_rotvec(i, h + e) - c.segment_rotvec(i, h - e)) / (2 * e);
     const double scale = 1.0 + c.knot_rates()[i].norm() + c.knot_rates()[i + 1].norm();
     EXPECT_LE((d0 - c.knot_rates()[i]).norm(), 1e-7 * scale);
-    EXPECT_LE((dh - so3::rate_to_rotvec_dot(r) * c.knot_rates()[i + 1]).norm(), 1e-7 * scale);
+    EXPECT_LE((dh - so::So3ExpJacobians<double>(r).right_jacobian_inverse() * c.knot_rates()[i + 1]).norm(), 1e-7 * scale);
     for (double u : {0.0, 0.3, 0.77, 1.0}) {
       const double tau = u * h, ti = t[i] + tau;
       const Side side = u == 1.0 ? Side::Left : Side::Right;

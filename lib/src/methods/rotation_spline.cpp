@@ -85,99 +85,25 @@
 
 namespace riembez {
 namespace so3 {
-namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-Matrix3d hat(const Vector3d& v) {
-  Matrix3d W;
-  W << 0.0, -v(2), v(1), v(2), 0.0, -v(0), -v(1), v(0), 0.0;
-  return W;
-}
-
-/// sum_{k < terms} c(k) x^k by Horner.
-template <typename Coef>
-double series(double x, int terms, Coef c) {
-  double acc = c(terms - 1);
-  for (int k = terms - 2; k >= 0; --k) acc = acc * x + c(k);
-  return acc;
-}
-
-double factorial(int m) {
-  double f = 1.0;
-  for (int i = 2; i <= m; ++i) f *= i;
-  return f;
-}
-
-}  // namespace
-
-Matrix3d rate_to_rotvec_dot(const Vector3d& theta) {
-  const double t2 = theta.squaredNorm();
-  // k = (1 - (t/2) cot(t/2))/t^2 = 1/12 + t^2/720 + t^4/30240 + t^6/1209600 + ...
-  // (x cot x = sum (-1)^n B_2n (2x)^2n/(2n)!). Below t^2 = 1e-2 the next term,
-  // 2.1e-8 t^8, is < 2.1e-16 absolute; above, the closed form loses at most
-  // eps / (t^2/12) ~ 1e-13 relative in k, i.e. 1e-15 absolute in k t^2.
-  double k;
-  if (t2 < 1e-2) {
-    k = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0));
-  } else {
-    const double t = std::sqrt(t2);
-    k = (1.0 - 0.5 * t * std::cos(0.5 * t) / std::sin(0.5 * t)) / t2;
-  }
-  const Matrix3d W = hat(theta);
-  return Matrix3d::Identity() + 0.5 * W + k * (W * W);
-}
-
-Matrix3d rotvec_dot_to_rate(const Vector3d& theta) {
-  const double t2 = theta.squaredNorm();
-  const Matrix3d W = hat(theta);
-  return Matrix3d::Identity() - numerics::one_minus_cos_over_sq(t2) * W +
-         numerics::theta_minus_sin_over_cube(t2) * (W * W);
-}
-
-Vector3d angular_acceleration_quadratic_term(const Vector3d& theta, const Vector3d& theta_dot) {
-  // J_r = I - a(t) W + b(t) W^2, a = (1 - cos t)/t^2, b = (t - sin t)/t^3,
-  // t = |theta|, t' = theta.theta'/t. With c = theta x theta' ([theta']theta' = 0):
-  //   (d/dt J_r) theta' = (theta.theta') (g1 c + g2 theta x c) + b theta' x c,
-  //   g1 = -a'(t)/t = (2(1 - cos t) - t sin t)/t^4,
-  //   g2 =  b'(t)/t = (3 sin t - t cos t - 2t)/t^5.
-  // Series (from those of a and b) for t^2 < 1 with numerics' 11 terms;
-  // above, the numerators are >= 1/12 resp. 1/60 of t^4, t^5: no cancellation.
-  const double t2 = theta.squaredNorm();
-  double g1, g2;
-  if (t2 < numerics::kSeriesThresholdSq) {
-    const int terms = numerics::kSeriesTerms;
-    // g1 = sum_{n>=1} (-1)^(n+1) 2n t^(2n-2)/(2n+2)!, g2 = sum_{n>=1} (-1)^n 2n t^(2n-2)/(2n+3)!.
-    g1 = series(t2, terms, [](int k) { return (k % 2 ? -1.0 : 1.0) * 2.0 * (k + 1) / factorial(2 * k + 4); });
-    g2 = series(t2, terms, [](int k) { return (k % 2 ? 1.0 : -1.0) * 2.0 * (k + 1) / factorial(2 * k + 5); });
-  } else {
-    const double t = std::sqrt(t2), s = std::sin(t), c = std::cos(t);
-    g1 = (2.0 * (1.0 - c) - t * s) / (t2 * t2);
-    g2 = (3.0 * s - t * c - 2.0 * t) / (t2 * t2 * t);
-  }
-  const double b = numerics::theta_minus_sin_over_cube(t2);
-  const Vector3d cp = theta.cross(theta_dot);
-  return theta.dot(theta_dot) * (g1 * cp + g2 * theta.cross(cp)) + b * theta_dot.cross(cp);
-}
-
-// ---- the precomputed coefficient form (one call per segment) -------------
+// The right Jacobian J_r and its inverse A = J_r^{-1} are the group's
+// (so_n.hpp: so::So3ExpJacobians, with numerics.hpp's series thresholds);
+// only the quadratic term of the angular acceleration is the spline's own.
 
 namespace {
 
 /// The Maclaurin coefficients (in t^2, numerics::kSeriesTerms of them) of
-/// a = (1 - cos t)/t^2, b = (t - sin t)/t^3, g1 and g2, tabulated once with
-/// the very expressions numerics:: and angular_acceleration_quadratic_term
-/// use per call, so the sums are the same to the last bit.
+/// g1 and g2, tabulated once: the solver evaluates them per segment.
+///   g1 = sum_{n>=1} (-1)^(n+1) 2n t^(2n-2)/(2n+2)!, g2 = sum_{n>=1} (-1)^n 2n t^(2n-2)/(2n+3)!.
 struct SeriesTables {
-  double a[numerics::kSeriesTerms], b[numerics::kSeriesTerms], g1[numerics::kSeriesTerms],
-      g2[numerics::kSeriesTerms];
+  double g1[numerics::kSeriesTerms], g2[numerics::kSeriesTerms];
   SeriesTables() {
     for (int k = 0; k < numerics::kSeriesTerms; ++k) {
-      a[k] = (k % 2 ? -1.0 : 1.0) * numerics::detail::inv_factorial(2 * k + 2);
-      b[k] = (k % 2 ? -1.0 : 1.0) * numerics::detail::inv_factorial(2 * k + 3);
-      g1[k] = (k % 2 ? -1.0 : 1.0) * 2.0 * (k + 1) / factorial(2 * k + 4);
-      g2[k] = (k % 2 ? 1.0 : -1.0) * 2.0 * (k + 1) / factorial(2 * k + 5);
+      g1[k] = (k % 2 ? -1.0 : 1.0) * 2.0 * (k + 1) * numerics::detail::inv_factorial(2 * k + 4);
+      g2[k] = (k % 2 ? 1.0 : -1.0) * 2.0 * (k + 1) * numerics::detail::inv_factorial(2 * k + 5);
     }
   }
 };
@@ -195,27 +121,25 @@ inline double horner(const double* c, double x) {
 
 }  // namespace
 
-RotvecCoefficients rotvec_coefficients(double t2, double sin_half, double cos_half) {
-  // The branches and thresholds of rate_to_rotvec_dot, rotvec_dot_to_rate
-  // and angular_acceleration_quadratic_term; on the closed-form sides
-  // sin t = 2 s c and 1 - cos t = 2 s^2 (s, c = sin, cos of t/2).
-  RotvecCoefficients out;
-  const double s = sin_half, c = cos_half;
-  if (t2 < 1e-2) {
-    out.k = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0));
-  } else {
-    out.k = (1.0 - 0.5 * std::sqrt(t2) * c / s) / t2;
-  }
+RotvecCoefficients rotvec_coefficients(const Vector3d& theta, double sin_half, double cos_half) {
+  // J_r = I - a(t) W + b(t) W^2, a = (1 - cos t)/t^2, b = (t - sin t)/t^3,
+  // t = |theta|, t' = theta.theta'/t. With c = theta x theta' ([theta']theta' = 0):
+  //   (d/dt J_r) theta' = (theta.theta') (g1 c + g2 theta x c) + b theta' x c,
+  //   g1 = -a'(t)/t = (2(1 - cos t) - t sin t)/t^4,
+  //   g2 =  b'(t)/t = (3 sin t - t cos t - 2t)/t^5.
+  // Series (from those of a and b) below numerics' threshold t^2 = 1 with its
+  // kSeriesTerms terms; above, the numerators are >= 1/12 resp. 1/60 of t^4,
+  // t^5: no cancellation. On the closed-form side sin t = 2 s c and
+  // 1 - cos t = 2 s^2 (s, c = sin, cos of t/2).
+  RotvecCoefficients out(theta, sin_half, cos_half);
+  const double t2 = theta.squaredNorm();
   if (t2 < numerics::kSeriesThresholdSq) {
     const SeriesTables& T = series_tables();
-    out.a = horner(T.a, t2);
-    out.b = horner(T.b, t2);
     out.g1 = horner(T.g1, t2);
     out.g2 = horner(T.g2, t2);
   } else {
+    const double s = sin_half, c = cos_half;
     const double t = std::sqrt(t2), sin_t = 2.0 * s * c, one_minus_cos = 2.0 * s * s;
-    out.a = one_minus_cos / t2;
-    out.b = (t - sin_t) / (t2 * t);
     out.g1 = (2.0 * one_minus_cos - t * sin_t) / (t2 * t2);
     // 3 sin t - t cos t - 2t = 3 sin t + t (1 - cos t) - 3t.
     out.g2 = (3.0 * sin_t + t * one_minus_cos - 3.0 * t) / (t2 * t2 * t);
@@ -223,50 +147,15 @@ RotvecCoefficients rotvec_coefficients(double t2, double sin_half, double cos_ha
   return out;
 }
 
-namespace {
+Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Vector3d& theta_dot) {
+  const Vector3d& theta = c.w;
+  const Vector3d cp = theta.cross(theta_dot);
+  return theta.dot(theta_dot) * (c.g1 * cp + c.g2 * theta.cross(cp)) + c.b * theta_dot.cross(cp);
+}
 
-// Inline forms for the solver's loops (the exported functions below call them).
-inline Vector3d jr_times(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& x) {
-  const Vector3d u = th.cross(x);
-  return x - c.a * u + c.b * th.cross(u);
-}
-inline Vector3d a_times(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& x) {
-  const Vector3d u = th.cross(x);
-  return x + 0.5 * u + c.k * th.cross(u);
-}
-inline Vector3d quadratic(const RotvecCoefficients& c, const Vector3d& th, const Vector3d& td) {
-  const Vector3d cp = th.cross(td);
-  return th.dot(td) * (c.g1 * cp + c.g2 * th.cross(cp)) + c.b * td.cross(cp);
-}
-/// I + alpha W + beta W^2 with W = hat(th), W^2 = th th^T - |th|^2 I.
-Matrix3d identity_plus(double alpha, double beta, const Vector3d& th) {
-  Matrix3d out = (beta * th) * th.transpose();
-  out.diagonal().array() += 1.0 - beta * th.squaredNorm();
-  const Vector3d u = alpha * th;
-  out(0, 1) -= u(2);
-  out(0, 2) += u(1);
-  out(1, 0) += u(2);
-  out(1, 2) -= u(0);
-  out(2, 0) -= u(1);
-  out(2, 1) += u(0);
-  return out;
-}
-Matrix3d jr_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(-c.a, c.b, th); }
-Matrix3d a_matrix(const RotvecCoefficients& c, const Vector3d& th) { return identity_plus(0.5, c.k, th); }
-
-}  // namespace
-
-Matrix3d rotvec_dot_to_rate(const RotvecCoefficients& c, const Vector3d& theta) { return jr_matrix(c, theta); }
-Matrix3d rate_to_rotvec_dot(const RotvecCoefficients& c, const Vector3d& theta) { return a_matrix(c, theta); }
-Vector3d apply_rotvec_dot_to_rate(const RotvecCoefficients& c, const Vector3d& theta, const Vector3d& x) {
-  return jr_times(c, theta, x);
-}
-Vector3d apply_rate_to_rotvec_dot(const RotvecCoefficients& c, const Vector3d& theta, const Vector3d& x) {
-  return a_times(c, theta, x);
-}
-Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Vector3d& theta,
-                                             const Vector3d& theta_dot) {
-  return quadratic(c, theta, theta_dot);
+Vector3d angular_acceleration_quadratic_term(const Vector3d& theta, const Vector3d& theta_dot) {
+  const double half = 0.5 * theta.norm();
+  return angular_acceleration_quadratic_term(rotvec_coefficients(theta, std::sin(half), std::cos(half)), theta_dot);
 }
 
 Vector3d rotation_vector_between(const quat::Quaternion<double>& p, const quat::Quaternion<double>& q,
@@ -332,7 +221,8 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
   // Per segment: h_i, r_i and the coefficients of J_r(r_i), A(r_i), q(r_i, .).
   std::vector<double> h(N);
   std::vector<Vector3d> r(N);
-  std::vector<RotvecCoefficients> coef(N);
+  std::vector<RotvecCoefficients> coef;
+  coef.reserve(N);
   for (int i = 0; i < N; ++i) {
     h[i] = times_[i + 1] - times_[i];
     double s = 0.0, c = 1.0;
@@ -343,7 +233,7 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
       os << "rotation spline: rotations " << i << " and " << i + 1 << " are a rotation by pi apart: " << e.what();
       throw CutLocusError(os.str(), rotations[i], rotations[i + 1]);
     }
-    coef[i] = rotvec_coefficients(r[i].squaredNorm(), s, c);
+    coef.push_back(rotvec_coefficients(r[i], s, c));
   }
 
   rates_.assign(N + 1, Vector3d::Zero());
@@ -365,10 +255,10 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
       Matrix3d S = d * Matrix3d::Identity();
       Matrix3d L;
       if (j > 1) {
-        L = (2.0 / h[j - 1]) * jr_matrix(coef[j - 1], r[j - 1]);
+        L = (2.0 / h[j - 1]) * coef[j - 1].right_jacobian();
         S -= L * C_prev;
       } else {
-        row.b0 -= (2.0 / h[0]) * jr_times(coef[0], r[0], rates_[0]);  // w_0 known (clamped)
+        row.b0 -= (2.0 / h[0]) * coef[0].right_jacobian_times(rates_[0]);  // w_0 known (clamped)
       }
       row.P = S.inverse();
       if (j > 1) {
@@ -377,10 +267,10 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
         row.M.setZero();
       }
       if (j < N - 1) {
-        row.C.noalias() = row.P * ((2.0 / h[j]) * a_matrix(coef[j], r[j]));
+        row.C.noalias() = row.P * ((2.0 / h[j]) * coef[j].right_jacobian_inverse());
       } else {
         row.C.setZero();
-        row.b0 -= (2.0 / h[j]) * a_times(coef[j], r[j], rates_[N]);  // w_N known (clamped)
+        row.b0 -= (2.0 / h[j]) * coef[j].right_jacobian_inverse_times(rates_[N]);  // w_N known (clamped)
       }
       C_prev = row.C;
     }
@@ -395,7 +285,8 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
       for (int j = 1; j <= N - 1; ++j) {
         const FactoredRow& row = rows[j - 1];
         const Vector3d rhs =
-            row.b0 - quadratic(coef[j - 1], r[j - 1], a_times(coef[j - 1], r[j - 1], rates_[j]));
+            row.b0 -
+            angular_acceleration_quadratic_term(coef[j - 1], coef[j - 1].right_jacobian_inverse_times(rates_[j]));
         y_prev = row.P * rhs - row.M * y_prev;
         y[j - 1] = y_prev;
       }
@@ -428,7 +319,7 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
   c2_.resize(N);
   c3_.resize(N);
   for (int i = 0; i < N; ++i) {
-    const Vector3d v = a_times(coef[i], r[i], rates_[i + 1]);
+    const Vector3d v = coef[i].right_jacobian_inverse_times(rates_[i + 1]);
     c1_[i] = rates_[i];
     c2_[i] = (3.0 * r[i] - 2.0 * h[i] * rates_[i] - h[i] * v) / (h[i] * h[i]);
     c3_[i] = (-2.0 * r[i] + h[i] * rates_[i] + h[i] * v) / (h[i] * h[i] * h[i]);

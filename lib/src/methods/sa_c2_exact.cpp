@@ -40,10 +40,11 @@
 //   B = log(exp(-a) E exp(y)):  dB/dy = Jr^{-1}(B) Jr(y),  dB/da = -Jl^{-1}(B) Jr(a),
 //   dG/dy = Jr^{-1}(a) Jr^{-1}(B) Jr(y),
 //   dG/da = D(a, B) - Jr^{-1}(a) Jl^{-1}(B) Jr(a) - I,  D(a, B) = d/da [Jr^{-1}(a) B].
-// SO(3): everything in closed form (Jr^{-1}(a) = I + [a]/2 + c(|a|)[a]^2,
-// c = 1/t^2 - (1 + cos t)/(2 t sin t)) on fixed-size 3x3 matrices. SO(n),
-// n >= 4: f(ad_A) through the complex Schur form A = U diag(i theta) U^H
-// (f acts entrywise on U^H Y U by f(i(theta_j - theta_k))), and D by a central
+// SO(3): everything in closed form (Jr^{-1}(a) = I + [a]/2 + k(|a|)[a]^2,
+// k = 1/t^2 - (1 + cos t)/(2 t sin t)) on fixed-size 3x3 matrices: the
+// group's so::So3ExpJacobians of so_n.hpp. SO(n), n >= 4: f(ad_A) through
+// the complex Schur form A = U diag(i theta) U^H (so::ExpJacobians: f acts
+// entrywise on U^H Y U by f(i(theta_j - theta_k))), and D by a central
 // difference (the only non-analytic piece; error ~1e-10, which leaves
 // Newton's convergence quadratic down to that level and linear with rate
 // ~1e-10 below it). SO(2), R^m: flat, all operators the identity, D = 0, the
@@ -109,35 +110,8 @@ constexpr double kWindowMaxAngle = 2.5;
 namespace so3f {
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
-
-inline M3 hat(const V3& w) {
-  M3 W;
-  W << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
-  return W;
-}
-inline V3 vee(const M3& W) {
-  return V3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
-}
-
-/// sin(t)/t and (1 - cos t)/t^2 from t2 = t^2: series below t = 0.01
-/// (truncation t^8/9! < 1e-21), half-angle closed form above (no cancellation).
-inline void exp_coefficients(double t2, double& s, double& c) {
-  if (t2 < 1e-4) {
-    s = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
-    c = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0));
-    return;
-  }
-  const double t = std::sqrt(t2), h = std::sin(0.5 * t);
-  s = std::sin(t) / t;
-  c = 2.0 * h * h / t2;
-}
-
-inline M3 exp(const V3& w) {
-  double s, c;
-  exp_coefficients(w.squaredNorm(), s, c);
-  const M3 W = hat(w);
-  return M3::Identity() + s * W + c * (W * W);
-}
+using so::hat;
+using so::vee;
 
 /// The principal log, with the cut-locus threshold of so::log_so3_closed:
 /// below pi/2 the axis from the skew part, with
@@ -163,80 +137,6 @@ inline V3 log(const M3& R) {
   return a * theta;
 }
 
-/// (t - sin t)/t^3 from t2 = t^2: series sum (-1)^k t^{2k} / (2k+3)! below
-/// t = 0.5 (8 terms, truncation < 1e-20), closed form above (cancellation at
-/// most 6 eps / t^2 = 24 eps).
-inline double theta_minus_sin_over_cube(double t2) {
-  if (t2 < 0.25) {
-    static const double k[8] = {1.0 / 6.0,        -1.0 / 120.0,        1.0 / 5040.0,          -1.0 / 362880.0,
-                                1.0 / 39916800.0, -1.0 / 6227020800.0, 1.0 / 1307674368000.0, -1.0 / 355687428096000.0};
-    double acc = k[7];
-    for (int i = 6; i >= 0; --i) acc = acc * t2 + k[i];
-    return acc;
-  }
-  const double t = std::sqrt(t2);
-  return (t - std::sin(t)) / (t2 * t);
-}
-
-/// Jr(w) = I - (1 - cos t)/t^2 [w] + (t - sin t)/t^3 [w]^2.
-inline M3 jr(const V3& w) {
-  const double t2 = w.squaredNorm();
-  double s, c;
-  exp_coefficients(t2, s, c);
-  const double d = theta_minus_sin_over_cube(t2);
-  const M3 W = hat(w);
-  return M3::Identity() - c * W + d * (W * W);
-}
-
-/// c(t) = 1/t^2 - (1 + cos t)/(2 t sin t) and dc/d(t^2), from t2 = t^2.
-/// Series c = sum_{k>=1} -(-1)^k B_{2k} t^{2k-2} / (2k)! (all terms positive,
-/// ratio ~ t^2 / (2 pi)^2) below t = 0.5 with 8 terms (truncation < 1e-17);
-/// closed form above (cancellation at most 48 eps at t = 0.5).
-inline void jrinv_coefficient(double t2, double& c, double& dc) {
-  if (t2 < 0.25) {
-    static const double k[8] = {1.0 / 12.0,
-                                1.0 / 720.0,
-                                1.0 / 30240.0,
-                                1.0 / 1209600.0,
-                                1.0 / 47900160.0,
-                                691.0 / 1307674368000.0,
-                                7.0 / (6.0 * 87178291200.0),
-                                3617.0 / (510.0 * 20922789888000.0)};
-    c = k[7];
-    dc = 7.0 * k[7];
-    for (int i = 6; i >= 0; --i) c = c * t2 + k[i];
-    for (int i = 6; i >= 1; --i) dc = dc * t2 + i * k[i];
-    return;
-  }
-  const double t = std::sqrt(t2), h = 0.5 * t;
-  const double sh = std::sin(h), cot = std::cos(h) / sh;
-  c = 1.0 / t2 - cot / (2.0 * t);
-  const double dc_dt = -2.0 / (t2 * t) + (t / (sh * sh) + 2.0 * cot) / (4.0 * t2);
-  dc = dc_dt / (2.0 * t);
-}
-
-/// Jr^{-1}(a) = I + [a]/2 + c [a]^2.
-inline M3 jrinv(const V3& a) {
-  double c, dc;
-  jrinv_coefficient(a.squaredNorm(), c, dc);
-  const M3 A = hat(a);
-  return M3::Identity() + 0.5 * A + c * (A * A);
-}
-inline V3 jrinv_apply(const V3& a, const V3& b) {
-  double c, dc;
-  jrinv_coefficient(a.squaredNorm(), c, dc);
-  const V3 ab = a.cross(b);
-  return b + 0.5 * ab + c * a.cross(ab);
-}
-/// D(a, b) = d/da [Jr^{-1}(a) b]:
-///   -[b]/2 + 2 c'(|a|^2) (a x (a x b)) a^T + c ((a.b) I + a b^T - 2 b a^T).
-inline M3 djrinv(const V3& a, const V3& b) {
-  double c, dc;
-  jrinv_coefficient(a.squaredNorm(), c, dc);
-  const V3 aab = a.cross(a.cross(b));
-  return -0.5 * hat(b) + (2.0 * dc) * aab * a.transpose() +
-         c * (a.dot(b) * M3::Identity() + a * b.transpose() - 2.0 * b * a.transpose());
-}
 }  // namespace so3f
 
 // ---------------------------------------------------------------------------
@@ -255,9 +155,9 @@ struct So3Lie {
   Blk zero_block() const { return Blk::Zero(); }
   Pt point(const Mat& m) const { return m; }
   Mat to_mat(const Pt& p) const { return p; }
-  Vec vee(const Mat& xi) const { return so3f::vee(xi); }
-  Mat hat(const Vec& x) const { return so3f::hat(x); }
-  Pt exp_at(const Pt& P, const Vec& x) const { return P * so3f::exp(x); }
+  Vec vee(const Mat& xi) const { return so::vee(Blk(xi)); }
+  Mat hat(const Vec& x) const { return so::hat(x); }
+  Pt exp_at(const Pt& P, const Vec& x) const { return P * so::exp3(x); }
   Vec log_between(const Pt& P, const Pt& Q) const {
     try {
       return so3f::log(P.transpose() * Q);
@@ -267,12 +167,15 @@ struct So3Lie {
   }
   double frob(const Vec& x) const { return kSqrt2 * x.norm(); }
   double angle(const Vec& x) const { return x.norm(); }
-  Vec jrinv_apply(const Vec& a, const Vec& w) const { return so3f::jrinv_apply(a, w); }
-  Vec jr_apply(const Vec& a, const Vec& w) const { return so3f::jr(a) * w; }
-  Blk jr(const Vec& v) const { return so3f::jr(v); }
-  Blk jrinv(const Vec& v) const { return so3f::jrinv(v); }
-  Blk jlinv(const Vec& v) const { return so3f::jrinv(-v); }
-  Blk djrinv(const Vec& a, const Vec& b) const { return so3f::djrinv(a, b); }
+  using J = so::So3ExpJacobians<double>;
+  Vec right_jacobian_inverse_times(const Vec& a, const Vec& w) const { return J(a).right_jacobian_inverse_times(w); }
+  Vec right_jacobian_times(const Vec& a, const Vec& w) const { return J(a).right_jacobian_times(w); }
+  Blk right_jacobian(const Vec& v) const { return J(v).right_jacobian(); }
+  Blk right_jacobian_inverse(const Vec& v) const { return J(v).right_jacobian_inverse(); }
+  Blk left_jacobian_inverse(const Vec& v) const { return J(v).left_jacobian_inverse(); }
+  Blk right_jacobian_inverse_derivative(const Vec& a, const Vec& b) const {
+    return J(a).right_jacobian_inverse_derivative(b);
+  }
 };
 
 /// Any Manifold through the runtime interface: R^m and SO(2) (flat), SO(n)
@@ -339,22 +242,26 @@ class GenericLie {
     return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
   }
 
-  Vec jrinv_apply(const Vec& a, const Vec& w) const {
+  Vec right_jacobian_inverse_times(const Vec& a, const Vec& w) const {
     if (flat()) return w;
-    const Spectrum s(hat(a));
-    return vee(s.apply(hat(w), f_jrinv));
+    return vee(so::ExpJacobians(hat(a)).right_jacobian_inverse_times(hat(w)));
   }
-  Vec jr_apply(const Vec& a, const Vec& w) const {
+  Vec right_jacobian_times(const Vec& a, const Vec& w) const {
     if (flat()) return w;
-    const Spectrum s(hat(a));
-    return vee(s.apply(hat(w), f_jr));
+    return vee(so::ExpJacobians(hat(a)).right_jacobian_times(hat(w)));
   }
-  Blk jr(const Vec& v) const { return op_matrix(v, f_jr); }
-  Blk jrinv(const Vec& v) const { return op_matrix(v, f_jrinv); }
-  Blk jlinv(const Vec& v) const { return op_matrix(v, f_jlinv); }
+  Blk right_jacobian(const Vec& v) const {
+    return op_matrix(v, [](const so::ExpJacobians& J, const Mat& Y) { return J.right_jacobian_times(Y); });
+  }
+  Blk right_jacobian_inverse(const Vec& v) const {
+    return op_matrix(v, [](const so::ExpJacobians& J, const Mat& Y) { return J.right_jacobian_inverse_times(Y); });
+  }
+  Blk left_jacobian_inverse(const Vec& v) const {
+    return op_matrix(v, [](const so::ExpJacobians& J, const Mat& Y) { return J.left_jacobian_inverse_times(Y); });
+  }
   /// d/da [Jr^{-1}(a) b] by central differences (step 1e-5 (1 + |a|):
   /// truncation and rounding both ~1e-10).
-  Blk djrinv(const Vec& a, const Vec& b) const {
+  Blk right_jacobian_inverse_derivative(const Vec& a, const Vec& b) const {
     if (flat()) return zero_block();
     Blk D(d_, d_);
     const double h = 1e-5 * (1.0 + a.norm());
@@ -362,50 +269,23 @@ class GenericLie {
       Vec ap = a, am = a;
       ap(p) += h;
       am(p) -= h;
-      D.col(p) = (jrinv_apply(ap, b) - jrinv_apply(am, b)) / (2.0 * h);
+      D.col(p) = (right_jacobian_inverse_times(ap, b) - right_jacobian_inverse_times(am, b)) / (2.0 * h);
     }
     return D;
   }
 
  private:
   enum class Kind { Rm, So2, SOn };
-  using C = std::complex<double>;
 
   bool flat() const { return kind_ != Kind::SOn; }
 
-  /// e^z - 1 without cancellation.
-  static C em1(C z) {
-    const double x = z.real(), y = z.imag(), h = std::sin(0.5 * y);
-    return C(std::expm1(x) * std::cos(y) - 2.0 * h * h, std::exp(x) * std::sin(y));
-  }
-  static C f_jr(C z) { return z == C(0.0) ? C(1.0) : -em1(-z) / z; }
-  static C f_jrinv(C z) { return z == C(0.0) ? C(1.0) : -z / em1(-z); }
-  static C f_jlinv(C z) { return z == C(0.0) ? C(1.0) : z / em1(z); }
-
-  /// A skew matrix as U diag(lambda) U^H (complex Schur of a normal matrix).
-  struct Spectrum {
-    explicit Spectrum(const Mat& X) {
-      Eigen::ComplexSchur<Mat> cs(X);
-      U = cs.matrixU();
-      lambda = cs.matrixT().diagonal();
-    }
-    template <class F>
-    Mat apply(const Mat& Y, F f) const {
-      Eigen::MatrixXcd T = U.adjoint() * Y.cast<C>() * U;
-      for (Eigen::Index k = 0; k < T.cols(); ++k)
-        for (Eigen::Index j = 0; j < T.rows(); ++j) T(j, k) *= f(lambda(j) - lambda(k));
-      return so::skew_part(Mat((U * T * U.adjoint()).real()));
-    }
-    Eigen::MatrixXcd U;
-    Eigen::VectorXcd lambda;
-  };
-
-  template <class F>
-  Blk op_matrix(const Vec& v, F f) const {
+  /// The d x d matrix of Y -> op(Y) in coordinates, from one Schur form.
+  template <class Op>
+  Blk op_matrix(const Vec& v, Op op) const {
     if (flat()) return identity();
-    const Spectrum s(hat(v));
+    const so::ExpJacobians J(hat(v));
     Blk out(d_, d_);
-    for (int p = 0; p < d_; ++p) out.col(p) = vee(s.apply(hat(Vec::Unit(d_, p)), f));
+    for (int p = 0; p < d_; ++p) out.col(p) = vee(op(J, hat(Vec::Unit(d_, p))));
     return out;
   }
 
@@ -531,8 +411,8 @@ class PaperC2System {
     // jp = Jr(c_i x_{i-1}), jp_prev = Jr(c_{i-1} x_{i-2}).
     Blk jm, jp, jp_prev;
     if (jacobian) {
-      jm = lie_.jr(x[0]);
-      jp = lie_.jr(Vec(tie(1) * x[0]));
+      jm = lie_.right_jacobian(x[0]);
+      jp = lie_.right_jacobian(Vec(tie(1) * x[0]));
     }
     out.rmax = out.sumsq = out.acc_scale = 0.0;
     const Blk I = lie_.identity();
@@ -542,11 +422,11 @@ class PaperC2System {
       const Vec aR = tie(i) * xi;
       const bool right_cubic = i + 1 <= n;
       const Vec BR = lie_.log_between(zp[i - 1], right_cubic ? zm[i] : R_[N_]);
-      const Vec GR = lie_.jrinv_apply(aR, BR) - aR;
+      const Vec GR = lie_.right_jacobian_inverse_times(aR, BR) - aR;
       // Left side: (R_i, Z_i^-, Z_{i-1}^+ or R_0), reversed.
       const bool left_cubic = i >= 2;
       const Vec BL = lie_.log_between(zm[i - 1], left_cubic ? zp[i - 2] : R_[0]);
-      const Vec GL = lie_.jrinv_apply(xi, BL) - xi;
+      const Vec GL = lie_.right_jacobian_inverse_times(xi, BL) - xi;
       const double fR = f_right(i), fL = f_left(i);
       out.r[i - 1] = fR * GR - fL * GL;
       const double rn = lie_.frob(out.r[i - 1]);
@@ -554,17 +434,17 @@ class PaperC2System {
       out.sumsq += out.r[i - 1].squaredNorm();
       out.acc_scale += 0.5 * (fR * lie_.frob(GR) + fL * lie_.frob(GL));
       if (!jacobian) continue;
-      const Blk JiaR = lie_.jrinv(aR), JiaL = lie_.jrinv(xi);
-      const Blk dGR = lie_.djrinv(aR, BR) - JiaR * lie_.jlinv(BR) * jp - I;
-      const Blk dGL = lie_.djrinv(xi, BL) - JiaL * lie_.jlinv(BL) * jm - I;
+      const Blk JiaR = lie_.right_jacobian_inverse(aR), JiaL = lie_.right_jacobian_inverse(xi);
+      const Blk dGR = lie_.right_jacobian_inverse_derivative(aR, BR) - JiaR * lie_.left_jacobian_inverse(BR) * jp - I;
+      const Blk dGL = lie_.right_jacobian_inverse_derivative(xi, BL) - JiaL * lie_.left_jacobian_inverse(BL) * jm - I;
       out.diag[i - 1] = (fR * tie(i)) * dGR - fL * dGL;
-      const Blk jm_next = right_cubic ? lie_.jr(x[i]) : jm;
-      if (right_cubic) out.upper[i - 1] = fR * (JiaR * lie_.jrinv(BR) * jm_next);
-      if (left_cubic) out.lower[i - 1] = (-fL * tie(i - 1)) * (JiaL * lie_.jrinv(BL) * jp_prev);
+      const Blk jm_next = right_cubic ? lie_.right_jacobian(x[i]) : jm;
+      if (right_cubic) out.upper[i - 1] = fR * (JiaR * lie_.right_jacobian_inverse(BR) * jm_next);
+      if (left_cubic) out.lower[i - 1] = (-fL * tie(i - 1)) * (JiaL * lie_.right_jacobian_inverse(BL) * jp_prev);
       if (right_cubic) {
         jp_prev = jp;
         jm = jm_next;
-        jp = lie_.jr(Vec(tie(i + 1) * x[i]));
+        jp = lie_.right_jacobian(Vec(tie(i + 1) * x[i]));
       }
     }
     out.acc_scale /= n;
@@ -1115,14 +995,14 @@ Mat algebra_from_coordinates(const Manifold& M, const Eigen::VectorXd& x) {
 Mat dexpinv(const Manifold& M, const Mat& A, const Mat& W) {
   return with_lie(M, LieBackend::Auto, [&](const auto& lie) {
     using Vec = typename std::decay_t<decltype(lie)>::Vec;
-    return lie.hat(lie.jrinv_apply(Vec(lie.vee(A)), Vec(lie.vee(W))));
+    return lie.hat(lie.right_jacobian_inverse_times(Vec(lie.vee(A)), Vec(lie.vee(W))));
   });
 }
 
 Mat dexp(const Manifold& M, const Mat& A, const Mat& W) {
   return with_lie(M, LieBackend::Auto, [&](const auto& lie) {
     using Vec = typename std::decay_t<decltype(lie)>::Vec;
-    return lie.hat(lie.jr_apply(Vec(lie.vee(A)), Vec(lie.vee(W))));
+    return lie.hat(lie.right_jacobian_times(Vec(lie.vee(A)), Vec(lie.vee(W))));
   });
 }
 

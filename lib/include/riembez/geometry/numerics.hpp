@@ -75,6 +75,88 @@ S theta_minus_sin_over_cube(const S& x2) {
   return (t - sin(t)) / (x2 * t);
 }
 
+/// The same two functions from the half-angle sine and cosine s = sin(t/2),
+/// c = cos(t/2) (a unit quaternion's |vector part| and scalar part), with no
+/// trigonometric call: the series below the threshold, else
+/// 1 - cos t = 2 s^2 and sin t = 2 s c. The SO(3) Jacobians of exp
+/// (so_n.hpp) take their coefficients from these, so that callers holding a
+/// quaternion and callers holding an angle share one closed form.
+template <typename S>
+S one_minus_cos_over_sq(const S& x2, const S& sin_half, const S&) {
+  if (value_of(x2) < kSeriesThresholdSq) return one_minus_cos_over_sq(x2);
+  return S(2.0) * sin_half * sin_half / x2;
+}
+template <typename S>
+S theta_minus_sin_over_cube(const S& x2, const S& sin_half, const S& cos_half) {
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq) return theta_minus_sin_over_cube(x2);
+  const S t = sqrt(x2);
+  return (t - S(2.0) * sin_half * cos_half) / (x2 * t);
+}
+
+namespace detail {
+/// |B_{2k+2}| / (2k+2)!, k = 0..11: the Maclaurin coefficients (in x2) of
+/// (1 - (t/2) cot(t/2)) / t^2 (from x cot x = sum_n (-1)^n B_2n (2x)^2n / (2n)!;
+/// every term is positive). One more than kSeriesTerms, so that the
+/// derivative series also has kSeriesTerms terms.
+inline constexpr double kHalfCotCoefficients[kSeriesTerms + 1] = {
+    1.0 / 12.0,
+    1.0 / 720.0,
+    1.0 / 30240.0,
+    1.0 / 1209600.0,
+    1.0 / 47900160.0,
+    691.0 / 1307674368000.0,
+    7.0 / (6.0 * 87178291200.0),
+    3617.0 / (510.0 * 20922789888000.0),
+    43867.0 / (798.0 * 6402373705728000.0),
+    174611.0 / (330.0 * 2432902008176640000.0),
+    854513.0 / (138.0 * 1124000727777607680000.0),
+    236364091.0 / (2730.0 * 620448401733239439360000.0)};
+}  // namespace detail
+
+/// (1 - (t/2) cot(t/2)) / t^2 = 1/t^2 - (1 + cos t) / (2 t sin t) as a
+/// function of x2 = t^2: the coefficient of [w]^2 in the inverse right
+/// Jacobian of exp on SO(3) (so_n.hpp). Series: the terms fall like
+/// (t / 2 pi)^2, so with kSeriesTerms terms the truncation at t = 1 is
+/// ~2 (2 pi)^-24 ~ 1e-19, relatively 2e-18. Closed form above t = 1 from
+/// the half angle, k = (1 - (t/2) c/s) / t^2: the cancellation in
+/// 1 - (t/2) cot(t/2) costs at most 1/(12 k t^2) ~ 12 ulps at t = 1 and
+/// less above. Singular at t = 2 pi (J_r is singular there); the callers stay
+/// below pi.
+template <typename S>
+S one_minus_half_cot_half_over_sq(const S& x2, const S& sin_half, const S& cos_half) {
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq) return horner_series(x2, [](int k) { return detail::kHalfCotCoefficients[k]; });
+  return (S(1.0) - S(0.5) * sqrt(x2) * cos_half / sin_half) / x2;
+}
+template <typename S>
+S one_minus_half_cot_half_over_sq(const S& x2) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq) return one_minus_half_cot_half_over_sq(x2, S(0.0), S(1.0));
+  const S h = sqrt(x2) * S(0.5);
+  return one_minus_half_cot_half_over_sq(x2, sin(h), cos(h));
+}
+/// Its derivative in x2. Series: kSeriesTerms terms of sum k c_k x2^(k-1)
+/// (truncation ~1e-18 relative at t = 1). Closed form above t = 1,
+/// (1/(2t)) (-2/t^3 + (t / sin^2(t/2) + 2 cot(t/2)) / (4 t^2)): the
+/// cancellation between the two terms costs up to ~700 ulps at t = 1,
+/// 1.5e-13 relative. Only Newton Jacobians use it (through the derivative of
+/// J_r^{-1}), where that changes the convergence rate, not the solution.
+template <typename S>
+S one_minus_half_cot_half_over_sq_derivative(const S& x2) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (value_of(x2) < kSeriesThresholdSq)
+    return horner_series(x2, [](int k) { return (k + 1) * detail::kHalfCotCoefficients[k + 1]; });
+  const S t = sqrt(x2), h = t * S(0.5);
+  const S sh = sin(h), cot = cos(h) / sh;
+  const S dk_dt = S(-2.0) / (x2 * t) + (t / (sh * sh) + S(2.0) * cot) / (S(4.0) * x2);
+  return dk_dt / (S(2.0) * t);
+}
+
 /// cos(theta) as a function of x2 (smooth at 0 for derivatives).
 template <typename S>
 S cos_sq(const S& x2) {

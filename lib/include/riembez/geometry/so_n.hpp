@@ -284,5 +284,156 @@ MatX<S> log_rotation(const MatX<S>& R) {
   }
 }
 
+// ------------------------------------------------ Jacobians of exp -----
+//
+// One naming scheme, after the right Jacobian J_r of exp:
+//   exp(w + d) = exp(w) exp(J_r(w) d) + O(d^2),   J_r(w) = (1 - e^{-ad_w}) / ad_w,
+//   J_l(w) = J_r(-w):  exp(w + d) = exp(J_l(w) d) exp(w) + O(d^2),
+//   J_r^{-1}(w) = ad_w / (1 - e^{-ad_w}) = dexpinv(w):
+//     log(exp(w) exp(s x)) = w + s J_r^{-1}(w) x + O(s^2).
+// `_times` applies an operator to a vector without forming the matrix.
+// SO(3) in closed form (So3ExpJacobians), scalar-generic on fixed-size 3-vectors, with the
+// coefficients (and series thresholds) of numerics.hpp; SO(n), n >= 4, by
+// the complex Schur form (ExpJacobians, double).
+
+template <typename S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <typename S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+
+/// hat and vee on fixed-size 3-vectors and 3 x 3 matrices (hat3 and vee3
+/// work on dynamic-size matrices).
+template <typename S>
+Mat3<S> hat(const Vec3<S>& w) {
+  Mat3<S> W;
+  W << S(0.0), -w(2), w(1), w(2), S(0.0), -w(0), -w(1), w(0), S(0.0);
+  return W;
+}
+template <typename S>
+Vec3<S> vee(const Mat3<S>& W) {
+  return Vec3<S>((W(2, 1) - W(1, 2)) * S(0.5), (W(0, 2) - W(2, 0)) * S(0.5), (W(1, 0) - W(0, 1)) * S(0.5));
+}
+/// Rodrigues on a fixed-size rotation vector, with exp_skew_rodrigues's
+/// coefficients (the fast path of the SO(3)-only solvers).
+template <typename S>
+Mat3<S> exp3(const Vec3<S>& w) {
+  const S t2 = w.squaredNorm();
+  const Mat3<S> W = hat(w);
+  return Mat3<S>::Identity() + W * numerics::sinc_sq(t2) + (W * W) * numerics::one_minus_cos_over_sq(t2);
+}
+
+/// The Jacobians of exp at w on SO(3). Their scalar coefficients depend on
+/// t^2 = |w|^2 only and are computed once, at construction:
+///   J_r(w) = I - a [w] + b [w]^2,  J_r^{-1}(w) = I + [w]/2 + k [w]^2,
+///   J_l^{-1}(w) = J_r^{-1}(-w) = I - [w]/2 + k [w]^2,
+/// a = (1 - cos t)/t^2, b = (t - sin t)/t^3, k = (1 - (t/2) cot(t/2))/t^2
+/// (numerics.hpp: series below t = 1, closed forms from the half angle above).
+template <typename S>
+struct So3ExpJacobians {
+  Vec3<S> w;
+  S a{0.0}, b{0.0}, k{0.0};
+
+  /// At w (one sine and one cosine of t/2 on the closed-form side).
+  explicit So3ExpJacobians(const Vec3<S>& w_) : w(w_) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const S t2 = w.squaredNorm();
+    if (value_of(t2) < numerics::kSeriesThresholdSq) {
+      set(t2, S(0.0), S(1.0));
+    } else {
+      const S h = sqrt(t2) * S(0.5);
+      set(t2, sin(h), cos(h));
+    }
+  }
+  /// At w, from sin(t/2) and cos(t/2) (e.g. a unit quaternion's |vector
+  /// part| and scalar part): no trigonometric call.
+  So3ExpJacobians(const Vec3<S>& w_, const S& sin_half, const S& cos_half) : w(w_) {
+    set(S(w.squaredNorm()), sin_half, cos_half);
+  }
+
+  Mat3<S> right_jacobian() const { return identity_plus(S(-a), b); }
+  Vec3<S> right_jacobian_times(const Vec3<S>& x) const { return identity_plus_times(S(-a), b, x); }
+  Mat3<S> right_jacobian_inverse() const { return identity_plus(S(0.5), k); }
+  /// dexpinv(w)[x].
+  Vec3<S> right_jacobian_inverse_times(const Vec3<S>& x) const { return identity_plus_times(S(0.5), k, x); }
+  Mat3<S> left_jacobian_inverse() const { return identity_plus(S(-0.5), k); }
+  /// D(w, x) = d/dw [J_r^{-1}(w) x], the derivative Newton needs through
+  /// dexpinv: -[x]/2 + 2 k'(|w|^2) (w x (w x x)) w^T + k ((w.x) I + w x^T - 2 x w^T).
+  Mat3<S> right_jacobian_inverse_derivative(const Vec3<S>& x) const {
+    const S dk = numerics::one_minus_half_cot_half_over_sq_derivative(S(w.squaredNorm()));
+    const Vec3<S> wwx = w.cross(w.cross(x));
+    Mat3<S> D = (wwx * (dk * S(2.0))) * w.transpose() + (w * x.transpose() - (x * w.transpose()) * S(2.0)) * k -
+                hat(x) * S(0.5);
+    const S wx = w.dot(x) * k;
+    for (int i = 0; i < 3; ++i) D(i, i) += wx;
+    return D;
+  }
+
+ private:
+  void set(const S& t2, const S& sin_half, const S& cos_half) {
+    a = numerics::one_minus_cos_over_sq(t2, sin_half, cos_half);
+    b = numerics::theta_minus_sin_over_cube(t2, sin_half, cos_half);
+    k = numerics::one_minus_half_cot_half_over_sq(t2, sin_half, cos_half);
+  }
+  /// I + alpha [w] + beta [w]^2, with [w]^2 = w w^T - |w|^2 I.
+  Mat3<S> identity_plus(const S& alpha, const S& beta) const {
+    Mat3<S> out = (w * beta) * w.transpose();
+    const S d = S(1.0) - beta * w.squaredNorm();
+    for (int i = 0; i < 3; ++i) out(i, i) += d;
+    const Vec3<S> u = w * alpha;
+    out(0, 1) -= u(2);
+    out(0, 2) += u(1);
+    out(1, 0) += u(2);
+    out(1, 2) -= u(0);
+    out(2, 0) -= u(1);
+    out(2, 1) += u(0);
+    return out;
+  }
+  /// The same applied to x: x + alpha w x x + beta w x (w x x).
+  Vec3<S> identity_plus_times(const S& alpha, const S& beta, const Vec3<S>& x) const {
+    const Vec3<S> u = w.cross(x);
+    return x + u * alpha + w.cross(u) * beta;
+  }
+};
+
+/// The Jacobians of exp at a skew n x n matrix A, any n (double), through
+/// the complex Schur form A = U diag(lambda) U^H of the normal matrix A: ad_A
+/// acts on U^H Y U entrywise by lambda_j - lambda_k, so f(ad_A) Y =
+/// U (f(lambda_j - lambda_k) (U^H Y U)_jk) U^H. One decomposition serves
+/// every operator and every Y (Newton forms d x d blocks column by column).
+class ExpJacobians {
+ public:
+  explicit ExpJacobians(const Mat& A) {
+    Eigen::ComplexSchur<Mat> cs(A);
+    U_ = cs.matrixU();
+    lambda_ = cs.matrixT().diagonal();
+  }
+  Mat right_jacobian_times(const Mat& Y) const { return apply(Y, f_right); }
+  /// dexpinv(A)[Y].
+  Mat right_jacobian_inverse_times(const Mat& Y) const { return apply(Y, f_right_inverse); }
+  Mat left_jacobian_inverse_times(const Mat& Y) const { return apply(Y, f_left_inverse); }
+
+ private:
+  using C = std::complex<double>;
+  /// e^z - 1 without cancellation.
+  static C em1(C z) {
+    const double x = z.real(), y = z.imag(), h = std::sin(0.5 * y);
+    return C(std::expm1(x) * std::cos(y) - 2.0 * h * h, std::exp(x) * std::sin(y));
+  }
+  static C f_right(C z) { return z == C(0.0) ? C(1.0) : -em1(-z) / z; }
+  static C f_right_inverse(C z) { return z == C(0.0) ? C(1.0) : -z / em1(-z); }
+  static C f_left_inverse(C z) { return z == C(0.0) ? C(1.0) : z / em1(z); }
+  template <class F>
+  Mat apply(const Mat& Y, F f) const {
+    Eigen::MatrixXcd T = U_.adjoint() * Y.cast<C>() * U_;
+    for (Eigen::Index k = 0; k < T.cols(); ++k)
+      for (Eigen::Index j = 0; j < T.rows(); ++j) T(j, k) *= f(lambda_(j) - lambda_(k));
+    return skew_part(Mat((U_ * T * U_.adjoint()).real()));
+  }
+  Eigen::MatrixXcd U_;
+  Eigen::VectorXcd lambda_;
+};
+
 }  // namespace so
 }  // namespace riembez

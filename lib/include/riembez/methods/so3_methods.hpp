@@ -132,44 +132,30 @@ class RotationSplineCurve : public Taylor2Curve {
   double last_change_ = 0.0;
 };
 
-/// A(theta) = I + 1/2 hat(theta) + k hat(theta)^2, k = (1 - (t/2) cot(t/2))/t^2,
-/// t = |theta|: maps the body angular rate to the derivative of the rotation
-/// vector (the inverse of the right Jacobian of exp).
-Eigen::Matrix3d rate_to_rotvec_dot(const Eigen::Vector3d& theta);
-/// J_r(theta) = I - (1 - cos t)/t^2 hat(theta) + (t - sin t)/t^3 hat(theta)^2:
-/// the derivative of the rotation vector to the body angular rate.
-Eigen::Matrix3d rotvec_dot_to_rate(const Eigen::Vector3d& theta);
-/// The part of d/dt (J_r(theta) theta') that is quadratic in theta'
-/// ((d/dt J_r(theta)) theta'), so that the angular acceleration is
-/// J_r(theta) theta'' + this.
-Eigen::Vector3d angular_acceleration_quadratic_term(const Eigen::Vector3d& theta, const Eigen::Vector3d& theta_dot);
-
-/// The scalar coefficients of the three maps above at one rotation vector
-/// theta (they depend on t = |theta| only), so that with W = hat(theta) and
-/// c = theta x theta':
-///   J_r(theta)  = I - a W + b W^2,      A(theta) = I + W/2 + k W^2,
+/// The rotation spline's maps between the body angular rate w (R^T R' =
+/// hat(w)) and the derivative of the rotation vector are the right Jacobian
+/// of exp and its inverse: w = J_r(theta) theta', theta' = J_r^{-1}(theta) w
+/// (so::So3ExpJacobians in so_n.hpp). The body
+/// angular acceleration is J_r(theta) theta'' plus the part of
+/// d/dt (J_r(theta) theta') quadratic in theta', (d/dt J_r(theta)) theta':
+/// with W = hat(theta) and c = theta x theta',
 ///   quadratic term = (theta.theta') (g1 c + g2 theta x c) + b theta' x c.
-/// The spline's solver computes them once per segment (its rotation vectors
-/// are fixed) so that each fixed-point iteration is pure arithmetic.
-struct RotvecCoefficients {
-  double a = 0.0, b = 0.0, k = 0.0, g1 = 0.0, g2 = 0.0;
+/// The spline's solver computes the coefficients once per segment (its
+/// rotation vectors are fixed), so that each fixed-point iteration is pure
+/// arithmetic: the Jacobians at theta (so::So3ExpJacobians) and g1, g2 of
+/// the quadratic term.
+struct RotvecCoefficients : so::So3ExpJacobians<double> {
+  using so::So3ExpJacobians<double>::So3ExpJacobians;
+  double g1 = 0.0, g2 = 0.0;
 };
-/// From t2 = t^2 and the half-angle sine and cosine sin(t/2), cos(t/2) (a
-/// unit quaternion's |vector part| and scalar part: no trigonometric call).
-/// Same series branches and thresholds as the three functions above; on the
-/// closed-form side 1 - cos t = 2 sin^2(t/2) and sin t = 2 sin(t/2) cos(t/2).
-RotvecCoefficients rotvec_coefficients(double t2, double sin_half, double cos_half);
-/// J_r(theta) and A(theta) from the coefficients (W^2 = theta theta^T - t^2 I).
-Eigen::Matrix3d rotvec_dot_to_rate(const RotvecCoefficients& c, const Eigen::Vector3d& theta);
-Eigen::Matrix3d rate_to_rotvec_dot(const RotvecCoefficients& c, const Eigen::Vector3d& theta);
-/// J_r(theta) x, A(theta) x and the quadratic term from the coefficients
-/// (cross products, no 3x3 matrix).
-Eigen::Vector3d apply_rotvec_dot_to_rate(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
-                                         const Eigen::Vector3d& x);
-Eigen::Vector3d apply_rate_to_rotvec_dot(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
-                                         const Eigen::Vector3d& x);
-Eigen::Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Eigen::Vector3d& theta,
-                                                    const Eigen::Vector3d& theta_dot);
+/// At theta, from the half-angle sine and cosine sin(t/2), cos(t/2) (a unit
+/// quaternion's |vector part| and scalar part: no trigonometric call), with
+/// numerics.hpp's series thresholds.
+RotvecCoefficients rotvec_coefficients(const Eigen::Vector3d& theta, double sin_half, double cos_half);
+/// The quadratic term, from the coefficients (at their theta) or (computing
+/// them) from theta.
+Eigen::Vector3d angular_acceleration_quadratic_term(const RotvecCoefficients& c, const Eigen::Vector3d& theta_dot);
+Eigen::Vector3d angular_acceleration_quadratic_term(const Eigen::Vector3d& theta, const Eigen::Vector3d& theta_dot);
 
 /// The rotation vector log(R_p^T R_q) of unit quaternions p, q (p* q with
 /// its sign made w >= 0, then 2 atan2(|v|, w) v/|v|: well-conditioned at
