@@ -708,7 +708,9 @@ TEST(PopielNoakes, CorrectedAlgorithm2IsThePopielNoakesStepAtCubicKnots) {
   for (int n : {3, 4}) {
     const InterpolationProblem p = smooth_problem(n, N, 0.05, 99);
     const Manifold& M = *p.manifold;
-    ASSERT_NO_THROW(c2::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), true, "test"));
+    c2::Algorithm2Options checked;
+    checked.wraps = c2::Algorithm2Wraps::Throw;
+    ASSERT_NO_THROW(c2::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), checked, "test"));
     const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
     const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
     std::printf("SO(%d), smooth data N = %d, h = 0.05: corrected Algorithm 2 vs Popiel-Noakes, knot by knot\n", n, N);
@@ -782,16 +784,17 @@ TEST(PopielNoakes, BadInputIsRejected) {
 // ---------------------------------------------------------------------------
 
 TEST(Algorithm2Forward, ReproducesTheRegisteredSaC2) {
-  // sa-c2-shoot keeps its own copy of sa-c2's recursion (c2::algorithm2_forward,
-  // with an optional injectivity check): from Algorithm 1's Z_1^- it must be
-  // sa-c2, control point by control point, moved end point included, also on
-  // data where the recursion has long left the injectivity radius (no check).
+  // sa-c2 runs c2::algorithm2_forward from Algorithm 1's Z_1^- (recording
+  // wraps instead of ignoring them): the public recursion from that Z_1^-
+  // must be sa-c2, control point by control point, moved end point
+  // included, also on data where the recursion has long left the
+  // injectivity radius (no check).
   for (int n : {2, 3, 4})
     for (int N : {3, 4, 8}) {
       const InterpolationProblem p = walk_problem(n, N, 0.5, 600 + 10 * n + N);
       const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
       const c2::Algorithm2Controls z =
-          c2::algorithm2_forward(*p.manifold, p.points, paper::algorithm1_control(*p.manifold, p.points, 1), false, "t");
+          c2::algorithm2_forward(*p.manifold, p.points, paper::algorithm1_control(*p.manifold, p.points, 1), {}, "t");
       const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
       for (int j = 0; j < N - 1; ++j) {
         EXPECT_MAT_NEAR(z.Zminus[j], zm[j], 1e-14) << "SO(" << n << ") N " << N << " Z" << j + 1 << "-";

@@ -46,7 +46,9 @@
 #include <vector>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/builtin.hpp"
+#include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 
@@ -71,60 +73,11 @@ class SaC2 : public Method {
     const Manifold& M = *p.manifold;
     const std::vector<Mat>& R = p.points;
     const int N = p.N();
-    const paper::VectorReading reading = paper::vector_reading(M, p.options);
-    std::vector<Mat> Zminus(N - 1), Zplus(N - 1);
-    // Exp_p(v) past the injectivity radius (a rotation angle of v beyond pi):
-    // the curve's next segment then starts along the principal Log_p of the
-    // new point, which is not v, so the tie or step that produced it is not
-    // what the curve does. On SO(n) a wrapped C1 tie shows as a velocity jump
-    // of exactly 2 (or 3) times 2 pi sqrt 2 at that knot. Recorded, not hidden.
-    std::vector<std::string> wrapped;
-    auto check_wrap = [&](const Mat& base, const Mat& v, const std::string& what) {
-      if (std::isinf(M.injectivity_radius())) return;
-      try {
-        const Mat back = M.log(base, M.exp(base, v));
-        if ((back - v).norm() <= 1e-8 * (1.0 + v.norm())) return;
-      } catch (const CutLocusError&) {
-      }
-      wrapped.push_back(what);
-    };
-    auto tie = [&](int j) {
-      const Mat v = M.log(R[j], Zminus[j - 1]) * paper::c1_tie_coefficient(j, N);
-      check_wrap(R[j], v, "the C1 tie at knot " + std::to_string(j));
-      return paper::c1_plus(M, R[j], Zminus[j - 1], j, N);
-    };
-    Zminus[0] = paper::algorithm1_control(M, R, 1);
-    Zplus[0] = tie(1);
-
-    // The pair (v1, v2) at knot i (1-based), from the previous segment's
-    // control points a = Z_{i-1}^+ (or R_0) and b = Z_i^-, at `base`.
-    auto knot_vectors = [&](int i, const Mat& a, const Mat& b, const Mat& base) {
-      try {
-        return paper::recursion_vectors(M, reading, R[i], a, b, base);
-      } catch (const CutLocusError& e) {
-        std::ostringstream os;
-        os << name() << ": the recursion reached the cut locus at knot " << i
-           << " (its control points have drifted a distance pi apart; see ERRATA 6 and 12): " << e.what();
-        throw CutLocusError(os.str(), e.a(), e.b());
-      }
-    };
-
-    {
-      const auto [v1, v2] = knot_vectors(1, R[0], Zminus[0], Zplus[0]);
-      const Mat xi = printed_ ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
-      const Mat v = paper::from_frame(M, Zplus[0], xi);
-      check_wrap(Zplus[0], v, "the step to Z_2^-");
-      Zminus[1] = M.exp(Zplus[0], v);
-    }
-    for (int i = 2; i <= N - 2; ++i) {
-      Zplus[i - 1] = tie(i);  // line 8
-      const auto [v1, v2] = knot_vectors(i, Zplus[i - 2], Zminus[i - 1], Zplus[i - 1]);
-      const Mat xi = printed_ ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
-      const Mat v = paper::from_frame(M, Zplus[i - 1], xi);
-      check_wrap(Zplus[i - 1], v, "the step to Z_" + std::to_string(i + 1) + "^-");
-      Zminus[i] = M.exp(Zplus[i - 1], v);
-    }
-    Zplus[N - 2] = tie(N - 1);  // line 12, -3/2
+    c2::Algorithm2Options options;
+    options.printed = printed_;
+    options.wraps = c2::Algorithm2Wraps::Record;
+    options.reading = paper::vector_reading(M, p.options);
+    const c2::Algorithm2Controls z = c2::algorithm2_forward(M, R, paper::algorithm1_control(M, R, 1), options, name());
 
     std::vector<Mat> Rt = R;
     if (printed_) {
@@ -135,18 +88,16 @@ class SaC2 : public Method {
         Q.row(k) = k == 1 ? Eigen::RowVectorXd::Zero(rows * cols) : paper::flatten(paper::data_log(M, R, 1, k, name()));
       const flat::PaperC2 c2 = flat::c2_paper(Q);
       Rt[N] = M.exp(R[1], paper::from_frame(M, R[1], paper::unflatten(c2.moved_pN, rows, cols)));
+      // Re-projected: a product of exps, kept exactly on the manifold.
+      Rt[N] = M.project_point(Rt[N]);
     } else {
-      const auto [v1, v2] = knot_vectors(N - 1, Zplus[N - 3], Zminus[N - 2], Zplus[N - 2]);
-      Rt[N] = M.exp(Zplus[N - 2], paper::from_frame(M, Zplus[N - 2], Mat(3.0 * v1 + 4.5 * v2)));
+      Rt[N] = z.moved_end;  // the lifted (15c), re-projected
     }
-    // Re-project the moved point (it is a product of exps; keep it exactly
-    // on the manifold).
-    Rt[N] = M.project_point(Rt[N]);
 
     Solution s;
-    paper::fill_solution(s, p, Rt, Zminus, Zplus);
+    paper::fill_solution(s, p, Rt, z.Zminus, z.Zplus);
     s.moved_points.push_back({N, R[N], Rt[N]});
-    for (const std::string& w : wrapped)
+    for (const std::string& w : z.wrapped)
       s.notes.push_back(w + " leaves the injectivity radius (on SO(n): a rotation angle beyond pi): the curve does not follow "
                             "it there (a C1 tie: the curve is not even C1 at that knot)");
     return s;
@@ -157,6 +108,107 @@ class SaC2 : public Method {
 };
 
 }  // namespace
+
+namespace c2 {
+
+// The one forward loop of Algorithm 2, for sa-c2, sa-c2-printed and
+// sa-c2-shoot. The two injectivity policies differ on purpose: shooting
+// needs a cheap, conservative feasibility test that rejects a trial before
+// it is used (the rotation angle of every vector, Throw), while sa-c2 must
+// build the curve the paper's algorithm builds whatever happens and then say
+// where it went wrong (Record: an Exp that Log does not invert, the exact
+// symptom, on every tie and step).
+Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
+                                      const Algorithm2Options& options, const std::string& who) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (N < 3) throw MethodError(who + ": Algorithm 2 needs N >= 3");
+  const paper::VectorReading reading = options.reading ? *options.reading : paper::vector_reading(M, Options());
+  const bool printed = options.printed;
+  Algorithm2Controls out;
+  // The pair (v1, v2) at knot i (1-based), from the previous segment's
+  // control points a = Z_{i-1}^+ (or R_0) and b = Z_i^-, at `base`.
+  auto knot_vectors = [&](int i, const Mat& a, const Mat& b, const Mat& base) {
+    try {
+      return paper::recursion_vectors(M, reading, R[i], a, b, base);
+    } catch (const CutLocusError& e) {
+      std::ostringstream os;
+      os << who << ": the recursion reached the cut locus at knot " << i
+         << " (its control points have drifted a distance pi apart; see ERRATA 6 and 12): " << e.what();
+      throw CutLocusError(os.str(), e.a(), e.b());
+    }
+  };
+  // Record: Exp_p(v) past the injectivity radius (a rotation angle of v
+  // beyond pi) makes the curve's next segment start along the principal
+  // Log_p of the new point, which is not v, so the tie or step that produced
+  // it is not what the curve does. On SO(n) a wrapped C1 tie shows as a
+  // velocity jump of exactly 2 (or 3) times 2 pi sqrt 2 at that knot.
+  auto record_wrap = [&](const Mat& base, const Mat& v, const std::string& what) {
+    if (options.wraps != Algorithm2Wraps::Record || std::isinf(M.injectivity_radius())) return;
+    try {
+      const Mat back = M.log(base, M.exp(base, v));
+      if ((back - v).norm() <= 1e-8 * (1.0 + v.norm())) return;
+    } catch (const CutLocusError&) {
+    }
+    out.wrapped.push_back(what);
+  };
+  // Throw: refuse a vector the curve's geodesics would not reproduce (beyond
+  // the injectivity radius; on SO(n) a rotation angle >= pi).
+  auto refuse_wrap = [&](const Mat& base, const Mat& v, int knot, const char* what) {
+    if (options.wraps != Algorithm2Wraps::Throw) return;
+    const double f = M.injectivity_fraction(base, v);
+    if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
+      std::ostringstream os;
+      os << who << ": the recursion left the injectivity radius at knot " << knot << ": " << what << " reaches "
+         << f << " of it (on SO(n): rotation angle " << f * so::kPi << " >= pi; ERRATA 6, 12)";
+      throw CutLocusError(os.str(), base, M.exp(base, v));
+    }
+  };
+  auto tie = [&](int j, const Mat& zminus) {
+    const double c = paper::c1_tie_coefficient(j, N);
+    if (options.wraps == Algorithm2Wraps::Record) {
+      record_wrap(R[j], Mat(M.log(R[j], zminus) * c), "the C1 tie at knot " + std::to_string(j));
+    } else if (options.wraps == Algorithm2Wraps::Throw && c != -1.0) {
+      // Through the frame at R_j, as the steps (the vector is the same).
+      const Mat v = paper::from_frame(M, R[j], paper::to_frame(M, R[j], Mat(M.log(R[j], zminus) * c)));
+      refuse_wrap(R[j], v, j, "the C1 tie");
+    }
+    return paper::c1_plus(M, R[j], zminus, j, N);
+  };
+  // A step from `base` along xi (in the frame at base, paper::to_frame).
+  auto step = [&](const Mat& xi, const Mat& base, int knot, const char* what, int next) {
+    const Mat v = paper::from_frame(M, base, xi);
+    refuse_wrap(base, v, knot, what);
+    if (next > 0) record_wrap(base, v, "the step to Z_" + std::to_string(next) + "^-");
+    return v;
+  };
+
+  std::vector<Mat>& Zm = out.Zminus;
+  std::vector<Mat>& Zp = out.Zplus;
+  Zm.resize(N - 1);
+  Zp.resize(N - 1);
+  Zm[0] = Z1minus;
+  Zp[0] = tie(1, Zm[0]);
+  {
+    const auto [v1, v2] = knot_vectors(1, R[0], Zm[0], Zp[0]);
+    const Mat xi = printed ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
+    Zm[1] = M.exp(Zp[0], step(xi, Zp[0], 1, "the step", 2));
+  }
+  for (int i = 2; i <= N - 2; ++i) {
+    Zp[i - 1] = tie(i, Zm[i - 1]);  // line 8
+    const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1], Zp[i - 1]);
+    const Mat xi = printed ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
+    Zm[i] = M.exp(Zp[i - 1], step(xi, Zp[i - 1], i, "the step", i + 1));
+  }
+  Zp[N - 2] = tie(N - 1, Zm[N - 2]);  // line 12, with -3/2 (ERRATA 9)
+  if (!printed) {
+    const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2], Zp[N - 2]);
+    const Mat v = step(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)", 0);
+    out.moved_end = M.project_point(M.exp(Zp[N - 2], v));
+  }
+  return out;
+}
+
+}  // namespace c2
 
 std::unique_ptr<Method> make_sa_c2_printed() { return std::make_unique<SaC2>(true); }
 std::unique_ptr<Method> make_sa_c2() { return std::make_unique<SaC2>(false); }

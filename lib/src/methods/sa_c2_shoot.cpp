@@ -1,6 +1,6 @@
 // sa-c2-shoot (ours): the paper's forward recursion (Algorithm 2 as
 // corrected in ERRATA 11, read by left trivialisation, ERRATA 12: the same
-// step as sa-c2, c2::algorithm2_forward below) with Z_1^- no longer taken from
+// step as sa-c2: c2::algorithm2_forward of sa_c2.cpp) with Z_1^- no longer taken from
 // Algorithm 1 but chosen so that the moved end point R~_N of the lifted
 // (15c) lands on the data point R_N: a shooting method on
 //     min_xi  f(xi) = d( R~_N(Z_1^- = Exp_{R_1}(R_1 xi)), R_N )^2,  xi in so(n),
@@ -101,7 +101,7 @@ struct Shooter {
   /// R~_N for this xi; CutLocusError when the recursion breaks down or leaves
   /// the injectivity radius.
   Mat end_point(const Eigen::VectorXd& xi) const {
-    return algorithm2_forward(M, R, z1(xi), true, who).moved_end;
+    return algorithm2_forward(M, R, z1(xi), {false, Algorithm2Wraps::Throw, std::nullopt}, who).moved_end;
   }
   double objective(const Eigen::VectorXd& xi) {
     double f = penalty;
@@ -310,7 +310,8 @@ class SaC2Shoot : public Method {
          << " trial Z_1^- (N = " << N << "; ERRATA 6 and 12): " << sh.last_error;
       throw CutLocusError(os.str(), R[1], sh.z1(sh.xi0));
     }
-    const Algorithm2Controls z = algorithm2_forward(M, R, sh.z1(sh.best_xi), true, name());
+    const Algorithm2Controls z =
+        algorithm2_forward(M, R, sh.z1(sh.best_xi), {false, Algorithm2Wraps::Throw, std::nullopt}, name());
     const double residual = std::sqrt(sh.best_f);
     std::vector<Mat> Rt = R;
     Rt[N] = z.moved_end;
@@ -364,65 +365,6 @@ Eigen::VectorXd coordinates_of_vector(const Manifold& M, const Mat& p, const Mat
 Mat vector_from_coordinates(const Manifold& M, const Mat& p, const Eigen::VectorXd& x) {
   if (M.is_lie_group()) return M.from_algebra(p, algebra_from_coordinates(M, x));
   return M.from_coordinates(p, x);
-}
-
-Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
-                                      bool check_injectivity, const std::string& who,
-                                      std::optional<paper::VectorReading> reading_opt) {
-  const int N = static_cast<int>(R.size()) - 1;
-  if (N < 3) throw MethodError(who + ": Algorithm 2 needs N >= 3");
-  const paper::VectorReading reading = reading_opt ? *reading_opt : paper::vector_reading(M, Options());
-  auto knot_vectors = [&](int i, const Mat& a, const Mat& b, const Mat& base) {
-    try {
-      return paper::recursion_vectors(M, reading, R[i], a, b, base);
-    } catch (const CutLocusError& e) {
-      std::ostringstream os;
-      os << who << ": the recursion reached the cut locus at knot " << i
-         << " (its control points have drifted a distance pi apart; see ERRATA 6 and 12): " << e.what();
-      throw CutLocusError(os.str(), e.a(), e.b());
-    }
-  };
-  // With check_injectivity, refuse a vector the curve's geodesics would not
-  // reproduce (beyond the injectivity radius; on SO(n) a rotation angle >= pi).
-  // xi is in the frame at base (paper::to_frame); the check sees the vector.
-  auto checked = [&](const Mat& xi, const Mat& base, int knot, const char* what) {
-    const Mat v = paper::from_frame(M, base, xi);
-    const double f = check_injectivity ? M.injectivity_fraction(base, v) : 0.0;
-    if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
-      std::ostringstream os;
-      os << who << ": the recursion left the injectivity radius at knot " << knot << ": " << what << " reaches "
-         << f << " of it (on SO(n): rotation angle " << f * so::kPi << " >= pi; ERRATA 6, 12)";
-      throw CutLocusError(os.str(), base, M.exp(base, v));
-    }
-    return v;  // the vector at base
-  };
-  auto tie = [&](int j, const Mat& zminus) {
-    const double c = paper::c1_tie_coefficient(j, N);
-    if (check_injectivity && c != -1.0)
-      checked(paper::to_frame(M, R[j], Mat(M.log(R[j], zminus) * c)), R[j], j, "the C1 tie");
-    return paper::c1_plus(M, R[j], zminus, j, N);
-  };
-  Algorithm2Controls out;
-  out.Zminus.resize(N - 1);
-  out.Zplus.resize(N - 1);
-  std::vector<Mat>& Zm = out.Zminus;
-  std::vector<Mat>& Zp = out.Zplus;
-  Zm[0] = Z1minus;
-  Zp[0] = tie(1, Zm[0]);
-  {
-    const auto [v1, v2] = knot_vectors(1, R[0], Zm[0], Zp[0]);
-    Zm[1] = M.exp(Zp[0], checked(Mat(v1 / 3.0 + v2), Zp[0], 1, "the step"));  // line 6
-  }
-  for (int i = 2; i <= N - 2; ++i) {
-    Zp[i - 1] = tie(i, Zm[i - 1]);  // line 8
-    const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1], Zp[i - 1]);
-    Zm[i] = M.exp(Zp[i - 1], checked(Mat(v1 + 2.0 * v2), Zp[i - 1], i, "the step"));  // line 9
-  }
-  Zp[N - 2] = tie(N - 1, Zm[N - 2]);  // line 12, with -3/2 (ERRATA 9)
-  const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2], Zp[N - 2]);
-  const Mat v = checked(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)");
-  out.moved_end = M.project_point(M.exp(Zp[N - 2], v));
-  return out;
 }
 
 }  // namespace c2

@@ -13,7 +13,7 @@
 ///    manifold version of ERRATA 7 and reduces to flat::c2_exact_controls on
 ///    SO(2) and R^m.
 ///  - `sa-c2-shoot` (sa_c2_shoot.cpp): the paper's forward recursion
-///    (Algorithm 2 as corrected, c2::algorithm2_forward) with Z_1^- chosen
+///    (Algorithm 2 as corrected, c2::algorithm2_forward, sa_c2.cpp) with Z_1^- chosen
 ///    by NLopt so that the moved end point lands on R_N.
 ///  - `popiel-noakes` (popiel_noakes.cpp): the all-cubic forward C2 recursion
 ///    of Popiel & Noakes (J. Approx. Theory 148, 2007) with the exact
@@ -196,28 +196,46 @@ Eigen::VectorXd coordinates_of_vector(const Manifold& M, const Mat& p, const Mat
 Mat vector_from_coordinates(const Manifold& M, const Mat& p, const Eigen::VectorXd& x);
 
 // ---------------------------------------------------------------------------
-// The paper's Algorithm 2, corrected (sa_c2_shoot.cpp)
+// The paper's Algorithm 2 (sa_c2.cpp)
 // ---------------------------------------------------------------------------
-// The same recursion as sa_c2.cpp's sa-c2 (ERRATA 11, left trivialisation of
-// ERRATA 12, lifted (15c) end point), kept here from a GIVEN Z_1^- and with
-// an optional injectivity check, for sa-c2-shoot. tests/test_c2_methods.cpp
-// checks that it reproduces the registered sa-c2 to rounding.
+// The forward recursion of lines 3-12 from a GIVEN Z_1^-: sa-c2 and
+// sa-c2-printed run it from Algorithm 1's Z_1^-, sa-c2-shoot from each of
+// its trial Z_1^- (ERRATA 11 for the corrected steps, left trivialisation of
+// ERRATA 12 by default, the lifted (15c) end point).
 
 struct Algorithm2Controls {
   std::vector<Mat> Zminus, Zplus;  ///< indexed j - 1, j = 1..N-1
-  Mat moved_end;                   ///< R~_N = Z_{N-1}^+ exp(3 v1 + 9/2 v2), re-projected
+  /// R~_N = Z_{N-1}^+ exp(3 v1 + 9/2 v2), re-projected (the corrected
+  /// variant only; the printed one's end point is eq. (18), sa_c2.cpp).
+  Mat moved_end;
+  /// With Algorithm2Wraps::Record: what left the injectivity radius, e.g.
+  /// "the C1 tie at knot 3", "the step to Z_4^-", in recursion order.
+  std::vector<std::string> wrapped;
 };
-/// Lines 3-12 of the corrected Algorithm 2 from Z_1^-, and the moved end
-/// point. CutLocusError (message naming `who` and the knot) when a log is
-/// not unique; with `check_injectivity` also as soon as a vector handed to
-/// Exp (a step, a C1 tie c Log_{R_j} Z_j^-, the lifted (15c)) has rotation
-/// angle >= pi: past that the segment's geodesic is not the one the step
-/// assumed and the curve silently stops being C2 (ERRATA 12, 14).
-/// `reading`: how vectors at different points are combined
-/// (paper::vector_reading; by default the manifold's default).
+/// What the recursion does with a vector handed to Exp (a step, a C1 tie, the
+/// lifted (15c)) that leaves the injectivity radius: past it the segment's
+/// geodesic is not the one the step assumed and the curve silently stops
+/// being C2 (ERRATA 12, 14).
+enum class Algorithm2Wraps {
+  Ignore,  ///< run on
+  Throw,   ///< CutLocusError as soon as a vector has rotation angle >= pi (the C1 ties with
+           ///< coefficient -1 are the geodesic symmetry and never checked); shooting treats the
+           ///< trial as infeasible
+  Record,  ///< run on, and list every tie and step whose Exp does not round-trip through Log
+           ///< (sa-c2 reports them in its notes)
+};
+struct Algorithm2Options {
+  bool printed = false;  ///< lines 6 and 9 as printed (only the line-12 tie fixed); no moved_end
+  Algorithm2Wraps wraps = Algorithm2Wraps::Ignore;
+  /// How vectors at different points are combined (paper::vector_reading;
+  /// by default the manifold's default).
+  std::optional<paper::VectorReading> reading;
+};
+/// Lines 3-12 of Algorithm 2 from Z_1^-, and (corrected variant) the moved
+/// end point. CutLocusError (message naming `who` and the knot) when a log
+/// is not unique, and as `options.wraps` says.
 Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& Z1minus,
-                                      bool check_injectivity, const std::string& who,
-                                      std::optional<paper::VectorReading> reading = std::nullopt);
+                                      const Algorithm2Options& options, const std::string& who);
 
 // ---------------------------------------------------------------------------
 // Popiel & Noakes 2007 (popiel_noakes.cpp)
