@@ -165,10 +165,11 @@ TEST(C2System, AnalyticJacobianMatchesFiniteDifferences) {
   };
   // The generic SO(n) path differentiates dexpinv(A) in A by a central
   // difference (~1e-10); everything else is analytic. sigma 0.7 keeps every
-  // control angle |x_j| below 0.5 rad, where so3f's coefficients use their
-  // series; sigma 2.0 and 2.5 reach 1-1.8 rad, the closed-form branches
-  // (theta_minus_sin_over_cube, jrinv_coefficient and its derivative dc)
-  // with the sa-c1 controls' angles doubled.
+  // control angle |x_j| below 0.5 rad, where the SO(3) Jacobians' coefficients
+  // (numerics.hpp) use their series; sigma 2.0 and 2.5 reach 1-1.8 rad, the
+  // closed-form branches (past the series threshold t = 1: (t - sin t)/t^3,
+  // the J_r^{-1} coefficient k and its derivative) with the sa-c1 controls'
+  // angles doubled.
   // Besides the global check, every 3x3 (d x d) block must match to 1e-6
   // relative: the term 2 dc (a x (a x b)) a^T of D(a, b) is ~1e-3 of a
   // block there, so dropping it fails this.
@@ -707,7 +708,9 @@ TEST(PopielNoakes, CorrectedAlgorithm2IsThePopielNoakesStepAtCubicKnots) {
   for (int n : {3, 4}) {
     const InterpolationProblem p = smooth_problem(n, N, 0.05, 99);
     const Manifold& M = *p.manifold;
-    ASSERT_NO_THROW(c2::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), true, "test"));
+    c2::Algorithm2Options checked;
+    checked.wraps = c2::Algorithm2Wraps::Throw;
+    ASSERT_NO_THROW(c2::algorithm2_forward(M, p.points, paper::algorithm1_control(M, p.points, 1), checked, "test"));
     const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
     const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
     std::printf("SO(%d), smooth data N = %d, h = 0.05: corrected Algorithm 2 vs Popiel-Noakes, knot by knot\n", n, N);
@@ -781,16 +784,17 @@ TEST(PopielNoakes, BadInputIsRejected) {
 // ---------------------------------------------------------------------------
 
 TEST(Algorithm2Forward, ReproducesTheRegisteredSaC2) {
-  // sa-c2-shoot keeps its own copy of sa-c2's recursion (c2::algorithm2_forward,
-  // with an optional injectivity check): from Algorithm 1's Z_1^- it must be
-  // sa-c2, control point by control point, moved end point included, also on
-  // data where the recursion has long left the injectivity radius (no check).
+  // sa-c2 runs c2::algorithm2_forward from Algorithm 1's Z_1^- (recording
+  // wraps instead of ignoring them): the public recursion from that Z_1^-
+  // must be sa-c2, control point by control point, moved end point
+  // included, also on data where the recursion has long left the
+  // injectivity radius (no check).
   for (int n : {2, 3, 4})
     for (int N : {3, 4, 8}) {
       const InterpolationProblem p = walk_problem(n, N, 0.5, 600 + 10 * n + N);
       const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
       const c2::Algorithm2Controls z =
-          c2::algorithm2_forward(*p.manifold, p.points, paper::algorithm1_control(*p.manifold, p.points, 1), false, "t");
+          c2::algorithm2_forward(*p.manifold, p.points, paper::algorithm1_control(*p.manifold, p.points, 1), {}, "t");
       const std::vector<Mat> zm = controls(s, '-'), zp = controls(s, '+');
       for (int j = 0; j < N - 1; ++j) {
         EXPECT_MAT_NEAR(z.Zminus[j], zm[j], 1e-14) << "SO(" << n << ") N " << N << " Z" << j + 1 << "-";
