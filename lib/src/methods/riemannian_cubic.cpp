@@ -32,11 +32,11 @@
 // with the same O(h^2) energy.
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include <ceres/problem.h>
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/knots.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
@@ -201,25 +201,7 @@ class GridHermiteCurve final : public Taylor2Curve {
   /// Interval index and local parameter s in [0, 1]; at a grid time, side
   /// picks the interval. No extrapolation.
   std::pair<int, double> locate(double t, Side side) const {
-    const int Mg = intervals();
-    const double tol = 1e-12 * std::max(1.0, std::abs(t_end()));
-    if (!(t >= t_begin() - tol && t <= t_end() + tol)) {
-      std::ostringstream os;
-      os << "riemannian-cubic curve: t = " << t << " is outside [" << t_begin() << ", " << t_end() << "]";
-      throw MethodError(os.str());
-    }
-    const double x = (t - t0_) / h_;
-    const double r = std::round(x);
-    // Snap to a grid index only within rounding of it (as BezierSpline does):
-    // x reaches N K, so a looser relative tolerance would move a time that
-    // is genuinely off the grid onto it.
-    if (std::abs(x - r) <= 1e-12 * std::max(1.0, std::abs(x))) {
-      int j = static_cast<int>(r) - (side == Side::Left ? 1 : 0);
-      j = std::clamp(j, 0, Mg - 1);
-      return {j, static_cast<double>(static_cast<int>(r) - j)};
-    }
-    const int j = std::clamp(static_cast<int>(std::floor(x)), 0, Mg - 1);
-    return {j, x - j};
+    return knots::locate_uniform(t0_, h_, intervals(), t, side, "riemannian-cubic curve");
   }
 
   ManifoldPtr M_;
