@@ -466,6 +466,34 @@ TEST(ConfigErrors, BadStudyManifoldsNameTheKeyAndTheLine) {
   expect_error("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nstudy_manifold: S^2\n", 4, {"unknown key"});
 }
 
+TEST(GridExpansion, FileGeneratorOnTheSpaceTheStudyNames) {
+  TempDir dir;
+  // Three points on S^2 (unit vectors), one per line.
+  const std::string data = dir.write("dirs.csv", "1,0,0\n0.8,0.6,0\n0.6,0.48,0.64\n");
+  const SweepConfig c = parse_config("name: t\nmethods: sa-c1\nmanifold: S^2\ngenerator: {kind: file, path: " + data +
+                                         "}\n",
+                                     "cfg.yaml");
+  const std::vector<Cell> cells = expand_grid(c);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].manifold, "S^2");
+  EXPECT_EQ(cells[0].N, 2);
+  EXPECT_EQ(cells[0].n, 2);
+  // The reader checks the points on the named space: these are not unit
+  // vectors of S^3's ambient R^4 (wrong count) ...
+  try {
+    parse_config("name: t\nmethods: sa-c1\nmanifold: S^3\ngenerator: {kind: file, path: " + data + "}\n", "cfg.yaml");
+    ADD_FAILURE() << "3 numbers per line read as S^3";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), data + ":1") << e.what();
+    EXPECT_THAT(e.problem(), HasSubstr("data of cfg.yaml:4")) << e.what();
+  }
+  // ... and a family sized by n, or a list of spaces, is refused by name.
+  expect_error("name: t\nmethods: sa-c1\nmanifold: S\ngenerator: {kind: file, path: " + data + "}\n", 4,
+               {"generator", "one spec such as S^2"});
+  expect_error("name: t\nmethods: sa-c1\nmanifold: [S^2, S^3]\ngenerator: {kind: file, path: " + data + "}\n", 4,
+               {"generator", "not a list"});
+}
+
 TEST(ConfigErrors, TheCliExitsWith2OnABadStudyManifold) {
   TempDir dir;
   const std::string cfg = dir.write("bad.yaml", R"(name: bad

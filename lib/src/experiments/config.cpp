@@ -237,7 +237,8 @@ std::vector<std::string> axes_of(const GeneratorSpec& g) {
   return {};
 }
 
-GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std::string& family) {
+GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std::string& family,
+                              const std::vector<std::string>& specs) {
   GeneratorSpec g;
   if (n.kind == CNode::Kind::Scalar) {
     g.kind = generator_from(n, path, n.scalar);
@@ -278,6 +279,16 @@ GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std
           }
         }
         ro.format = g.format;
+        // The space of the data: SO(n) with n read from the row length, or
+        // the one spec the study names (the reader checks every point on it).
+        if (specs.size() > 1)
+          fail(n.loc, path, "the file generator reads one space: give manifold: one spec (e.g. S^2), not a list");
+        if (specs.size() == 1) {
+          ro.manifold = make_manifold(specs[0]);
+        } else if (family != "SO") {
+          fail(n.loc, path,
+               "the file generator needs manifold: SO (n read from the rows) or one spec such as S^2 or SPD(3)");
+        }
         if (const CNode* v = n.find("t0")) ro.t0 = g.t0 = as_double(*v, sub(path, "t0"));
         if (const CNode* v = n.find("dt")) ro.dt = g.dt = as_double(*v, sub(path, "dt"));
         std::string text;
@@ -293,7 +304,6 @@ GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std
           throw InputError(e.where(), e.problem() + " (data of " + p->loc.str() + ")");
         }
         g.file_hash = fnv1a64_hex(text);
-        if (family != "SO") fail(n.loc, path, "the file generator reads rotations: it needs manifold: SO");
         break;
       }
       case GeneratorKind::PaperFig1:
@@ -466,7 +476,7 @@ StudySpec parse_study(const CNode& root, const std::string& path, const SweepCon
   const std::string& family = s.family;
   const CNode* gen = root.find("generator");
   if (!gen) fail(root.loc, sub(p, "generator"), "missing (one of " + join(generator_names()) + ")");
-  s.generator = parse_generator(*gen, sub(p, "generator"), family);
+  s.generator = parse_generator(*gen, sub(p, "generator"), family, s.specs);
   s.grid = parse_grid(root.find("grid"), sub(p, "grid"), s.generator, family, nullptr, root.loc);
   s.grid_where = (root.find("grid") ? root.key_loc("grid") : root.loc).str();
   s.smoke_where = root.find("smoke") ? root.key_loc("smoke").str() : s.grid_where;

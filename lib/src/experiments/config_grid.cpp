@@ -175,9 +175,14 @@ std::vector<Cell> expand_grid(const SweepConfig& config) {
       }
       case GeneratorKind::File: {
         Cell c;
-        c.n = s.generator.data->n;
         c.N = s.generator.data->N();
-        c.manifold = manifold_name(c.n);
+        if (s.specs.empty()) {  // SO(n), n from the rows
+          c.n = s.generator.data->n;
+          c.manifold = manifold_name(c.n);
+        } else {
+          c.manifold = s.specs[0];
+          c.n = first_size(c.manifold);
+        }
         push(c);
         break;
       }
