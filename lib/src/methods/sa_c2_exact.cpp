@@ -483,6 +483,22 @@ class GenericC2System {
   /// margin); CutLocusError if a log of the curve is not unique.
   bool evaluate(const std::vector<Eigen::VectorXd>& x, bool jacobian, Eval& out) const {
     const Manifold& M = g_.manifold();
+    if (jacobian && last_ok_ && x == last_x_) {
+      // Newton asks for the Jacobian at the iterate the line search has just
+      // accepted: its residual (bit for bit what a new pass would give) and
+      // its injectivity check are known, only the blocks are computed.
+      GenericC2Eval e;
+      generic_c2_evaluate(M, R_, x, true, e, false);
+      out.lower = std::move(e.lower);
+      out.diag = std::move(e.diag);
+      out.upper = std::move(e.upper);
+      out.r = last_.r;
+      out.rmax = last_.rmax;
+      out.sumsq = last_.sumsq;
+      out.acc_scale = last_.acc_scale;
+      return true;
+    }
+    last_ok_ = false;
     for (int j = 1; j <= unknowns(); ++j) {
       const Mat v = M.from_coordinates(R_[static_cast<std::size_t>(j)], x[static_cast<std::size_t>(j - 1)]);
       const double f = M.injectivity_fraction(R_[static_cast<std::size_t>(j)], v) * std::max(1.0, std::abs(tie(j)));
@@ -492,6 +508,12 @@ class GenericC2System {
     generic_c2_evaluate(M, R_, x, jacobian, e);
     for (const Eigen::VectorXd& r : e.r)
       if (!r.allFinite()) return false;
+    last_x_ = x;
+    last_.r = e.r;
+    last_.rmax = e.rmax;
+    last_.sumsq = e.sumsq;
+    last_.acc_scale = e.acc_scale;
+    last_ok_ = true;
     out.r = std::move(e.r);
     if (jacobian) {
       out.lower = std::move(e.lower);
@@ -508,6 +530,11 @@ class GenericC2System {
   const GeoCoords& g_;
   const std::vector<Mat>& R_;
   int N_;
+  // The last point evaluated successfully and its residual (a cache: the
+  // system is logically const).
+  mutable std::vector<Eigen::VectorXd> last_x_;
+  mutable GenericC2Eval last_;
+  mutable bool last_ok_ = false;
 };
 
 template <class L>

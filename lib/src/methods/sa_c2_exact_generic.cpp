@@ -14,7 +14,9 @@
 // geometry. r_i depends on x_{i-1}, x_i, x_{i+1}, so the Jacobian is block
 // tridiagonal; its blocks are exact too: the same computation on
 // Taylor2T<ceres::Jet>, the Jet's variables a chunk of the 3 dim directions
-// (forward mode, kChunk directions per pass).
+// (forward mode, kChunk directions per pass). With `values` false only the
+// blocks are computed: Newton asks for the Jacobian at the iterate whose
+// residual the line search has just evaluated.
 //
 // The geometry is found by iterating the type list (the runtime Manifold
 // has double and Taylor2 overloads only): a new manifold of the list gets
@@ -33,7 +35,14 @@ namespace riembez {
 namespace c2 {
 namespace {
 
-constexpr int kChunk = 4;
+// 6 = 3 dim on the 2-dimensional spaces (S^2, H^2): one pass per knot
+// instead of two. Each pass repeats the whole value computation (every
+// geodesic and log on Taylor2T) next to its derivative lanes, so fewer,
+// wider passes are cheaper: ceil(3 dim / 6) passes of 7 doubles per Jet
+// against ceil(3 dim / 4) of 5 (S^2: 7 against 10, Gr(4,2): 14 against 15,
+// SPD(3): 21 against 25). The lanes are independent, so the blocks do not
+// depend on the chunk.
+constexpr int kChunk = 6;
 using J = ceres::Jet<double, kChunk>;
 using T2J = Taylor2T<J>;
 using T2D = Taylor2;
@@ -123,8 +132,8 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt,
 }
 
 template <template <typename> class Geo>
-bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool jacobian,
-                 GenericC2Eval& out) {
+bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
+                 bool jacobian, GenericC2Eval& out) {
   const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
   if (!model) return false;
   const std::vector<int> sizes = model->geometry().sizes();
@@ -135,18 +144,18 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
   const int N = static_cast<int>(R.size()) - 1, n = N - 1, d = M.dim();
   std::vector<Frame> F(R.size());
   for (int j = 1; j <= n; ++j) F[static_cast<std::size_t>(j)] = tangent_frame(M, R[static_cast<std::size_t>(j)]);
-  out.r.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(d));
+  if (values) out.r.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(d));
   if (jacobian) {
     out.lower.assign(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(d, d));
     out.diag = out.lower;
     out.upper = out.lower;
   }
-  out.rmax = out.sumsq = out.acc_scale = 0.0;
+  if (values) out.rmax = out.sumsq = out.acc_scale = 0.0;
   for (int i = 1; i <= n; ++i) {
     auto coords = [&](int j) -> Eigen::VectorXd {
       return j >= 1 && j <= n ? x[static_cast<std::size_t>(j - 1)] : Eigen::VectorXd::Zero(d);
     };
-    {
+    if (values) {
       std::vector<Eigen::VectorXd> xs = {coords(i - 1), coords(i), coords(i + 1)};
       double nr = 0.0, nl = 0.0;
       const Eigen::VectorXd r = knot_residual<double>(gd, gdt, M, R, F, i, xs, &nr, &nl);
@@ -182,22 +191,23 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
       }
     }
   }
-  out.acc_scale /= std::max(1, n);
+  if (values) out.acc_scale /= std::max(1, n);
   return true;
 }
 
 template <template <typename> class... Geo>
-bool evaluate_list(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool jacobian,
-                   GenericC2Eval& out, GeometryList<Geo...>) {
-  return (evaluate_on<Geo>(M, R, x, jacobian, out) || ...);
+bool evaluate_list(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
+                   bool jacobian, GenericC2Eval& out, GeometryList<Geo...>) {
+  return (evaluate_on<Geo>(M, R, x, values, jacobian, out) || ...);
 }
 
 }  // namespace
 
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
-                         bool jacobian, GenericC2Eval& out) {
+                         bool jacobian, GenericC2Eval& out, bool values) {
   if (x.size() + 2 != R.size()) throw MethodError("generic_c2_evaluate: need N - 1 coordinate vectors");
-  if (!evaluate_list(M, R, x, jacobian, out, Geometries{}))
+  if (!values && !jacobian) throw MethodError("generic_c2_evaluate: nothing to evaluate");
+  if (!evaluate_list(M, R, x, values, jacobian, out, Geometries{}))
     throw MethodError("generic_c2_evaluate: " + M.name() + " is not a geometry of the type list");
 }
 

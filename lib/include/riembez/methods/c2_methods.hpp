@@ -173,14 +173,16 @@ ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const
 /// the acceleration jump at R_i) and, with `jacobian`, the exact blocks
 /// dr_i/dx_{i-1}, dr_i/dx_i, dr_i/dx_{i+1}, for Z_j^- = Exp_{R_j}(B_j x_j) in
 /// the orthonormal coordinates of T_{R_j}. CutLocusError if a log of the
-/// curve is not unique.
+/// curve is not unique. With `values` false only the blocks are written
+/// (r, rmax, sumsq and acc_scale are left as they were): the residual's own
+/// pass is about a third of the cost, and Newton already has it.
 struct GenericC2Eval {
   std::vector<Eigen::VectorXd> r;
   std::vector<Eigen::MatrixXd> lower, diag, upper;
   double rmax = 0.0, sumsq = 0.0, acc_scale = 0.0;
 };
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
-                         bool jacobian, GenericC2Eval& out);
+                         bool jacobian, GenericC2Eval& out, bool values = true);
 
 /// The two O(N) starts, as Z^- (indexed j - 1).
 std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window);
