@@ -21,6 +21,7 @@
 // The geometry is found by iterating the type list (the runtime Manifold
 // has double and Taylor2 overloads only): a new manifold of the list gets
 // this solve with no change here.
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -35,14 +36,14 @@ namespace riembez {
 namespace c2 {
 namespace {
 
-// 6 = 3 dim on the 2-dimensional spaces (S^2, H^2): one pass per knot
-// instead of two. Each pass repeats the whole value computation (every
-// geodesic and log on Taylor2T) next to its derivative lanes, so fewer,
-// wider passes are cheaper: ceil(3 dim / 6) passes of 7 doubles per Jet
-// against ceil(3 dim / 4) of 5 (S^2: 7 against 10, Gr(4,2): 14 against 15,
-// SPD(3): 21 against 25). The lanes are independent, so the blocks do not
-// depend on the chunk.
-constexpr int kChunk = 6;
+// The Jacobian is built per segment, not per knot: segment j's controls
+// (R_j, Z_j^+, Z_{j+1}^-, R_{j+1}) depend on x_j and x_{j+1} only, and its
+// two end accelerations are knot j's right side and knot j+1's left side.
+// So each Jet carries 2 dim directions (one pass of 4 on S^2 and H^2), not
+// the 3 dim of a knot's residual, and each control point is built once per
+// pass instead of twice: about 1.4x less work than the knot-wise passes.
+// The lanes are independent, so the blocks do not depend on the chunking.
+constexpr int kChunk = 4;
 using J = ceres::Jet<double, kChunk>;
 using T2J = Taylor2T<J>;
 using T2D = Taylor2;
@@ -131,6 +132,30 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt,
   return r;
 }
 
+/// The end accelerations of segment j (R_j to R_{j+1}) over S, from x_j and
+/// x_{j+1} (as S; ignored outside 1..N-1): a0 at u = 0 in T_{R_j} (knot j's
+/// right side, for j >= 1) and a1 at u = 1 in T_{R_{j+1}} (knot j+1's left
+/// side, for j + 1 <= N - 1). The same control points as knot_residual's.
+template <typename S, typename GeoS, typename GeoT>
+void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
+                           const std::vector<Frame>& F, int j, const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj,
+                           const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj1, MatX<S>& a0, MatX<S>& a1) {
+  const int N = static_cast<int>(R.size()) - 1;
+  auto point = [&](int k) { return lift<S>(R[static_cast<std::size_t>(k)]); };
+  auto vec = [&](int k, const Eigen::Matrix<S, Eigen::Dynamic, 1>& xk, double c) {
+    const Eigen::Matrix<S, Eigen::Dynamic, 1> amb = lift<S>(F[static_cast<std::size_t>(k)].B) * xk;
+    MatX<S> v(M.rows(), M.cols());
+    for (Eigen::Index q = 0; q < v.size(); ++q) v.data()[q] = amb(q) * S(c);
+    return v;
+  };
+  std::vector<MatX<S>> ctrl = {point(j)};
+  if (j >= 1) ctrl.push_back(g.exp(ctrl.front(), vec(j, xj, paper::c1_tie_coefficient(j, N))));
+  if (j + 1 <= N - 1) ctrl.push_back(g.exp(point(j + 1), vec(j + 1, xj1, 1.0)));
+  ctrl.push_back(point(j + 1));
+  if (j >= 1) a0 = end_acceleration(gt, ctrl, ctrl.front(), 0.0);
+  if (j + 1 <= N - 1) a1 = end_acceleration(gt, ctrl, ctrl.back(), 1.0);
+}
+
 template <template <typename> class Geo>
 bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
                  bool jacobian, GenericC2Eval& out) {
@@ -164,31 +189,50 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
       out.sumsq += r.squaredNorm();
       out.acc_scale += 0.5 * (nr + nl);
     }
-    if (!jacobian) continue;
-    // Directions: block b (0: x_{i-1}, 1: x_i, 2: x_{i+1}), component k.
-    std::vector<std::pair<int, int>> dirs;
-    for (int b = 0; b < 3; ++b) {
-      const int j = i - 1 + b;
-      if (j < 1 || j > n) continue;
-      for (int k = 0; k < d; ++k) dirs.emplace_back(b, k);
+  }
+  if (jacobian) {
+    // dA[s][b]: derivative of segment s's end acceleration at u = 0 (A0) or
+    // u = 1 (A1), ambient x d, with respect to x_s (b = 0) or x_{s+1} (b = 1).
+    const int amb = M.rows() * M.cols();
+    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(amb, d);
+    std::vector<std::array<Eigen::MatrixXd, 2>> dA0(static_cast<std::size_t>(N), {zero, zero}), dA1 = dA0;
+    for (int sg = 0; sg < N; ++sg) {
+      std::vector<std::pair<int, int>> dirs;  // (block b, component k)
+      for (int b = 0; b < 2; ++b) {
+        const int j = sg + b;
+        if (j < 1 || j > n) continue;
+        for (int k = 0; k < d; ++k) dirs.emplace_back(b, k);
+      }
+      for (std::size_t c0 = 0; c0 < dirs.size(); c0 += kChunk) {
+        std::array<Eigen::Matrix<J, Eigen::Dynamic, 1>, 2> xs;
+        for (int b = 0; b < 2; ++b) {
+          const int j = sg + b;
+          xs[static_cast<std::size_t>(b)].resize(d);
+          for (int k = 0; k < d; ++k)
+            xs[static_cast<std::size_t>(b)](k) = J(j >= 1 && j <= n ? x[static_cast<std::size_t>(j - 1)](k) : 0.0);
+        }
+        const std::size_t c1 = std::min(dirs.size(), c0 + kChunk);
+        for (std::size_t c = c0; c < c1; ++c)
+          xs[static_cast<std::size_t>(dirs[c].first)](dirs[c].second).v(static_cast<int>(c - c0)) = 1.0;
+        MatX<J> a0, a1;
+        segment_accelerations<J>(gj, gjt, M, R, F, sg, xs[0], xs[1], a0, a1);
+        for (std::size_t c = c0; c < c1; ++c) {
+          const int b = dirs[c].first, k = dirs[c].second, lane = static_cast<int>(c - c0);
+          for (int q = 0; q < amb; ++q) {
+            if (a0.size() > 0) dA0[static_cast<std::size_t>(sg)][static_cast<std::size_t>(b)](q, k) = a0.data()[q].v(lane);
+            if (a1.size() > 0) dA1[static_cast<std::size_t>(sg)][static_cast<std::size_t>(b)](q, k) = a1.data()[q].v(lane);
+          }
+        }
+      }
     }
-    for (std::size_t c0 = 0; c0 < dirs.size(); c0 += kChunk) {
-      std::vector<Eigen::Matrix<J, Eigen::Dynamic, 1>> xs(3);
-      for (int b = 0; b < 3; ++b) {
-        const Eigen::VectorXd v = coords(i - 1 + b);
-        xs[static_cast<std::size_t>(b)].resize(d);
-        for (int k = 0; k < d; ++k) xs[static_cast<std::size_t>(b)](k) = J(v(k));
-      }
-      for (std::size_t c = c0; c < std::min(dirs.size(), c0 + kChunk); ++c)
-        xs[static_cast<std::size_t>(dirs[c].first)](dirs[c].second).v(static_cast<int>(c - c0)) = 1.0;
-      const Eigen::Matrix<J, Eigen::Dynamic, 1> r = knot_residual<J>(gj, gjt, M, R, F, i, xs, nullptr, nullptr);
-      for (std::size_t c = c0; c < std::min(dirs.size(), c0 + kChunk); ++c) {
-        const int b = dirs[c].first, k = dirs[c].second;
-        Eigen::MatrixXd& blk = b == 0 ? out.lower[static_cast<std::size_t>(i - 1)]
-                               : b == 1 ? out.diag[static_cast<std::size_t>(i - 1)]
-                                        : out.upper[static_cast<std::size_t>(i - 1)];
-        for (int row = 0; row < d; ++row) blk(row, k) = r(row).v(static_cast<int>(c - c0));
-      }
+    // r_i = C_i (A0 of segment i - A1 of segment i - 1).
+    for (int i = 1; i <= n; ++i) {
+      const Mat& C = F[static_cast<std::size_t>(i)].C;
+      const auto& right = dA0[static_cast<std::size_t>(i)];
+      const auto& left = dA1[static_cast<std::size_t>(i - 1)];
+      out.lower[static_cast<std::size_t>(i - 1)] = -(C * left[0]);
+      out.diag[static_cast<std::size_t>(i - 1)] = C * (right[0] - left[1]);
+      out.upper[static_cast<std::size_t>(i - 1)] = C * right[1];
     }
   }
   if (values) out.acc_scale /= std::max(1, n);
