@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "riembez/core/error.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/methods/method.hpp"
