@@ -19,6 +19,7 @@
 
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/core/error.hpp"
+#include "riembez/core/random.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/methods/builtin.hpp"
@@ -237,6 +238,53 @@ TEST(C2System, AnalyticJacobianMatchesFiniteDifferences) {
     }
   }
   EXPECT_GT(max_angle, 1.0) << "the closed-form branches (angle >= 0.5) were not reached";
+}
+
+TEST(C2System, GenericJacobianBlocksMatchFiniteDifferences) {
+  // The geometries without the Lie structure: the exact blocks (Jets, built
+  // segment by segment) against central differences of the residual, at
+  // random coordinates of the size of sa-c1's controls; and a blocks-only
+  // call (values = false) gives the same blocks and leaves the residual as
+  // it was.
+  for (const std::string spec : {"S^2", "SPD(3)", "Gr(4,2)", "H^2"}) {
+    const ManifoldPtr M = make_manifold(spec);
+    for (int N : {3, 4, 7}) {
+      const std::vector<Mat> R = testing::random_walk(*M, N, 0.5, 60 + N);
+      const int d = M->dim(), n = N - 1;
+      Rng rng(80 + N);
+      std::vector<Eigen::VectorXd> x(static_cast<std::size_t>(n));
+      for (auto& v : x) v = gaussian_matrix(rng, d, 1) * 0.1;
+      c2::GenericC2Eval e;
+      c2::generic_c2_evaluate(*M, R, x, true, e);
+      c2::GenericC2Eval blocks_only;
+      blocks_only.rmax = -1.0;
+      c2::generic_c2_evaluate(*M, R, x, true, blocks_only, false);
+      EXPECT_TRUE(blocks_only.r.empty());
+      EXPECT_EQ(blocks_only.rmax, -1.0);
+      const double h = 1e-6;
+      double worst = 0.0;
+      for (int j = 1; j <= n; ++j)
+        for (int k = 0; k < d; ++k) {
+          std::vector<Eigen::VectorXd> xp = x, xm = x;
+          xp[static_cast<std::size_t>(j - 1)](k) += h;
+          xm[static_cast<std::size_t>(j - 1)](k) -= h;
+          c2::GenericC2Eval ep, em;
+          c2::generic_c2_evaluate(*M, R, xp, false, ep);
+          c2::generic_c2_evaluate(*M, R, xm, false, em);
+          for (int i = std::max(1, j - 1); i <= std::min(n, j + 1); ++i) {
+            const Eigen::VectorXd fd = (ep.r[static_cast<std::size_t>(i - 1)] - em.r[static_cast<std::size_t>(i - 1)]) / (2 * h);
+            const auto& blocks = j == i - 1 ? e.lower : j == i ? e.diag : e.upper;
+            const auto& blocks2 = j == i - 1 ? blocks_only.lower : j == i ? blocks_only.diag : blocks_only.upper;
+            const Eigen::VectorXd col = blocks[static_cast<std::size_t>(i - 1)].col(k);
+            EXPECT_EQ(col, Eigen::VectorXd(blocks2[static_cast<std::size_t>(i - 1)].col(k)));
+            const double err = (fd - col).norm() / (1.0 + col.norm());
+            worst = std::max(worst, err);
+            EXPECT_LE(err, 1e-7) << spec << " N " << N << " knot " << i << " x_" << j << " component " << k;
+          }
+        }
+      std::printf("generic Jacobian %s N %d: worst column error %.1e\n", spec.c_str(), N, worst);
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------
