@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/curve.hpp"
 #include "riembez/experiments/config.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/geometry/manifold.hpp"
@@ -239,6 +240,77 @@ TEST(FuzzRegressions, SaC1OnNearlyGeodesicH2DataHasFiniteMetrics) {
   ASSERT_TRUE(metrics.count("msa"));
   EXPECT_TRUE(std::isfinite(metrics.at("msa")));
   EXPECT_LT(metrics.at("interp_err_max"), 1e-12);
+}
+
+// Found by fuzz_interpolate: the neighbour of the input above with the
+// other last digits in two coordinates (the four points are again on one
+// geodesic to rounding). `riembez interpolate` exited 1 after 0.6 s, "msa: the
+// acceleration is not finite along the curve": along a geodesic the computed
+// covariant acceleration is rounding, of size 1e-16 in every ambient
+// direction, so tangent only to rounding, and H^d's inner product was the
+// ambient Minkowski form, whose square of such a vector is negative about one
+// time in two (580 of 20001 samples of this curve); its square root was NaN,
+// and the msa bisected the NaN to its depth limit before refusing. The input
+// of the test above passed only because no Gauss node hit such a sample. The
+// inner product is now the metric of T_p in spatial coordinates, a sum of
+// squares. The same shape of data on S^2 and SPD(2) (exact geodesics, the
+// last point moved by one ulp) never failed: their inner products are sums
+// of squares already; they are checked here so that it stays so.
+TEST(FuzzRegressions, SaC1OnNearlyGeodesicDataHasAFiniteAccelerationNorm) {
+  struct Case {
+    std::string spec, text;
+  };
+  const std::vector<Case> cases = {
+      {"H^2",
+       "1.0,0.0,0.0\n"
+       "1.0810723718384547,0.2464513954816892,0.32860186064225244\n"
+       "1.3374349463048447,0.5328635893125738,0.7104847857500984\n"
+       "1.8106555673243752,0.9056768132473038,1.2075690843297384\n"},
+      {"S^2",
+       "1.0,0.0,0.0\n"
+       "0.9191023971657747,0.23641125622246825,0.31521500829662435\n"
+       "0.689498432951747,0.4345723046220855,0.5794297394961141\n"
+       "0.348336927970217,0.5624216376175598,0.7498955168234133\n"},
+      {"SPD(2)",
+       "1.0,0.0,0.0,1.0\n"
+       "1.3853765915035627,0.17591646547890064,0.17591646547890064,0.8711038222739347\n"
+       "1.9502149031126184,0.39695205881410456,0.39695205881410456,0.7897684720068481\n"
+       "2.771612478324759,0.6888613683723227,0.6888613683723227,0.7578007378277603\n"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.spec);
+    io::DataReadOptions options;
+    options.manifold = make_manifold(c.spec);
+    const io::DataSet data = io::parse_data_csv(c.text, "geodesic.csv", options);
+    const InterpolationProblem problem = io::make_problem(data);
+    const Solution solution = MethodRegistry::builtin().get("sa-c1").solve(problem);
+    ASSERT_TRUE(solution.curve);
+    const Curve& curve = *solution.curve;
+    // Every sample, not only the quadrature's nodes: the norm of the
+    // acceleration is a number everywhere.
+    int not_finite = 0;
+    const int K = 2000;
+    for (int k = 0; k <= K; ++k) {
+      const double t = curve.t_begin() + (curve.t_end() - curve.t_begin()) * k / K;
+      const CurveJet j = curve.jet(t, Side::Right);
+      if (!std::isfinite(curve.manifold().norm(j.value, j.acceleration))) ++not_finite;
+    }
+    EXPECT_EQ(not_finite, 0) << "of " << K + 1 << " samples";
+    std::map<std::string, double> metrics;
+    ASSERT_NO_THROW(metrics = io::solution_metrics(solution, problem));
+    // A geodesic: the msa is zero to rounding (observed <= 3e-29), and the
+    // curve interpolates.
+    EXPECT_LT(metrics.at("msa"), 1e-24);
+    EXPECT_LT(metrics.at("interp_err_max"), 1e-12);
+  }
+  // Through the CLI, as the fuzzer's input reached it: exit 0, status ok.
+  testing::TempDir tmp("riembez-test-fuzz-regressions");
+  const std::string in = tmp.write("h2.csv", cases[0].text);
+  const CliResult r = run_cli("interpolate --manifold 'H^2' --method sa-c1 -i " + in + " -o " + (tmp / "curve.csv") +
+                                  " --json " + (tmp / "summary.json"),
+                              tmp);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(testing::slurp(tmp / "summary.json"), HasSubstr("\"status\": \"ok\""));
 }
 
 // Found by fuzz_interpolate: on R^2 data with a coordinate of 9.2e307 the

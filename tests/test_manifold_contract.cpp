@@ -13,6 +13,7 @@
 #include "riembez/core/random.hpp"
 #include "riembez/curves/curve.hpp"
 #include "riembez/geometry/manifold.hpp"
+#include "riembez/geometry/matrix_functions.hpp"
 #include "test_support.hpp"
 
 namespace riembez {
@@ -72,6 +73,25 @@ TEST_P(ManifoldContract, RandomPointsAreValidAndSeeded) {
     EXPECT_NEAR(M->norm(p, v), 1.0, 1e-12);
     EXPECT_LE((M->project_tangent(p, v) - v).norm(), 1e-12 * (1.0 + p.norm()));
   }
+}
+
+// An acceleration computed along a geodesic is rounding: a tiny vector
+// whose error, of the same size, is in every ambient direction, so it is
+// tangent only to rounding. Its norm must still be a number (the msa
+// integrates it): on H^d the indefinite ambient form gave it a negative
+// square about one time in two.
+TEST_P(ManifoldContract, NormOfAVectorTangentOnlyToRoundingIsFinite) {
+  Rng rng(10);
+  int negative = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Mat p = M->random_point(rng);
+    const Mat noise = gaussian_matrix(rng, M->rows(), M->cols()) * 1e-16;
+    const Mat v = M->random_unit_tangent(p, rng) * 1e-16 + noise;
+    const double sq = M->inner(p, v, v);
+    if (!(sq >= 0.0)) ++negative;
+    EXPECT_TRUE(std::isfinite(M->norm(p, v))) << "trial " << trial << ": <v, v> = " << sq;
+  }
+  EXPECT_EQ(negative, 0);
 }
 
 TEST_P(ManifoldContract, ExpLogRoundTripAtEveryScale) {
@@ -281,6 +301,28 @@ INSTANTIATE_TEST_SUITE_P(EveryGeometry, ManifoldContract, ::testing::ValuesIn(kS
                            for (char c : i.param) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return s;
                          });
+
+// H^d far from the origin (|p_bar| = 10^8, distance about 19): a unit
+// tangent vector along p_bar has spatial part of size p_0, and both the
+// ambient |u_bar|^2 - u_0^2 and |u_bar|^2 (1 + |p_bar|^2) - <p_bar, u_bar>^2
+// subtract numbers of size 10^16 or 10^32 to get 1 (they gave 0 or +-2); the
+// form with the wedge product has no such cancellation.
+TEST(HyperbolicMetric, RadialVectorFarFromTheOriginHasItsNorm) {
+  const ManifoldPtr H = make_manifold("H^2");
+  for (double s : {1e2, 1e5, 1e8}) {
+    Mat p(3, 1), u(3, 1);
+    p << std::sqrt(1.0 + s * s), 0.6 * s, 0.8 * s;
+    // u_bar = p_0 (0.6, 0.8), u_0 = <p_bar, u_bar> / p_0 (tangency): |u| = 1.
+    u << 0.0, 0.6 * p(0, 0), 0.8 * p(0, 0);
+    u(0, 0) = (p(1, 0) * u(1, 0) + p(2, 0) * u(2, 0)) / p(0, 0);
+    EXPECT_NEAR(H->inner(p, u, u), 1.0, 1e-14) << "s = " << s;
+    // And one perpendicular to p_bar, where there is nothing to cancel.
+    Mat w(3, 1);
+    w << 0.0, -0.8, 0.6;
+    EXPECT_NEAR(H->inner(p, w, w), 1.0, 1e-14) << "s = " << s;
+    EXPECT_NEAR(H->inner(p, u, w), 0.0, 1e-14) << "s = " << s;
+  }
+}
 
 TEST(ManifoldSpecs, EveryFormParsesAndBadSpecsAreInputErrors) {
   EXPECT_EQ(make_manifold("so3")->name(), "SO(3)");

@@ -10,6 +10,8 @@
 //         difference), s = |w|_M = sinh(theta); Log = w asinh(s)/s, a
 //         series in s^2 near 0 (smooth at q = p), the closed form beyond.
 //         asinh is well conditioned at every distance, arccosh is not near 0.
+//  inner  the metric of T_p from the spatial parts only (tangent_inner): for
+//         u = v a sum of squares, never the indefinite ambient form.
 //  symmetry s_p(q) = -2 <p, q>_M p - q, the same linear map on vectors.
 //  transport v + <q, v>_M / (1 - <p, q>_M) (p + q).
 //  acceleration the tangential part of gamma'' (Gauss formula of the
@@ -54,16 +56,27 @@ class Hyperbolic {
   }
   /// The Minkowski product.
   static S mink(const MatX<S>& a, const MatX<S>& b) { return (a.transpose() * b)(0, 0) - S(2.0) * a(0, 0) * b(0, 0); }
-  /// <w, w>_M for w tangent at p, with w_0 eliminated by tangency
-  /// (w_0 = <p_bar, w_bar>/p_0): (|w_bar|^2 (1 + |p_bar|^2) - <p_bar, w_bar>^2) / p_0^2,
-  /// which is >= |w_bar|^2 / p_0^2 by Cauchy-Schwarz. The direct
-  /// |w_bar|^2 - w_0^2 cancels for small w and can come out negative, and its
-  /// square root NaN (seen on nearly geodesic data).
-  S tangent_sq(const Point& p, const Tangent& w) const {
-    const S ww = w.bottomRows(d_).squaredNorm(), pp = p.bottomRows(d_).squaredNorm();
-    const S pw = (p.bottomRows(d_).transpose() * w.bottomRows(d_))(0, 0);
-    return (ww * (S(1.0) + pp) - pw * pw) / (p(0, 0) * p(0, 0));
+  /// The metric of T_p, from the spatial parts of u, v in T_p only. Tangency
+  /// gives u_0 = <p_bar, u_bar>/p_0, and p_0^2 = 1 + |p_bar|^2 on the sheet, so
+  ///   <u, v>_M = (<u_bar, v_bar> (1 + |p_bar|^2) - <p_bar, u_bar><p_bar, v_bar>) / p_0^2
+  ///            = (<u_bar, v_bar> + sum_{i<j} (p_i u_j - p_j u_i)(p_i v_j - p_j v_i)) / p_0^2
+  /// (Binet-Cauchy). For u = v the last form is a sum of squares, >= 0 in
+  /// floating point for every input, with no cancellation; the others are not:
+  ///  - the ambient |u_bar|^2 - u_0^2 of a vector tangent only to rounding
+  ///    (a computed acceleration, a log of nearly equal points) has an error
+  ///    in u_0 of the order of |u| itself, so for an acceleration that is pure
+  ///    rounding (a geodesic) its sign is random, and the norm sqrt of it NaN;
+  ///  - the middle form cancels when u_bar is nearly parallel to p_bar far from
+  ///    the origin (true value |u_bar|^2, error eps |u_bar|^2 |p_bar|^2).
+  /// O(d^2) for the pairs, which is cheap for the d this library runs on.
+  S tangent_inner(const Point& p, const Tangent& u, const Tangent& v) const {
+    S sum = (u.bottomRows(d_).transpose() * v.bottomRows(d_))(0, 0);
+    for (int i = 1; i <= d_; ++i)
+      for (int j = i + 1; j <= d_; ++j)
+        sum += (p(i, 0) * u(j, 0) - p(j, 0) * u(i, 0)) * (p(i, 0) * v(j, 0) - p(j, 0) * v(i, 0));
+    return sum / (p(0, 0) * p(0, 0));
   }
+  S tangent_sq(const Point& p, const Tangent& w) const { return tangent_inner(p, w, w); }
 
   Point exp(const Point& p, const Tangent& vin) const {
     const Tangent v = project_tangent(p, vin);
@@ -76,7 +89,8 @@ class Hyperbolic {
     return w * numerics::asinh_over_arg_sq(tangent_sq(p, w));
   }
   Point geodesic(const Point& a, const Point& b, const S& t) const { return exp(a, log(a, b) * t); }
-  S inner(const Point&, const Tangent& u, const Tangent& v) const { return mink(u, v); }
+  /// Not mink(u, v): see tangent_inner.
+  S inner(const Point& p, const Tangent& u, const Tangent& v) const { return tangent_inner(p, u, v); }
   S distance(const Point& p, const Point& q) const {
     using std::asinh;
     using std::sqrt;
