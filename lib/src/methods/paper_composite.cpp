@@ -108,7 +108,7 @@ Mat from_frame(const Manifold& M, const Mat& p, const Mat& xi) {
 Mat data_log(const Manifold& M, const std::vector<Mat>& R, int i, int k, const std::string& who, double* length) {
   try {
     const Mat v = M.log(R[i], R[k]);
-    if (length) *length = std::sqrt(std::max(0.0, M.inner(R[i], v, v)));
+    if (length) *length = M.norm(R[i], v);
     return to_frame(M, R[i], v);
   } catch (const CutLocusError& e) {
     std::ostringstream os;
