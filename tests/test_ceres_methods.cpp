@@ -810,5 +810,23 @@ TEST(GridHermiteCurve, JetsOfSampledSmoothCurveConverge) {
   EXPECT_LT(err[1], err[0] / 8.0);
 }
 
+// Found by the stress sweep: an H^2 walk with sigma = 3 (N = 8, seed 2)
+// goes so far from the origin that the hyperboloid's double-precision
+// geodesics come out NaN, so riemannian-cubic's start grid had NaN points;
+// Ceres CHECK-fails on such a parameter block ("PlusJacobian computation
+// failed") and aborted the whole sweep. A non-finite start is a typed error.
+TEST(RiemannianCubic, NonFiniteStartIsATypedErrorNotAnAbort) {
+  const ManifoldPtr M = make_manifold("H^2");
+  const GeneratedData data = generate_random_walk(*M, 8, 3.0, 2, true);
+  for (const Mat& p : data.points) ASSERT_TRUE(p.allFinite());
+  const InterpolationProblem p = make_problem(M, data.points);
+  try {
+    const Solution s = MethodRegistry::builtin().get("riemannian-cubic").solve(p);
+    ASSERT_TRUE(s.curve);
+  } catch (const Error& e) {
+    SUCCEED() << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace riembez

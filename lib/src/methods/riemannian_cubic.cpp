@@ -269,6 +269,15 @@ class RiemannianCubic : public Method {
       grid[Mg] = p.points[N];
     }
 
+    // Ceres CHECK-fails (aborts the process) on a parameter block whose
+    // Plus Jacobian is not finite, so a non-finite start must be refused
+    // here. It happens where the geometry's numerics give out, e.g. H^2
+    // walks far from the origin (sigma = 3, N = 8), where the geodesic
+    // start and sa-c1's curve come out NaN.
+    for (int j = 0; j <= Mg; ++j)
+      if (!grid[j].allFinite())
+        throw MethodError(name() + ": the start grid point " + std::to_string(j) + " of " + std::to_string(Mg) +
+                          " is not finite (the geometry's numerics failed on these data)");
     auto manifold = make_ceres_manifold(M);
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
