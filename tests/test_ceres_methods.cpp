@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 
 #include "riembez/core/error.hpp"
 #include "riembez/core/taylor2.hpp"
@@ -820,12 +821,21 @@ TEST(RiemannianCubic, NonFiniteStartIsATypedErrorNotAnAbort) {
   const GeneratedData data = generate_random_walk(*M, 8, 3.0, 2, true);
   for (const Mat& p : data.points) ASSERT_TRUE(p.allFinite());
   const InterpolationProblem p = make_problem(M, data.points);
-  try {
-    const Solution s = MethodRegistry::builtin().get("riemannian-cubic").solve(p);
-    ASSERT_TRUE(s.curve);
-  } catch (const Error& e) {
-    SUCCEED() << e.what();
+  // Both Ceres methods: a result or a typed error, never a Ceres abort.
+  for (const char* name : {"riemannian-cubic", "msa-ceres"}) {
+    try {
+      const Solution s = MethodRegistry::builtin().get(name).solve(p);
+      ASSERT_TRUE(s.curve) << name;
+    } catch (const Error& e) {
+      SUCCEED() << name << ": " << e.what();
+    }
   }
+  // A non-finite control point never reaches a Problem.
+  std::vector<Mat> Z(data.points.size() - 2, data.points[1]);
+  Z[1](0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ceres_detail::optimise_composite(*M, data.points, Z, 4, 1.0, ceres_detail::MsaDiscretisation::Gauss,
+                                                ceres_detail::SolverSettings{}),
+               MethodError);
 }
 
 }  // namespace

@@ -591,6 +591,19 @@ SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, double dt, cer
 
 namespace ceres_detail {
 
+namespace {
+/// Ceres CHECK-fails (aborts the process) on a parameter block whose Plus
+/// Jacobian is not finite, so non-finite points never reach a Problem: they
+/// appear where a geometry's numerics give out on the data (H^2 walks far
+/// from the origin).
+void require_finite(const std::vector<Mat>& X, const std::string& what) {
+  for (std::size_t j = 0; j < X.size(); ++j)
+    if (!X[j].allFinite())
+      throw MethodError(what + " " + std::to_string(j + 1) + " of " + std::to_string(X.size()) +
+                        " is not finite (the geometry's numerics failed on these data)");
+}
+}  // namespace
+
 void check_solve(const ceres::Problem& problem, const SolveReport& rep, const std::string& method) {
   const std::exception_ptr cut_locus = check_evaluations(problem);
   if (!rep.usable && cut_locus)
@@ -648,6 +661,7 @@ double composite_discrete_energy_gradient(const Manifold& M, const std::vector<M
                                           const std::vector<Mat>& Zminus, int K, double dt, MsaDiscretisation mode,
                                           Eigen::VectorXd* gradient) {
   const int N = static_cast<int>(R.size()) - 1;
+  require_finite(Zminus, "composite_discrete_energy_gradient: control point");
   std::vector<Mat> Z = Zminus;
   auto manifold = make_ceres_manifold(M);
   ceres::Problem::Options po;
@@ -680,6 +694,7 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
   const int N = static_cast<int>(R.size()) - 1;
   if (static_cast<int>(Zstart.size()) != N - 1) throw MethodError("optimise_composite: need N-1 controls");
   // One SO(n) (or R^m) block per Z_i^-, one residual block per segment.
+  require_finite(Zstart, "msa-ceres: the start control point");
   std::vector<Mat> Z = Zstart;
   auto manifold = make_ceres_manifold(M);
   ceres::Problem::Options po;
@@ -704,6 +719,7 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
 double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, double h, Eigen::VectorXd* gradient) {
   const int Mg = static_cast<int>(grid.size()) - 1;
   if (Mg < 2) return 0.0;
+  require_finite(grid, "grid_discrete_energy: grid point");
   std::vector<Mat> G = grid;
   auto manifold = make_ceres_manifold(M);
   ceres::Problem::Options po;
