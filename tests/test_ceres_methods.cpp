@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 
 #include "riembez/core/error.hpp"
 #include "riembez/core/taylor2.hpp"
@@ -808,6 +809,33 @@ TEST(GridHermiteCurve, JetsOfSampledSmoothCurveConverge) {
               std::log2(err[1] / err[2]));
   EXPECT_LT(err[2], err[1] / 8.0);
   EXPECT_LT(err[1], err[0] / 8.0);
+}
+
+// Found by the stress sweep: an H^2 walk with sigma = 3 (N = 8, seed 2)
+// goes so far from the origin that the hyperboloid's double-precision
+// geodesics come out NaN, so riemannian-cubic's start grid had NaN points;
+// Ceres CHECK-fails on such a parameter block ("PlusJacobian computation
+// failed") and aborted the whole sweep. A non-finite start is a typed error.
+TEST(RiemannianCubic, NonFiniteStartIsATypedErrorNotAnAbort) {
+  const ManifoldPtr M = make_manifold("H^2");
+  const GeneratedData data = generate_random_walk(*M, 8, 3.0, 2, true);
+  for (const Mat& p : data.points) ASSERT_TRUE(p.allFinite());
+  const InterpolationProblem p = make_problem(M, data.points);
+  // Both Ceres methods: a result or a typed error, never a Ceres abort.
+  for (const char* name : {"riemannian-cubic", "msa-ceres"}) {
+    try {
+      const Solution s = MethodRegistry::builtin().get(name).solve(p);
+      ASSERT_TRUE(s.curve) << name;
+    } catch (const Error& e) {
+      SUCCEED() << name << ": " << e.what();
+    }
+  }
+  // A non-finite control point never reaches a Problem.
+  std::vector<Mat> Z(data.points.size() - 2, data.points[1]);
+  Z[1](0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ceres_detail::optimise_composite(*M, data.points, Z, 4, 1.0, ceres_detail::MsaDiscretisation::Gauss,
+                                                ceres_detail::SolverSettings{}),
+               MethodError);
 }
 
 }  // namespace
