@@ -4,8 +4,9 @@
 // the geometry on ceres::Jet (it is the slow one to compile).
 //
 // The unknowns are the free control points Z_1^-, ..., Z_{N-1}^- of the
-// paper's composite (the ties of ERRATA 9 give the Z^+). The energy is
-// int |D_t gamma'|_F^2 dt, discretised PER SEGMENT (each residual block
+// paper's composite (the ties of ERRATA 9 give the Z^+), on any space of the
+// type list. The energy is int |D_t gamma'|^2 dt in the space's metric,
+// discretised PER SEGMENT (each residual block
 // depends on one segment's control points: block-tridiagonal normal
 // equations, cost linear in N). Two discretisations (option
 // `discretisation`):
@@ -15,8 +16,10 @@
 //    The curve point gamma(u) and its first two u-derivatives come from the
 //    templated geodesic de Casteljau evaluated on T2<T>, a second-order
 //    forward-mode scalar in u over T = double or ceres::Jet (the parameter
-//    derivatives); with omega = gamma^T gamma' (left-trivialised velocity)
-//    and a bi-invariant metric, D_t gamma' = gamma omega' and
+//    derivatives). The residual is the space's covariant_acceleration of
+//    that ambient jet in orthonormal coordinates at gamma(u); on SO(n), with
+//    omega = gamma^T gamma' (left-trivialised velocity) and a bi-invariant
+//    metric, D_t gamma' = gamma omega' and
 //        omega' = gamma'^T gamma' + gamma^T gamma''
 //    (= xi''(0) of the normal coordinates the metrics use; no log needed).
 //    The integrand is smooth on a segment, so the quadrature converges
@@ -24,8 +27,8 @@
 //    nodes integrate it exactly: the discrete optimum IS the paper's flat
 //    C1 MSA optimum.
 //  - "fd": the geodesic finite differences of Boumal & Absil (2011) on K+1
-//    equally spaced samples of each segment, a_l = [log(g_l^T g_{l+1}) +
-//    log(g_l^T g_{l-1})] / h^2 at the K-1 interior samples, with the
+//    equally spaced samples of each segment, a_l = [Log_{g_l} g_{l+1} +
+//    Log_{g_l} g_{l-1}] / h^2 at the K-1 interior samples, with the
 //    trapezoid rule whose knot values are replaced by their neighbours
 //    (weights 3/2 there). Not across knots: the C1 composite's acceleration
 //    jumps at every knot, and the central stencil at a knot sample measures
@@ -40,12 +43,13 @@
 // discrete energy equals the msa metric to ~1e-10.
 //
 // Jacobians: each cost function evaluates its functor on ceres::Jet with the
-// Jet lanes seeded along the TANGENT directions R E_k of the blocks (first
-// order exact for R exp(hat(delta))), i.e. it differentiates in the
-// manifold's local coordinates directly (d lanes per block instead of n^2),
-// and returns the ambient Jacobian J_local P(R)^T, P the manifold's
-// PlusJacobian; Ceres multiplies by P again and, as P^T P = I, recovers
-// J_local exactly. Directions are processed kLanes at a time.
+// Jet lanes seeded along the TANGENT directions B e_k of the blocks (the
+// columns of the manifold's PlusJacobian B: first-order exact for
+// Plus(X, delta)), i.e. it differentiates in the manifold's local
+// coordinates directly (dim lanes per block instead of the ambient size),
+// and returns the ambient Jacobian J_local C, C the left inverse of B
+// (MinusJacobian; P^T on SO(n)); Ceres multiplies by B again and, as C B = I,
+// recovers J_local exactly. Directions are processed kLanes at a time.
 #include "riembez/geometry/jet_support.hpp"  // first: value_of for ceres::Jet
 
 #include <chrono>
