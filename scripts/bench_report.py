@@ -39,12 +39,7 @@ def main(argv=None):
     if args.memory:
         with open(args.memory) as f:
             memory = [json.loads(line) for line in f if line.strip()]
-    model = ""
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
-    except OSError:
-        pass
+    model = ps.cpu_model()
     machine = (f"{model + ', ' if model else ''}{gb['context'].get('num_cpus', '?')} x "
                f"{gb['context'].get('mhz_per_cpu', '?')} MHz, host {platform.node()}")
     rows, construct = [], {}

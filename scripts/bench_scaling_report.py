@@ -17,19 +17,14 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotstyle as ps  # noqa: E402
-from plotstyle import plt  # noqa: E402
+from plotstyle import cpu_model, plt  # noqa: E402
 
 EXPONENT_TARGET = 1.15
 RATIO_TARGET = 3.0
 
 
 def machine():
-    model = ""
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
-    except OSError:
-        pass
+    model = cpu_model()
     return f"{model + ', ' if model else ''}{os.cpu_count()} CPUs, host {platform.node()}"
 
 

@@ -143,3 +143,13 @@ def fit_power(xs, ys):
     if sxx == 0:
         return None
     return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+
+
+def cpu_model():
+    """The CPU's model name from /proc/cpuinfo ("" where there is none):
+    the benchmark reports name the machine they ran on."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            return next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
+    except OSError:
+        return ""
