@@ -8,6 +8,15 @@
 //                             the N = kEvalN curve, chunks of 4096 (items =
 //                             points: ns per point)
 //   BM_EvaluateOne/<method>   evaluate(t) one call per time (the same times)
+//   BM_Jets/<method>/<order>  jet_batch() of that order (1: values and
+//                             velocities, 2: and covariant accelerations) at
+//                             the same times, chunks of 4096 (ns per point)
+//   BM_JetGeneric/<method>    jet(t) per time (the generic Taylor2 path, the
+//                             reference the fast paths are held to) at
+//                             kGenericTimes of those times
+//   BM_Metrics/<method>       compute_metrics of the N = kEvalN curve
+//                             (interpolation errors, C1/C2 jumps, msa; no
+//                             timing of evaluation)
 //
 // Data: R_0 = I, steps of sigma = 0.5 (Frobenius, 0.354 rad), seed 1, t_k = k.
 // With RIEMBEZ_BENCH_DATA=FILE the N = kEvalN data are also written to FILE
@@ -24,6 +33,7 @@
 
 #include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
+#include "riembez/metrics/metrics.hpp"
 #include "riembez/methods/method.hpp"
 
 namespace {
@@ -32,6 +42,7 @@ using namespace riembez;
 
 constexpr int kEvalN = 20000;
 constexpr int kEvalTimes = 1000000;
+constexpr int kGenericTimes = 20000;
 constexpr double kSigma = 0.5;
 
 const InterpolationProblem& problem(int N) {
@@ -88,6 +99,49 @@ void BM_EvaluateOne(benchmark::State& state, const std::string& method) {
   state.counters["N"] = kEvalN;
 }
 
+void BM_Jets(benchmark::State& state, const std::string& method) {
+  const InterpolationProblem& p = problem(kEvalN);
+  const Solution s = MethodRegistry::builtin().get(method).solve(p);
+  const std::vector<double> ts = io::sample_times(s.curve->t_begin(), s.curve->t_end(), kEvalTimes);
+  const int order = static_cast<int>(state.range(0));
+  std::vector<double> value(9 * 4096), velocity(9 * 4096), acceleration(9 * 4096);
+  for (auto _ : state) {
+    for (std::size_t c0 = 0; c0 < ts.size(); c0 += 4096) {
+      s.curve->jet_batch(ts.data() + c0, std::min<std::size_t>(4096, ts.size() - c0), order, Side::Right,
+                         value.data(), velocity.data(), acceleration.data());
+      benchmark::DoNotOptimize(acceleration.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(ts.size()));
+  state.counters["N"] = kEvalN;
+}
+
+void BM_JetGeneric(benchmark::State& state, const std::string& method) {
+  const InterpolationProblem& p = problem(kEvalN);
+  const Solution s = MethodRegistry::builtin().get(method).solve(p);
+  const std::vector<double> ts = io::sample_times(s.curve->t_begin(), s.curve->t_end(), kGenericTimes);
+  for (auto _ : state) {
+    for (double t : ts) {
+      CurveJet j = s.curve->jet(t, Side::Right);
+      benchmark::DoNotOptimize(j.acceleration.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(ts.size()));
+  state.counters["N"] = kEvalN;
+}
+
+void BM_Metrics(benchmark::State& state, const std::string& method) {
+  const InterpolationProblem& p = problem(kEvalN);
+  const Solution s = MethodRegistry::builtin().get(method).solve(p);
+  MetricOptions options;
+  options.eval_samples = 0;
+  for (auto _ : state) {
+    auto m = compute_metrics(*s.curve, p, options);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["N"] = kEvalN;
+}
+
 void register_all() {
   // sa-c1 maps every point into every tangent space: O(N^2) logs, so it
   // stops at 2000; the Ceres methods at 10^4 (each is ~0.1 s per 100
@@ -113,6 +167,17 @@ void register_all() {
     benchmark::RegisterBenchmark(("BM_EvaluateOne/" + name).c_str(), BM_EvaluateOne, name)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+    benchmark::RegisterBenchmark(("BM_Jets/" + name).c_str(), BM_Jets, name)
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(2);
+    benchmark::RegisterBenchmark(("BM_JetGeneric/" + name).c_str(), BM_JetGeneric, name)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    benchmark::RegisterBenchmark(("BM_Metrics/" + name).c_str(), BM_Metrics, name)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
   }
 }
 

@@ -109,7 +109,7 @@ Command add_methods(CLI::App& app) {
 // ------------------------------------------------------------ interpolate --
 
 struct InterpolateArgs {
-  std::string method, input, output, json, jets, format = "matrix", manifold;
+  std::string method, input, output, json, jets, derivatives, format = "matrix", manifold;
   std::vector<std::string> options;  // KEY=VALUE, the method's options
   double t0 = 0.0, dt = 1.0;
   bool t0_given = false, dt_given = false, manifold_given = false;
@@ -153,6 +153,10 @@ int interpolate(const InterpolateArgs& a) {
     throw riembez::InputError("--json", "the summary and the curve cannot be the same file '" + a.output + "'");
   if (!a.jets.empty() && (a.jets == a.output || a.jets == a.json))
     throw riembez::InputError("--jets", "the jets file must differ from the curve and summary files ('" + a.jets + "')");
+  if (!a.derivatives.empty() &&
+      (a.derivatives == a.output || a.derivatives == a.json || a.derivatives == a.jets))
+    throw riembez::InputError("--derivatives", "the derivatives file must differ from the other output files ('" +
+                                                   a.derivatives + "')");
 
   const io::DataSet data = io::read_data_csv(a.input, read_options);
   io::check_data_for_method(data, method);
@@ -172,6 +176,8 @@ int interpolate(const InterpolateArgs& a) {
   if (!a.json.empty()) json_file = std::make_unique<io::AtomicFile>(a.json);
   std::unique_ptr<io::AtomicFile> jets_file;
   if (!a.jets.empty()) jets_file = std::make_unique<io::AtomicFile>(a.jets);
+  std::unique_ptr<io::AtomicFile> derivatives_file;
+  if (!a.derivatives.empty()) derivatives_file = std::make_unique<io::AtomicFile>(a.derivatives);
 
   io::RunSummary summary;
   summary.method = method.name();
@@ -179,12 +185,13 @@ int interpolate(const InterpolateArgs& a) {
   summary.data = &data;
 
   riembez::Solution solution;
-  std::string curve_text, jets_text;
+  std::string curve_text, jets_text, derivatives_text;
   try {
     solution = method.solve(problem);
     if (!solution.curve) throw riembez::Error(method.name() + " returned no curve");
     curve_text = io::curve_csv(*solution.curve, K);
     if (jets_file) jets_text = io::jets_csv(*solution.curve, K);
+    if (derivatives_file) derivatives_text = io::derivatives_csv(*solution.curve, K);
     summary.metrics = io::solution_metrics(solution, problem);
   } catch (const riembez::InputError&) {
     throw;  // e.g. a malformed method option: bad input, nothing written
@@ -206,9 +213,11 @@ int interpolate(const InterpolateArgs& a) {
   curve_file.write(curve_text);
   if (json_file) json_file->write(io::summary_json(summary));
   if (jets_file) jets_file->write(jets_text);
+  if (derivatives_file) derivatives_file->write(derivatives_text);
   curve_file.commit();
   if (json_file) json_file->commit();
   if (jets_file) jets_file->commit();
+  if (derivatives_file) derivatives_file->commit();
   return kExitOk;
 }
 
@@ -244,6 +253,10 @@ Command add_interpolate(CLI::App& app) {
   cmd->add_option("--jets", args->jets,
                   "CSV to write: t,side,speed,acceleration (exact one-sided jets) at the K sample times, and both "
                   "sides of every knot");
+  cmd->add_option("--derivatives", args->derivatives,
+                  "CSV to write: t,side,v_1..v_D,a_1..a_D (ambient velocity and covariant acceleration, row-major) at "
+                  "the times of --jets; on SO(3) also wx,wy,wz,ax,ay,az (body angular rate and acceleration, "
+                  "as scipy's RotationSpline(t, 1) and (t, 2))");
   cmd->add_option("--t0", args->t0, "Time of the first point, for data without a time column (default 0)")
       ->each([args](const std::string&) { args->t0_given = true; });
   cmd->add_option("--dt", args->dt, "Time step, for data without a time column (default 1)")

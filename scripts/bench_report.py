@@ -22,6 +22,12 @@ from plotstyle import plt  # noqa: E402
 # issue 6: same-run speed-ups over scipy's RotationSpline at N = 2e4
 TARGETS = {("construct", "rotation-spline"): 20.0, ("evaluate", "rotation-spline"): 10.0,
            ("construct", "sa-c2-exact"): 1.0, ("evaluate", "sa-c1-local"): 4.0, ("evaluate", "sa-c2-exact"): 4.0}
+# Derivatives: values, velocities and accelerations together at least 5x
+# faster than scipy's spline(t, 2) alone, and at most 3x the value-only batch;
+# the metrics of one curve in at most 50 ms.
+JET_SPEEDUP_TARGET = 5.0
+JET_COST_TARGET = 3.0
+METRICS_MS_TARGET = 50.0
 
 
 def main(argv=None):
@@ -45,12 +51,22 @@ def main(argv=None):
     rows, construct = [], {}
     for b in gb["benchmarks"]:
         parts = b["name"].split("/")
-        kind = {"BM_Construct": "construct", "BM_Evaluate": "evaluate", "BM_EvaluateOne": "evaluate_one"}.get(parts[0])
+        kind = {"BM_Construct": "construct", "BM_Evaluate": "evaluate", "BM_EvaluateOne": "evaluate_one",
+                "BM_Jets": "jets", "BM_JetGeneric": "jet_generic", "BM_Metrics": "metrics"}.get(parts[0])
         if kind is None:
             raise SystemExit(f"bench_report.py: unknown benchmark {b['name']}")
         method = parts[1]
         N = int(b.get("N", 0))
-        if kind == "construct":
+        if kind == "jets":
+            kind = f"jets{parts[2]}"  # order 1 or 2
+        if kind == "metrics":
+            ms = b["real_time"] * {"ms": 1.0, "us": 1e-3, "ns": 1e-6, "s": 1e3}[b["time_unit"]]
+            rows.append(("metrics", method, N, ms, "ms", None))
+        elif kind in ("jets1", "jets2", "jet_generic"):
+            ns = 1e9 / b["items_per_second"]
+            ref = sp.get("rate_ns_per_point" if kind == "jets1" else "acceleration_ns_per_point")
+            rows.append((kind, method, N, ns, "ns/point", None if ref is None else ref / ns))
+        elif kind == "construct":
             secs = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
             construct.setdefault(method, []).append((N, secs))
             speed = sp["construct_s"] / secs if N == sp["N"] else None
@@ -98,6 +114,24 @@ def main(argv=None):
         for m in memory:
             md.append(f"| `{m['method']}` | {m['build_s']:.3g} s | {m['eval_ns_per_point']:.3g} ns/point "
                       f"| {m['peak_rss_mib']:.0f} MiB |")
+    # Derivatives: ours against scipy's spline(t, 1) / (t, 2), and against our
+    # own value-only batch and generic Taylor2 jets measured in the same run.
+    by = {(k, m): v for k, m, N, v, _, _ in rows if N == sp["N"]}
+    jet_methods = sorted({m for k, m in by if k == "jets2"}, key=ps.method_sort_key)
+    if jet_methods:
+        md += ["", "Derivatives at the same times (ns per point; jets: value, velocity and covariant acceleration "
+               "together; scipy's spline(t, 1) gives only the rates, spline(t, 2) only the accelerations):", "",
+               "| method | value | + velocity | + acceleration | cost vs value | generic jet | fast vs generic "
+               f"| scipy (t, 2) | speed-up | metrics | targets |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for m in jet_methods:
+            v0, v1, v2 = by.get(("evaluate", m)), by.get(("jets1", m)), by.get(("jets2", m))
+            g, met = by.get(("jet_generic", m)), by.get(("metrics", m))
+            a = sp.get("acceleration_ns_per_point")
+            f = lambda x: "" if x is None else f"{x:.3g}"
+            md.append(f"| `{m}` | {f(v0)} | {f(v1)} | {f(v2)} | {f(v2 / v0 if v0 and v2 else None)}x "
+                      f"| {f(g)} | {f(g / v2 if g and v2 else None)}x | {f(a)} | {f(a / v2 if a and v2 else None)}x "
+                      f"| {f(met)} ms | cost <= {JET_COST_TARGET:g}x, speed-up >= {JET_SPEEDUP_TARGET:g}x, "
+                      f"metrics <= {METRICS_MS_TARGET:g} ms |")
     ps.write_text_atomic(os.path.join(args.out, "bench.md"), "\n".join(md) + "\n")
 
     ps.apply()

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Times scipy.spatial.transform.RotationSpline on the benchmark data (the
 CSV written by bench_riembez with RIEMBEZ_BENCH_DATA): construction, best of
---repeat, and evaluation at --points sorted times, best of --repeat. Prints
-one JSON object: scipy version, N, construct_s, eval_ns_per_point."""
+--repeat, and evaluation at --points sorted times, best of --repeat: the
+rotations, the angular rates spline(t, 1) and the angular accelerations
+spline(t, 2). Prints one JSON object: scipy version, N, construct_s,
+eval_ns_per_point, rate_ns_per_point, acceleration_ns_per_point."""
 import argparse
 import json
 import sys
@@ -36,8 +38,19 @@ def main(argv=None):
         out = spline(ts)
         ev.append(time.perf_counter() - t0)
     assert len(out) == args.points
+    # Angular rate and acceleration: spline(t, 1) and spline(t, 2).
+    deriv = {}
+    for order in (1, 2):
+        best = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            d = spline(ts, order)
+            best.append(time.perf_counter() - t0)
+        assert d.shape == (args.points, 3)
+        deriv[order] = 1e9 * min(best) / args.points
     print(json.dumps({"scipy": scipy.__version__, "N": len(t) - 1, "construct_s": min(build),
-                      "eval_ns_per_point": 1e9 * min(ev) / args.points, "points": args.points}))
+                      "eval_ns_per_point": 1e9 * min(ev) / args.points, "points": args.points,
+                      "rate_ns_per_point": deriv[1], "acceleration_ns_per_point": deriv[2]}))
     return 0
 
 

@@ -94,6 +94,25 @@ TEST_P(ManifoldContract, NormOfAVectorTangentOnlyToRoundingIsFinite) {
   EXPECT_EQ(negative, 0);
 }
 
+TEST_P(ManifoldContract, BatchNormsAreTheNorms) {
+  // norms() (the metrics' batch form, a Frobenius shortcut where the metric
+  // is the ambient one) equals norm() point by point.
+  Rng rng(11);
+  const std::size_t P = static_cast<std::size_t>(M->rows() * M->cols());
+  std::vector<double> points, vectors;
+  std::vector<double> expected;
+  for (int k = 0; k < 20; ++k) {
+    const Mat p = M->random_point(rng);
+    const Mat v = M->random_unit_tangent(p, rng) * std::pow(10.0, k % 5 - 2);
+    points.insert(points.end(), p.data(), p.data() + P);
+    vectors.insert(vectors.end(), v.data(), v.data() + P);
+    expected.push_back(M->norm(p, v));
+  }
+  std::vector<double> got(expected.size());
+  M->norms(points.data(), vectors.data(), expected.size(), got.data());
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(got[k], expected[k], 1e-14 * expected[k]) << k;
+}
+
 TEST_P(ManifoldContract, ExpLogRoundTripAtEveryScale) {
   Rng rng(11);
   for (int trial = 0; trial < 10; ++trial) {

@@ -180,12 +180,19 @@ void compare_with_scipy(const so3::RotationSplineCurve& c, const std::vector<dou
     acc_scale = std::max(acc_scale, r.acc.norm());
   }
   double dR = 0.0, dw = 0.0, da = 0.0;
+  // The batch path (the SO(3) kernel's jets) as well as the Taylor2 jets.
+  const CurveSamples batch = c.evaluate_batch(eval, 2);
+  std::vector<double> bw(3 * eval.size()), ba(3 * eval.size());
+  so3_body_rates(batch, bw.data(), ba.data());
   for (std::size_t k = 0; k < eval.size(); ++k) {
     const ScipyRow& r = s.rows[k];
     ASSERT_EQ(r.t, eval[k]);
     dR = std::max(dR, (c.evaluate(r.t) - r.R).norm());
+    dR = std::max(dR, (batch.value_at(k) - r.R).norm());
     dw = std::max(dw, (c.angular_rate(r.t) - r.rate).norm());
     da = std::max(da, (c.angular_acceleration(r.t) - r.acc).norm());
+    dw = std::max(dw, (Vec3(bw[3 * k], bw[3 * k + 1], bw[3 * k + 2]) - r.rate).norm());
+    da = std::max(da, (Vec3(ba[3 * k], ba[3 * k + 1], ba[3 * k + 2]) - r.acc).norm());
   }
   std::printf("%s: %d solves (scipy %d), converged %d; max |dR|_F %.2e, |dw| %.2e of %.2e, |da| %.2e of %.2e\n",
               what.c_str(), c.iterations(), s.solves, c.converged(), dR, dw, rate_scale, da, acc_scale);
@@ -309,6 +316,81 @@ TEST(RotationSplineScipy, MethodOnUniformTimes) {
   std::vector<double> times;
   for (int k = 0; k <= N; ++k) times.push_back(p.time(k));
   compare_with_scipy(*c, times, p.points, "method, uniform times");
+}
+
+TEST(RotationSplineScipy, CliDerivativesEqualScipy) {
+  // `riembez interpolate --derivatives`: its angular rate and acceleration
+  // columns against scipy's RotationSpline(t, 1) and (t, 2) at the same
+  // times (the K samples and both sides of every knot), to 1e-8 of their
+  // scale; the ambient velocity is R hat(w) and the acceleration R hat(a).
+  const int N = 30;
+  const ManifoldPtr M = make_special_orthogonal(3);
+  const std::vector<Mat> R = testing::random_walk(*M, N, 0.8, 2040);
+  std::vector<double> times;
+  for (int k = 0; k <= N; ++k) times.push_back(0.5 + 0.25 * k);
+  const testing::TempDir tmp("riembez-test-cli-derivatives");
+  const fs::path dir = tmp.path();
+  {
+    std::ofstream d(dir / "data.csv");
+    for (int k = 0; k <= N; ++k) {
+      d << g17(times[static_cast<std::size_t>(k)]);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) d << "," << g17(R[static_cast<std::size_t>(k)](i, j));
+      d << "\n";
+    }
+  }
+  const std::string cmd = std::string(RIEMBEZ_CLI) + " interpolate -m rotation-spline -i " +
+                          quote((dir / "data.csv").string()) + " -o " + quote((dir / "curve.csv").string()) +
+                          " --derivatives " + quote((dir / "d.csv").string()) + " -K 121 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream f(dir / "d.csv");
+  std::string line;
+  std::getline(f, line);
+  std::string expected = "t,side";
+  for (const char* part : {"v", "a"})
+    for (int e = 1; e <= 9; ++e) expected += std::string(",") + part + "_" + std::to_string(e);
+  EXPECT_EQ(line, expected + ",wx,wy,wz,ax,ay,az");
+  std::vector<double> ts;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<double> v;
+    int col = 0;
+    while (std::getline(ss, cell, ',')) {
+      if (col++ == 1) {
+        ASSERT_TRUE(cell == "+" || cell == "-") << line;
+        continue;
+      }
+      v.push_back(std::stod(cell));
+    }
+    ASSERT_EQ(v.size(), 25u) << line;
+    ts.push_back(v[0]);
+    rows.push_back(v);
+  }
+  EXPECT_GE(rows.size(), 121u + (N - 1));  // the samples and the other side of every interior knot
+  const ScipyResult s = run_scipy(times, R, ts);
+  if (s.skipped) GTEST_SKIP() << s.why;
+  ASSERT_EQ(s.rows.size(), rows.size());
+  double rate_scale = 0.0, acc_scale = 0.0, dw = 0.0, da = 0.0, dv = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const ScipyRow& r = s.rows[k];
+    rate_scale = std::max(rate_scale, r.rate.norm());
+    acc_scale = std::max(acc_scale, r.acc.norm());
+    const Vec3 w(rows[k][19], rows[k][20], rows[k][21]), a(rows[k][22], rows[k][23], rows[k][24]);
+    dw = std::max(dw, (w - r.rate).norm());
+    da = std::max(da, (a - r.acc).norm());
+    Mat V(3, 3), A(3, 3);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) V(i, j) = rows[k][1 + 3 * i + j], A(i, j) = rows[k][10 + 3 * i + j];
+    dv = std::max(dv, (V - r.R * so::hat3(r.rate(0), r.rate(1), r.rate(2))).norm());
+    dv = std::max(dv, (A - r.R * so::hat3(r.acc(0), r.acc(1), r.acc(2))).norm() / std::max(1.0, acc_scale));
+  }
+  std::printf("CLI --derivatives vs scipy: |dw| %.2e of %.2e, |da| %.2e of %.2e, ambient %.2e\n", dw, rate_scale, da,
+              acc_scale, dv);
+  EXPECT_LE(dw, 1e-8 * rate_scale);
+  EXPECT_LE(da, 1e-8 * acc_scale);
+  EXPECT_LE(dv, 1e-8 * std::max(1.0, rate_scale));
 }
 
 }  // namespace

@@ -278,3 +278,150 @@ TEST(RotationSpline, EvaluateBatchEqualsRiExpThetaOnEveryIsa) {
 
 }  // namespace
 }  // namespace riembez
+
+// ---- derivatives: jet_batch against the generic Taylor2 jet() ----
+
+namespace riembez {
+namespace {
+
+/// |a - b|_F relative to max(1, |b|_F).
+double rel(const Eigen::Ref<const Mat>& a, const Mat& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
+
+/// Every sample of jet_batch(order) equals jet(t, side) to 1e-12 relative;
+/// returns the largest relative difference over the three parts.
+double check_jets(const Curve& c, const std::vector<double>& ts, int order, Side side, const char* what) {
+  const CurveSamples s = c.evaluate_batch(ts, order, side);
+  EXPECT_EQ(s.size(), ts.size());
+  EXPECT_EQ(s.velocity.size(), order >= 1 ? s.value.size() : 0u);
+  EXPECT_EQ(s.acceleration.size(), order >= 2 ? s.value.size() : 0u);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    const CurveJet j = c.jet(ts[k], side);
+    double d = rel(s.value_at(k), j.value);
+    if (order >= 1) d = std::max(d, rel(s.velocity_at(k), j.velocity));
+    if (order >= 2) d = std::max(d, rel(s.acceleration_at(k), j.acceleration));
+    EXPECT_LE(d, 1e-12) << what << " order " << order << " t " << ts[k]
+                        << (side == Side::Left ? " left" : " right");
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
+TEST(Jets, BezierJetBatchEqualsTheGenericJetOnEveryIsaDegreeAndSide) {
+  IsaGuard guard;
+  auto M = make_special_orthogonal(3);
+  Rng rng(21);
+  // Segments of every kernel degree 1..7 and one of degree 8 (generic), legs
+  // from 1e-9 rad (nearly repeated control points: |v| -> 0 in the kernel's
+  // logs) to 1.4 rad, plus a segment with two equal control points.
+  std::vector<std::vector<Mat>> segs;
+  Mat start = M->random_point(rng);
+  const double legs[] = {1e-9, 1e-4, 0.3, 1.0, 1.4};
+  for (int i = 0; i < 24; ++i) {
+    const int k = 1 + i % 8;
+    const double leg = legs[i % 5];
+    std::vector<Mat> seg{start};
+    for (int j = 0; j < k; ++j) seg.push_back(M->exp(seg.back(), M->random_unit_tangent(seg.back(), rng) * leg));
+    if (i == 9) seg[1] = seg[0];  // repeated control point
+    start = seg.back();
+    segs.push_back(seg);
+  }
+  const BezierSpline c(M, 0.25, 0.4, segs);
+  std::vector<double> ts;
+  for (int i = 0; i <= c.segment_count(); ++i) ts.push_back(c.knot(i));  // knots: both sides differ
+  for (int i = 0; i < 600; ++i) ts.push_back(c.t_begin() + (c.t_end() - c.t_begin()) * rng.uniform());
+  for (so3k::Isa isa : isas()) {
+    ASSERT_TRUE(so3k::set_isa(isa));
+    double worst = 0.0;
+    for (int order = 0; order <= 2; ++order)
+      for (Side side : {Side::Left, Side::Right})
+        worst = std::max(worst, check_jets(c, ts, order, side, so3k::isa_name(isa)));
+    std::printf("Bezier jet_batch (%s) vs generic Taylor2 jet: max relative difference %.2e\n", so3k::isa_name(isa),
+                worst);
+  }
+  // A point is not moved by asking for derivatives: the value at a knot is
+  // the stored control point, exactly.
+  const CurveSamples s = c.evaluate_batch({c.knot(3)}, 2, Side::Left);
+  EXPECT_EQ((s.value_at(0) - c.control_points(3)[0]).norm(), 0.0);
+  EXPECT_THROW((void)c.evaluate_batch({c.t_end() + 1.0}, 1), MethodError);
+  EXPECT_THROW((void)c.evaluate_batch({c.t_end()}, 3), InputError);
+}
+
+TEST(Jets, BezierJetsAtTheKnotsAreOneSided) {
+  // A spline with a velocity jump at its middle knot (two geodesics at an
+  // angle): the left and right samples there are the two segments' ends.
+  auto M = make_special_orthogonal(3);
+  const Mat a = Mat::Identity(3, 3);
+  const Mat b = so::exp_skew(so::hat3(0.5, 0.0, 0.0));
+  const Mat d = b * so::exp_skew(so::hat3(0.0, 0.7, 0.0));
+  const BezierSpline c(M, 0.0, 2.0, std::vector<std::vector<Mat>>{{a, b}, {b, d}});
+  const CurveSamples l = c.evaluate_batch({2.0}, 1, Side::Left), r = c.evaluate_batch({2.0}, 1, Side::Right);
+  double wl[3], wr[3];
+  so3_body_rates(l, wl, nullptr);
+  so3_body_rates(r, wr, nullptr);
+  EXPECT_NEAR(wl[0], 0.25, 1e-14);  // 0.5 rad in 2 time units about x
+  EXPECT_NEAR(wl[1], 0.0, 1e-14);
+  EXPECT_NEAR(wr[0], 0.0, 1e-14);
+  EXPECT_NEAR(wr[1], 0.35, 1e-14);  // 0.7 rad in 2 time units about y (body frame)
+}
+
+TEST(Jets, RotationSplineJetBatchEqualsTheGenericJetOnEveryIsa) {
+  IsaGuard guard;
+  auto M = make_special_orthogonal(3);
+  // Steps up to 2.5 rad: some theta beyond the kernel's range of 4 inside a
+  // segment (the closed form takes those points).
+  const std::vector<Mat> R = testing::random_walk(*M, 40, 1.6, 31);
+  std::vector<double> t{0.0};
+  Rng rng(32);
+  for (std::size_t k = 1; k < R.size(); ++k) t.push_back(t.back() + 0.2 + rng.uniform());
+  const so3::RotationSplineCurve c(t, R);
+  std::vector<double> ts(t);
+  for (int k = 0; k < 500; ++k) ts.push_back(t.front() + (t.back() - t.front()) * rng.uniform());
+  for (so3k::Isa isa : isas()) {
+    ASSERT_TRUE(so3k::set_isa(isa));
+    double worst = 0.0;
+    for (int order = 0; order <= 2; ++order)
+      for (Side side : {Side::Left, Side::Right})
+        worst = std::max(worst, check_jets(c, ts, order, side, so3k::isa_name(isa)));
+    std::printf("rotation-spline jet_batch (%s) vs generic Taylor2 jet: max relative difference %.2e\n",
+                so3k::isa_name(isa), worst);
+  }
+  // The body rates from the samples are the curve's own angular_rate and
+  // angular_acceleration (scipy's convention, held to scipy in
+  // test_rotation_spline_scipy.cpp).
+  const CurveSamples s = c.evaluate_batch(ts, 2);
+  std::vector<double> w(3 * ts.size()), a(3 * ts.size());
+  so3_body_rates(s, w.data(), a.data());
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    const Eigen::Vector3d wr = c.angular_rate(ts[k]), ar = c.angular_acceleration(ts[k]);
+    EXPECT_LE((Eigen::Vector3d(w[3 * k], w[3 * k + 1], w[3 * k + 2]) - wr).norm(), 1e-12 * std::max(1.0, wr.norm()));
+    EXPECT_LE((Eigen::Vector3d(a[3 * k], a[3 * k + 1], a[3 * k + 2]) - ar).norm(), 1e-12 * std::max(1.0, ar.norm()));
+  }
+}
+
+TEST(Jets, DefaultJetBatchIsTheJetOnOtherSpaces) {
+  for (const ManifoldPtr& M : {make_special_orthogonal(4), make_euclidean(3), make_manifold("S^2"),
+                               make_manifold("SPD(3)")}) {
+    const BezierSpline c = composite(M, 5, 0.6, 41);
+    std::vector<double> ts;
+    for (int i = 0; i <= 5; ++i) ts.push_back(c.knot(i));
+    ts.push_back(0.123);
+    for (int order = 0; order <= 2; ++order)
+      for (Side side : {Side::Left, Side::Right}) {
+        const CurveSamples s = c.evaluate_batch(ts, order, side);
+        for (std::size_t k = 0; k < ts.size(); ++k) {
+          const CurveJet j = c.jet(ts[k], side);
+          EXPECT_LE(rel(s.value_at(k), j.value), 1e-14) << M->name();
+          if (order >= 1) {
+            EXPECT_EQ((s.velocity_at(k) - j.velocity).norm(), 0.0) << M->name();
+          }
+          if (order >= 2) {
+            EXPECT_EQ((s.acceleration_at(k) - j.acceleration).norm(), 0.0) << M->name();
+          }
+        }
+      }
+  }
+}
+
+}  // namespace
+}  // namespace riembez

@@ -161,57 +161,85 @@ Mat BezierSpline::evaluate(double t) const {
 }
 
 void BezierSpline::evaluate_batch(const double* ts, std::size_t m, double* out) const {
+  batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
+}
+
+void BezierSpline::jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                             double* acceleration) const {
+  batch(ts, m, order, side, value, velocity, acceleration);
+}
+
+void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                         double* acceleration) const {
   const std::size_t p = static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_);
-  auto put = [&](std::size_t k, const Mat& v) { std::copy(v.data(), v.data() + p, out + k * p); };
+  // A point the fast path does not take: the generic de Casteljau (values)
+  // or the Taylor2 jet.
+  auto generic = [&](std::size_t k, int i, double u) {
+    if (order == 0) {
+      const Mat v = evaluate_generic(i, u);
+      std::copy(v.data(), v.data() + p, value + k * p);
+      return;
+    }
+    const CurveJet j = jet(ts[k], side);
+    std::copy(j.value.data(), j.value.data() + p, value + k * p);
+    std::copy(j.velocity.data(), j.velocity.data() + p, velocity + k * p);
+    if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + p, acceleration + k * p);
+  };
+  // At a knot the value is the stored control point, exactly.
+  auto knot_value = [&](std::size_t k, int i, double u) {
+    const std::size_t c = u == 0.0 ? offset_[static_cast<std::size_t>(i)] : offset_[static_cast<std::size_t>(i) + 1];
+    std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, value + k * p);
+  };
   if (so3_.empty()) {
     for (std::size_t k = 0; k < m; ++k) {
-      const auto [i, u] = locate(ts[k], Side::Right);
-      if (u == 0.0 || u == 1.0) {
-        const std::size_t c = u == 0.0 ? offset_[static_cast<std::size_t>(i)] : offset_[static_cast<std::size_t>(i) + 1];
-        std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out + k * p);
+      const auto [i, u] = locate(ts[k], side);
+      if (order == 0 && (u == 0.0 || u == 1.0)) {
+        knot_value(k, i, u);
       } else {
-        put(k, evaluate_generic(i, u));
+        generic(k, i, u);
       }
     }
     return;
   }
-  if (m == 1) {  // evaluate(t): no scratch allocation
-    const auto [i, u] = locate(ts[0], Side::Right);
+  if (m == 1 && order == 0) {  // evaluate(t): no scratch allocation
+    const auto [i, u] = locate(ts[0], side);
     const std::size_t si = static_cast<std::size_t>(i);
     if (u == 0.0 || u == 1.0) {
-      const std::size_t c = u == 0.0 ? offset_[si] : offset_[si + 1];
-      std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out);
+      knot_value(0, i, u);
       return;
     }
     unsigned char bad1 = 1;
     if (const std::int32_t slot = so3_slot_[si]; slot >= 0) {
       const std::size_t deg = static_cast<std::size_t>(degree(i));
-      so3k::bezier(static_cast<int>(deg), so3_[deg].ctrl.data(), so3_[deg].half.data(), &slot, &u, 1, out, &bad1);
+      so3k::bezier(static_cast<int>(deg), so3_[deg].ctrl.data(), so3_[deg].half.data(), &slot, &u, 1, value, &bad1);
     }
-    if (bad1) put(0, evaluate_generic(i, u));
+    if (bad1) generic(0, i, u);
     return;
   }
   // SO(3): chunks of kChunk points, bucketed by segment degree, each bucket
-  // through the kernel; end points copied; the rest generic.
+  // through the kernel; end points copied (values) or through the kernel
+  // with the stored value (jets); the rest generic.
   struct Bucket {
     std::vector<std::int32_t> slot;
     std::vector<double> u;
     std::vector<std::size_t> where;
   };
   std::vector<Bucket> bucket(so3_.size());
-  std::vector<double> buf(9 * kChunk);
+  std::vector<double> buf(9 * kChunk * static_cast<std::size_t>(order + 1));
+  double* bv = buf.data();
+  double* bd = bv + 9 * kChunk;
+  double* bdd = bd + 9 * kChunk;
   std::vector<unsigned char> bad(kChunk);
   for (std::size_t c0 = 0; c0 < m; c0 += kChunk) {
     const std::size_t c1 = std::min(m, c0 + kChunk);
     for (Bucket& b : bucket) b.slot.clear(), b.u.clear(), b.where.clear();
     for (std::size_t k = c0; k < c1; ++k) {
-      const auto [i, u] = locate(ts[k], Side::Right);
+      const auto [i, u] = locate(ts[k], side);
       const std::size_t si = static_cast<std::size_t>(i);
-      if (u == 0.0 || u == 1.0) {
-        const std::size_t c = u == 0.0 ? offset_[si] : offset_[si + 1];
-        std::copy(points_.data() + c * p, points_.data() + (c + 1) * p, out + k * p);
+      if (order == 0 && (u == 0.0 || u == 1.0)) {
+        knot_value(k, i, u);
       } else if (so3_slot_[si] < 0) {
-        put(k, evaluate_generic(i, u));
+        generic(k, i, u);
       } else {
         Bucket& b = bucket[static_cast<std::size_t>(degree(i))];
         b.slot.push_back(so3_slot_[si]);
@@ -223,15 +251,26 @@ void BezierSpline::evaluate_batch(const double* ts, std::size_t m, double* out) 
       const Bucket& b = bucket[deg];
       if (b.where.empty()) continue;
       const std::size_t n = b.where.size();
-      so3k::bezier(static_cast<int>(deg), so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), n,
-                   buf.data(), bad.data());
+      const int kd = static_cast<int>(deg);
+      if (order == 0) {
+        so3k::bezier(kd, so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), n, bv, bad.data());
+      } else {
+        so3k::bezier_jets(kd, so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), 1.0 / dt_, n,
+                          order, bv, bd, bdd, bad.data());
+      }
       for (std::size_t j = 0; j < n; ++j) {
         const std::size_t k = b.where[j];
         if (bad[j]) {
-          const auto [i, u] = locate(ts[k], Side::Right);
-          put(k, evaluate_generic(i, u));
-        } else {
-          std::copy(buf.data() + 9 * j, buf.data() + 9 * (j + 1), out + 9 * k);
+          const auto [i, u] = locate(ts[k], side);
+          generic(k, i, u);
+          continue;
+        }
+        std::copy(bv + 9 * j, bv + 9 * (j + 1), value + 9 * k);
+        if (order >= 1) std::copy(bd + 9 * j, bd + 9 * (j + 1), velocity + 9 * k);
+        if (order >= 2) std::copy(bdd + 9 * j, bdd + 9 * (j + 1), acceleration + 9 * k);
+        if (order >= 1 && (b.u[j] == 0.0 || b.u[j] == 1.0)) {
+          const auto [i, u] = locate(ts[k], side);
+          knot_value(k, i, u);
         }
       }
     }

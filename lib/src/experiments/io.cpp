@@ -27,7 +27,9 @@
 #include <nlohmann/json.hpp>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/manifold_model.hpp"
 #include "riembez/geometry/so_n.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/metrics/metrics.hpp"
 
 #ifndef RIEMBEZ_VERSION
@@ -689,7 +691,7 @@ std::string curve_csv(const Curve& curve, int K) {
   return os.str();
 }
 
-std::string jets_csv(const Curve& curve, int K) {
+std::vector<std::pair<double, Side>> jet_sample_points(const Curve& curve, int K) {
   const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
   std::vector<std::pair<double, Side>> at;
   for (std::size_t i = 0; i < ts.size(); ++i) at.emplace_back(ts[i], i + 1 == ts.size() ? Side::Left : Side::Right);
@@ -703,17 +705,102 @@ std::string jets_csv(const Curve& curve, int K) {
   });
   // a sample time that is also a breakpoint appears once per side
   at.erase(std::unique(at.begin(), at.end()), at.end());
+  return at;
+}
+
+namespace {
+/// The samples of curve.evaluate_batch(order) at jet_sample_points, in their
+/// order: one batch per side.
+CurveSamples samples_at(const Curve& curve, const std::vector<std::pair<double, Side>>& at, int order) {
+  CurveSamples out;
+  out.rows = curve.manifold().rows();
+  out.cols = curve.manifold().cols();
+  out.order = order;
+  const std::size_t P = out.stride();
+  for (const auto& [t, side] : at) out.times.push_back(t);
+  out.value.resize(at.size() * P);
+  out.velocity.resize(at.size() * P);
+  if (order >= 2) out.acceleration.resize(at.size() * P);
+  for (Side side : {Side::Left, Side::Right}) {
+    std::vector<double> ts;
+    std::vector<std::size_t> where;
+    for (std::size_t k = 0; k < at.size(); ++k)
+      if (at[k].second == side) ts.push_back(at[k].first), where.push_back(k);
+    if (ts.empty()) continue;
+    const CurveSamples s = curve.evaluate_batch(ts, order, side);
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      const std::size_t k = where[j];
+      std::copy(s.value.begin() + j * P, s.value.begin() + (j + 1) * P, out.value.begin() + k * P);
+      std::copy(s.velocity.begin() + j * P, s.velocity.begin() + (j + 1) * P, out.velocity.begin() + k * P);
+      if (order >= 2)
+        std::copy(s.acceleration.begin() + j * P, s.acceleration.begin() + (j + 1) * P,
+                  out.acceleration.begin() + k * P);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::string jets_csv(const Curve& curve, int K) {
+  const std::vector<std::pair<double, Side>> at = jet_sample_points(curve, K);
+  const CurveSamples s = samples_at(curve, at, 2);
   std::ostringstream os;
   os << "t,side,speed,acceleration\n";
-  for (const auto& [t, side] : at) {
-    const CurveJet j = curve.jet(t, side);
-    const double v = j.velocity.norm(), a = j.acceleration.norm();
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    // Frobenius norms of the ambient vectors, as documented.
+    const double t = at[k].first, v = s.velocity_at(k).norm(), a = s.acceleration_at(k).norm();
     if (!std::isfinite(v) || !std::isfinite(a))
       throw Error("jets: the curve's derivatives are not finite at t = " + format_double(t));
-    os << format_double(t) << ',' << (side == Side::Left ? '-' : '+') << ',' << format_double(v) << ','
+    os << format_double(t) << ',' << (at[k].second == Side::Left ? '-' : '+') << ',' << format_double(v) << ','
        << format_double(a) << '\n';
   }
   return os.str();
+}
+
+std::string derivatives_csv_header(const Manifold& manifold) {
+  const int D = manifold.rows() * manifold.cols();
+  std::string h = "t,side";
+  for (const char* part : {"v", "a"})
+    for (int e = 1; e <= D; ++e) h += std::string(",") + part + "_" + std::to_string(e);
+  if (manifold.is<SpecialOrthogonal>() && manifold.rows() == 3) h += ",wx,wy,wz,ax,ay,az";
+  return h;
+}
+
+std::string derivatives_csv(const Curve& curve, int K) {
+  const Manifold& M = curve.manifold();
+  const std::vector<std::pair<double, Side>> at = jet_sample_points(curve, K);
+  const CurveSamples s = samples_at(curve, at, 2);
+  const int r = M.rows(), c = M.cols();
+  const std::size_t P = s.stride();
+  const bool so3 = M.is<SpecialOrthogonal>() && r == 3;
+  std::vector<double> w, alpha;
+  if (so3) {
+    w.resize(3 * at.size());
+    alpha.resize(3 * at.size());
+    so3_body_rates(s, w.data(), alpha.data());
+  }
+  std::string out = derivatives_csv_header(M) + "\n";
+  std::string row;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const double t = at[k].first;
+    row = format_double(t);
+    row += at[k].second == Side::Left ? ",-" : ",+";
+    // Row-major, as the curve CSV writes points (storage is column-major).
+    for (const std::vector<double>* part : {&s.velocity, &s.acceleration})
+      for (int i = 0; i < r; ++i)
+        for (int j = 0; j < c; ++j) {
+          const double x = (*part)[k * P + static_cast<std::size_t>(j * r + i)];
+          if (!std::isfinite(x))
+            throw Error("derivatives: the curve's derivatives are not finite at t = " + format_double(t));
+          row += ',' + format_double(x);
+        }
+    if (so3)
+      for (const std::vector<double>* part : {&w, &alpha})
+        for (int e = 0; e < 3; ++e) row += ',' + format_double((*part)[3 * k + static_cast<std::size_t>(e)]);
+    out += row;
+    out += '\n';
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- summary --

@@ -9,7 +9,12 @@ namespace riembez::so3k {
   std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u, \
                      std::size_t m, double* out, unsigned char* bad);                                          \
   std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m,         \
-                     double* out, unsigned char* bad);
+                     double* out, unsigned char* bad);                                                         \
+  std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg,              \
+                          const double* u, double dudt, std::size_t m, int order, double* value,               \
+                          double* velocity, double* acceleration, unsigned char* bad);                         \
+  std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m,    \
+                          int order, double* value, double* velocity, double* acceleration, unsigned char* bad);
 namespace generic {
 RIEMBEZ_KERNEL_DECLS
 }
@@ -58,6 +63,24 @@ std::size_t rotvec(const double* base, const std::int32_t* seg, const double* th
   if (active_isa() == Isa::Avx2) return avx2::rotvec(base, seg, theta, m, out, bad);
 #endif
   return generic::rotvec(base, seg, theta, m, out, bad);
+}
+
+std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                        double dudt, std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                        unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2)
+    return avx2::bezier_jets(k, ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
+#endif
+  return generic::bezier_jets(k, ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
+}
+
+std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, int order,
+                        double* value, double* velocity, double* acceleration, unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2) return avx2::rotvec_jets(base, seg, theta, m, order, value, velocity, acceleration, bad);
+#endif
+  return generic::rotvec_jets(base, seg, theta, m, order, value, velocity, acceleration, bad);
 }
 
 }  // namespace riembez::so3k

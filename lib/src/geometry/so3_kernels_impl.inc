@@ -22,16 +22,72 @@ inline vd vsqrt(vd x) {
   return r;
 }
 
+/// Second-order Taylor numbers over the lanes: the value and the first two
+/// derivatives in t, propagated exactly by the arithmetic below. The jet
+/// kernels run the same formulas on T4 that the position kernels run on vd.
+/// (The library's Taylor2 cannot be used here: its header pulls in Eigen's
+/// inline functions, which must not be compiled with this file's ISA flags.)
+struct T4 {
+  vd v, d, dd;
+};
+inline vd value(vd x) { return x; }
+inline vd value(const T4& x) { return x.v; }
+inline T4 operator+(const T4& a, const T4& b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+inline T4 operator-(const T4& a, const T4& b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
+inline T4 operator-(const T4& a) { return {-a.v, -a.d, -a.dd}; }
+inline T4 operator*(const T4& a, const T4& b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
+}
+inline T4 operator/(const T4& a, const T4& b) {
+  const vd w = a.v / b.v;
+  const vd w1 = (a.d - w * b.d) / b.v;
+  return {w, w1, (a.dd - 2.0 * (w1 * b.d) - w * b.dd) / b.v};
+}
+// With constants (a vd or a double): no derivative terms to form.
+inline T4 operator*(const T4& a, vd c) { return {a.v * c, a.d * c, a.dd * c}; }
+inline T4 operator*(vd c, const T4& a) { return a * c; }
+inline T4 operator*(const T4& a, double c) { return a * splat(c); }
+inline T4 operator*(double c, const T4& a) { return a * splat(c); }
+inline T4 operator+(const T4& a, double c) { return {a.v + c, a.d, a.dd}; }
+inline T4 operator+(double c, const T4& a) { return a + c; }
+inline T4 vsqrt(const T4& x) {
+  const vd r = vsqrt(x.v);
+  const vd r1 = x.d / (2.0 * r);
+  return {r, r1, (x.dd - 2.0 * (r1 * r1)) / (2.0 * r)};
+}
+/// Whether S carries derivatives, and a constant of type S.
+template <typename S>
+constexpr bool kIsJet = false;
+template <>
+constexpr bool kIsJet<T4> = true;
+template <typename S>
+inline S constant(double x) {
+  if constexpr (kIsJet<S>) {
+    return S{splat(x), splat(0.0), splat(0.0)};
+  } else {
+    return splat(x);
+  }
+}
+/// mask ? -x : x, lane by lane.
+inline vd negate_where(vm mask, vd x) { return mask ? -x : x; }
+inline T4 negate_where(vm mask, const T4& x) {
+  return {negate_where(mask, x.v), negate_where(mask, x.d), negate_where(mask, x.dd)};
+}
+
+template <typename S>
 struct Q4 {
-  vd w, x, y, z;
+  S w, x, y, z;
 };
 
-inline Q4 mul(const Q4& a, const Q4& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+template <typename A, typename B>
+inline auto mul(const Q4<A>& a, const Q4<B>& b) {
+  using R = decltype(a.w * b.w);
+  return Q4<R>{a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+               a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 /// conj(a) * b
-inline Q4 conj_mul(const Q4& a, const Q4& b) {
+template <typename S>
+inline Q4<S> conj_mul(const Q4<S>& a, const Q4<S>& b) {
   return {a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z, a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
           a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x, a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
 }
@@ -58,9 +114,10 @@ struct Coefficients {
 constexpr Coefficients kCoef{};
 
 /// c = cos a, s = sin(a)/a, from z = a^2 (a <= 2).
-inline void cos_sinc(vd z, vd& c, vd& s) {
-  c = splat(kCoef.cos[kTrig - 1]);
-  s = splat(kCoef.sinc[kTrig - 1]);
+template <typename S>
+inline void cos_sinc(const S& z, S& c, S& s) {
+  c = constant<S>(kCoef.cos[kTrig - 1]);
+  s = constant<S>(kCoef.sinc[kTrig - 1]);
   for (int k = kTrig - 2; k >= 0; --k) {
     c = c * z + kCoef.cos[k];
     s = s * z + kCoef.sinc[k];
@@ -68,48 +125,96 @@ inline void cos_sinc(vd z, vd& c, vd& s) {
 }
 
 /// atan(t)/t from z = t^2 (t <= 0.2).
-inline vd atan_over(vd z) {
-  vd p = splat(kCoef.atan[kAtan - 1]);
+template <typename S>
+inline S atan_over(const S& z) {
+  S p = constant<S>(kCoef.atan[kAtan - 1]);
   for (int k = kAtan - 2; k >= 0; --k) p = p * z + kCoef.atan[k];
   return p;
 }
 
-/// For r = (w, v) with w >= 0 (any scale): alpha = atan2(|v|, w) and
-/// alpha / |v| (-> 1/w at v = 0), by three half-angle steps.
-inline void angle_and_ratio(const Q4& r, vd& alpha, vd& ratio) {
-  const vd s2 = r.x * r.x + r.y * r.y + r.z * r.z;
-  const vd s = vsqrt(s2);
-  const vd d0 = r.w + vsqrt(r.w * r.w + s2);  // tan(alpha/2) = s / d0
-  const vd t1 = s / d0;
-  const vd d1 = 1.0 + vsqrt(1.0 + t1 * t1);  // tan(alpha/4) = t1 / d1
-  const vd t2 = t1 / d1;
-  const vd d2 = 1.0 + vsqrt(1.0 + t2 * t2);  // tan(alpha/8) = t2 / d2
-  const vd t3 = t2 / d2;
-  const vd p = atan_over(t3 * t3);
-  alpha = 8.0 * t3 * p;
+/// For r = (w, v) with w >= 0 (any scale): the square of alpha = atan2(|v|, w)
+/// and alpha / |v| (-> 1/w at v = 0), by three half-angle steps on the
+/// squares tan^2(alpha/2) = |v|^2 / d0^2, tan^2(alpha/4) = tan^2(alpha/2) /
+/// d1^2, ... Only |v|^2 enters, never |v|: both results are smooth functions
+/// of r, so their derivatives stay finite where v passes through 0 (two
+/// equal de Casteljau points).
+template <typename S>
+inline void angle_sq_and_ratio(const Q4<S>& r, S& alpha_sq, S& ratio) {
+  const S s2 = r.x * r.x + r.y * r.y + r.z * r.z;
+  const S d0 = r.w + vsqrt(r.w * r.w + s2);  // tan(alpha/2) = |v| / d0
+  const S t1 = s2 / (d0 * d0);
+  const S d1 = 1.0 + vsqrt(1.0 + t1);  // tan(alpha/4) = tan(alpha/2) / d1
+  const S t2 = t1 / (d1 * d1);
+  const S d2 = 1.0 + vsqrt(1.0 + t2);  // tan(alpha/8) = tan(alpha/4) / d2
+  const S t3 = t2 / (d2 * d2);
+  const S p = atan_over(t3);  // atan(tan(alpha/8)) / tan(alpha/8)
+  alpha_sq = 64.0 * t3 * (p * p);
   ratio = 8.0 * p / (d0 * d1 * d2);
 }
 
-/// Column-major rotation matrix of q / |q| at out (9 doubles per lane), for
-/// the first n lanes.
-inline void store_rotation(const Q4& q, int n, double* out) {
+/// The 9 entries (column-major) of the rotation matrix of q / |q|.
+inline void rotation_of(const Q4<vd>& q, vd m[9]) {
   const vd inv = 1.0 / (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
   const vd ww = q.w * q.w, xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
   const vd xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z, wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
   const vd two = 2.0 * inv;
-  const vd m[9] = {(ww + xx - yy - zz) * inv, (xy + wz) * two, (xz - wy) * two,   // column 0
-                   (xy - wz) * two, (ww - xx + yy - zz) * inv, (yz + wx) * two,   // column 1
-                   (xz + wy) * two, (yz - wx) * two, (ww - xx - yy + zz) * inv};  // column 2
+  m[0] = (ww + xx - yy - zz) * inv, m[1] = (xy + wz) * two, m[2] = (xz - wy) * two;  // column 0
+  m[3] = (xy - wz) * two, m[4] = (ww - xx + yy - zz) * inv, m[5] = (yz + wx) * two;  // column 1
+  m[6] = (xz + wy) * two, m[7] = (yz - wx) * two, m[8] = (ww - xx - yy + zz) * inv;  // column 2
+}
+
+/// 9 entries per lane at out, for the first n lanes.
+inline void store9(const vd m[9], int n, double* out) {
   for (int l = 0; l < n; ++l)
     for (int e = 0; e < 9; ++e) out[9 * l + e] = m[e][l];
 }
 
-}  // namespace
+/// R hat(w), column-major: column j is R (w x e_j).
+inline void times_hat(const vd R[9], vd wx, vd wy, vd wz, vd out[9]) {
+  for (int i = 0; i < 3; ++i) {
+    const vd r0 = R[i], r1 = R[3 + i], r2 = R[6 + i];  // row i of R
+    out[i] = r1 * wz - r2 * wy;                        // column 0: w x e_0 = (0, w_z, -w_y)
+    out[3 + i] = r2 * wx - r0 * wz;                    // column 1: w x e_1 = (-w_z, 0, w_x)
+    out[6 + i] = r0 * wy - r1 * wx;                    // column 2: w x e_2 = (w_y, -w_x, 0)
+  }
+}
 
-std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
-                   std::size_t m, double* out, unsigned char* bad) {
+/// The outputs of a block: the rotation; for a jet also the velocity
+/// R hat(w) and the covariant acceleration R hat(w') (bi-invariant metric)
+/// from the body rate w = 2 vec(q* q') / |q|^2 and its derivative
+/// w' = 2 vec(q* q'') / |q|^2 (q* q' has no real part on a unit quaternion,
+/// and d/dt (q* q') = |q'|^2 + q* q'', whose first term is real).
+struct Out {
+  int order;
+  double *value, *velocity, *acceleration;
+};
+inline void store(const Q4<vd>& q, int n, const Out& o, std::size_t p0) {
+  vd m[9];
+  rotation_of(q, m);
+  store9(m, n, o.value + 9 * p0);
+}
+inline void store(const Q4<T4>& q, int n, const Out& o, std::size_t p0) {
+  const Q4<vd> v{q.w.v, q.x.v, q.y.v, q.z.v};
+  vd m[9];
+  rotation_of(v, m);
+  store9(m, n, o.value + 9 * p0);
+  const vd two = 2.0 / (v.w * v.w + v.x * v.x + v.y * v.y + v.z * v.z);
+  vd x[9];
+  for (int order = 1; order <= o.order; ++order) {
+    const Q4<vd> dq = order == 1 ? Q4<vd>{q.w.d, q.x.d, q.y.d, q.z.d} : Q4<vd>{q.w.dd, q.x.dd, q.y.dd, q.z.dd};
+    const Q4<vd> r = conj_mul(v, dq);
+    times_hat(m, two * r.x, two * r.y, two * r.z, x);
+    store9(x, n, (order == 1 ? o.velocity : o.acceleration) + 9 * p0);
+  }
+}
+
+/// The composite Bezier kernel on S = vd (points) or T4 (jets); u(t) has
+/// derivative dudt.
+template <typename S>
+std::size_t bezier_impl(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                        double dudt, std::size_t m, const Out& o, unsigned char* bad) {
   std::size_t nbad = 0;
-  Q4 level[8];
+  Q4<S> level[8];
   for (std::size_t p0 = 0; p0 < m; p0 += L) {
     const int n = m - p0 < static_cast<std::size_t>(L) ? static_cast<int>(m - p0) : L;
     std::size_t lane[L];  // the point of each lane (the last one repeated in a short block)
@@ -118,7 +223,13 @@ std::size_t bezier(int k, const double* ctrl, const double* half, const std::int
       lane[l] = static_cast<std::size_t>(seg[p0 + static_cast<std::size_t>(l < n ? l : n - 1)]);
       ub[l] = u[p0 + static_cast<std::size_t>(l < n ? l : n - 1)];
     }
-    const vd uu = load(ub);
+    S uu;
+    if constexpr (kIsJet<S>) {
+      uu = S{load(ub), splat(dudt), splat(0.0)};
+    } else {
+      uu = load(ub);
+      (void)dudt;
+    }
     // First level: level_j = q_j Exp(u h_j), h_j precomputed.
     for (int j = 0; j < k; ++j) {
       double b[8][L];
@@ -127,31 +238,30 @@ std::size_t bezier(int k, const double* ctrl, const double* half, const std::int
         const double* h = half + 4 * static_cast<std::size_t>(k) * lane[l] + 4 * static_cast<std::size_t>(j);
         for (int e = 0; e < 4; ++e) b[e][l] = c[e], b[4 + e][l] = h[e];
       }
-      const Q4 q{load(b[0]), load(b[1]), load(b[2]), load(b[3])};
-      const vd a = uu * load(b[7]);
-      vd co, si;
-      cos_sinc(a * a, co, si);
-      const vd f = uu * si;
-      level[j] = mul(q, Q4{co, f * load(b[4]), f * load(b[5]), f * load(b[6])});
+      const Q4<vd> q{load(b[0]), load(b[1]), load(b[2]), load(b[3])};
+      const vd hn = load(b[7]);
+      S co, si;
+      cos_sinc(uu * uu * (hn * hn), co, si);
+      const S f = uu * si;
+      level[j] = mul(q, Q4<S>{co, f * load(b[4]), f * load(b[5]), f * load(b[6])});
     }
     // Later levels: level_j = level_j Exp(u Log(level_j* level_{j+1})).
     vm cut = {0, 0, 0, 0};
     for (int mm = k - 1; mm >= 1; --mm) {
       for (int j = 0; j < mm; ++j) {
-        Q4 r = conj_mul(level[j], level[j + 1]);
-        const vm neg = r.w < 0.0;
-        r = {neg ? -r.w : r.w, neg ? -r.x : r.x, neg ? -r.y : r.y, neg ? -r.z : r.z};
-        cut |= r.w < 5e-7;  // rotation angle within 1e-6 of pi: the generic path decides
-        vd alpha, ratio;
-        angle_and_ratio(r, alpha, ratio);
-        const vd a = uu * alpha;
-        vd co, si;
-        cos_sinc(a * a, co, si);
-        const vd f = uu * ratio * si;
-        level[j] = mul(level[j], Q4{co, f * r.x, f * r.y, f * r.z});
+        Q4<S> r = conj_mul(level[j], level[j + 1]);
+        const vm neg = value(r.w) < 0.0;
+        r = {negate_where(neg, r.w), negate_where(neg, r.x), negate_where(neg, r.y), negate_where(neg, r.z)};
+        cut |= value(r.w) < 5e-7;  // rotation angle within 1e-6 of pi: the generic path decides
+        S alpha_sq, ratio;
+        angle_sq_and_ratio(r, alpha_sq, ratio);
+        S co, si;
+        cos_sinc(uu * uu * alpha_sq, co, si);
+        const S f = uu * ratio * si;
+        level[j] = mul(level[j], Q4<S>{co, f * r.x, f * r.y, f * r.z});
       }
     }
-    store_rotation(level[0], n, out + 9 * p0);
+    store(level[0], n, o, p0);
     for (int l = 0; l < n; ++l) {
       bad[p0 + static_cast<std::size_t>(l)] = cut[l] ? 1 : 0;
       nbad += cut[l] ? 1 : 0;
@@ -160,32 +270,66 @@ std::size_t bezier(int k, const double* ctrl, const double* half, const std::int
   return nbad;
 }
 
-std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,
-                   unsigned char* bad) {
+/// base[seg[p]] Exp(theta[p]) on S = vd (theta at theta + 3 p) or T4 (theta,
+/// theta', theta'' at theta + 9 p).
+template <typename S>
+std::size_t rotvec_impl(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, const Out& o,
+                        unsigned char* bad) {
+  constexpr int per = kIsJet<S> ? 9 : 3;
   std::size_t nbad = 0;
   for (std::size_t p0 = 0; p0 < m; p0 += L) {
     const int n = m - p0 < static_cast<std::size_t>(L) ? static_cast<int>(m - p0) : L;
-    double buf[7][L];
+    double buf[4 + per][L];
     for (int l = 0; l < L; ++l) {
       const std::size_t pp = p0 + static_cast<std::size_t>(l < n ? l : n - 1);
       const double* q = base + 4 * static_cast<std::size_t>(seg[pp]);
-      const double* th = theta + 3 * pp;
+      const double* th = theta + per * pp;
       for (int e = 0; e < 4; ++e) buf[e][l] = q[e];
-      for (int e = 0; e < 3; ++e) buf[4 + e][l] = 0.5 * th[e];
+      for (int e = 0; e < per; ++e) buf[4 + e][l] = 0.5 * th[e];
     }
-    const Q4 b{load(buf[0]), load(buf[1]), load(buf[2]), load(buf[3])};
-    const vd vx = load(buf[4]), vy = load(buf[5]), vz = load(buf[6]);
-    const vd z = vx * vx + vy * vy + vz * vz;
-    const vm far = z > 4.0;  // |theta| > 4: outside the series' range
-    vd co, si;
+    const Q4<vd> b{load(buf[0]), load(buf[1]), load(buf[2]), load(buf[3])};
+    S v[3];
+    for (int c = 0; c < 3; ++c) {
+      if constexpr (kIsJet<S>) {
+        v[c] = S{load(buf[4 + c]), load(buf[7 + c]), load(buf[10 + c])};
+      } else {
+        v[c] = load(buf[4 + c]);
+      }
+    }
+    const S z = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const vm far = value(z) > 4.0;  // |theta| > 4: outside the series' range
+    S co, si;
     cos_sinc(z, co, si);
-    store_rotation(mul(b, Q4{co, si * vx, si * vy, si * vz}), n, out + 9 * p0);
+    store(mul(b, Q4<S>{co, si * v[0], si * v[1], si * v[2]}), n, o, p0);
     for (int l = 0; l < n; ++l) {
       bad[p0 + static_cast<std::size_t>(l)] = far[l] ? 1 : 0;
       nbad += far[l] ? 1 : 0;
     }
   }
   return nbad;
+}
+
+}  // namespace
+
+std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                   std::size_t m, double* out, unsigned char* bad) {
+  return bezier_impl<vd>(k, ctrl, half, seg, u, 0.0, m, Out{0, out, nullptr, nullptr}, bad);
+}
+
+std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                        double dudt, std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                        unsigned char* bad) {
+  return bezier_impl<T4>(k, ctrl, half, seg, u, dudt, m, Out{order, value, velocity, acceleration}, bad);
+}
+
+std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,
+                   unsigned char* bad) {
+  return rotvec_impl<vd>(base, seg, theta, m, Out{0, out, nullptr, nullptr}, bad);
+}
+
+std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, int order,
+                        double* value, double* velocity, double* acceleration, unsigned char* bad) {
+  return rotvec_impl<T4>(base, seg, theta, m, Out{order, value, velocity, acceleration}, bad);
 }
 
 }  // namespace riembez::so3k::RIEMBEZ_KERNEL_NS

@@ -338,13 +338,24 @@ Mat RotationSplineCurve::evaluate(double t) const {
 }
 
 void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double* out) const {
+  batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
+}
+
+void RotationSplineCurve::jet_batch(const double* ts, std::size_t m, int order, Side side, double* value,
+                                    double* velocity, double* acceleration) const {
+  batch(ts, m, order, side, value, velocity, acceleration);
+}
+
+void RotationSplineCurve::batch(const double* ts, std::size_t m, int order, Side side, double* value,
+                                double* velocity, double* acceleration) const {
   constexpr std::size_t kChunk = 256;
   const int S = static_cast<int>(times_.size()) - 1;
+  const std::size_t per = order == 0 ? 3 : 9;  // theta, or theta, theta', theta''
   // A time farther than locate_piece's tolerance from both ends of the
   // current segment is inside it, with no snapping: no lookup needed.
   const double tol = knots::piece_tolerance(times_.front(), times_.back());
   std::int32_t seg[kChunk];
-  double theta[3 * kChunk];
+  double theta[9 * kChunk];
   unsigned char bad[kChunk];
   int i = 0;
   for (std::size_t c0 = 0; c0 < m; c0 += kChunk) {
@@ -355,21 +366,39 @@ void RotationSplineCurve::evaluate_batch(const double* ts, std::size_t m, double
       if (t > times_[static_cast<std::size_t>(i)] + tol && t < times_[static_cast<std::size_t>(i) + 1] - tol) {
         tau = t - times_[static_cast<std::size_t>(i)];
       } else {
-        const auto located = knots::locate_piece(times_, t, Side::Right);
+        const auto located = knots::locate_piece(times_, t, side);
         i = located.first;
         tau = located.second;
       }
       const std::size_t si = static_cast<std::size_t>(std::min(i, S - 1));
-      const Vector3d th = ((c3_[si] * tau + c2_[si]) * tau + c1_[si]) * tau;
       seg[k] = static_cast<std::int32_t>(si);
-      theta[3 * k] = th(0), theta[3 * k + 1] = th(1), theta[3 * k + 2] = th(2);
+      double* th = theta + per * k;
+      for (int c = 0; c < 3; ++c) {
+        const double a1 = c1_[si](c), a2 = c2_[si](c), a3 = c3_[si](c);
+        th[c] = ((a3 * tau + a2) * tau + a1) * tau;
+        if (order == 0) continue;
+        th[3 + c] = (3.0 * a3 * tau + 2.0 * a2) * tau + a1;
+        th[6 + c] = 6.0 * a3 * tau + 2.0 * a2;
+      }
     }
-    if (so3k::rotvec(quat4_.data(), seg, theta, n, out + 9 * c0, bad) == 0) continue;
+    const std::size_t nbad =
+        order == 0 ? so3k::rotvec(quat4_.data(), seg, theta, n, value + 9 * c0, bad)
+                   : so3k::rotvec_jets(quat4_.data(), seg, theta, n, order, value + 9 * c0,
+                                       velocity + 9 * c0, order >= 2 ? acceleration + 9 * c0 : nullptr, bad);
+    if (nbad == 0) continue;
     for (std::size_t k = 0; k < n; ++k) {
       if (!bad[k]) continue;  // |theta| > 4: the closed form (the kernel's series stop at 4)
-      const Vector3d th(theta[3 * k], theta[3 * k + 1], theta[3 * k + 2]);
-      const Mat R = quat::to_rotation(knot_quaternion(static_cast<std::size_t>(seg[k])) * quat::exp_pure(Vector3d(0.5 * th)));
-      std::copy(R.data(), R.data() + 9, out + 9 * (c0 + k));
+      if (order == 0) {
+        const Vector3d th(theta[3 * k], theta[3 * k + 1], theta[3 * k + 2]);
+        const Mat R =
+            quat::to_rotation(knot_quaternion(static_cast<std::size_t>(seg[k])) * quat::exp_pure(Vector3d(0.5 * th)));
+        std::copy(R.data(), R.data() + 9, value + 9 * (c0 + k));
+        continue;
+      }
+      const CurveJet j = jet(ts[c0 + k], side);
+      std::copy(j.value.data(), j.value.data() + 9, value + 9 * (c0 + k));
+      std::copy(j.velocity.data(), j.velocity.data() + 9, velocity + 9 * (c0 + k));
+      if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + 9, acceleration + 9 * (c0 + k));
     }
   }
 }

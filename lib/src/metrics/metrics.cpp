@@ -17,26 +17,49 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
     throw MethodError("knot_defects: the curve reports " + std::to_string(degrees.size()) + " piece degrees for " +
                       std::to_string(b.size() - 1) + " pieces");
   std::vector<KnotDefect> out;
-  for (std::size_t i = 1; i + 1 < b.size(); ++i) {
-    const CurveJet l = curve.jet(b[i], Side::Left);
-    CurveJet r = curve.jet(b[i], Side::Right);
-    const Manifold& M = curve.manifold();
+  if (b.size() < 3) return out;
+  const std::vector<double> interior(b.begin() + 1, b.end() - 1);
+  const CurveSamples left = curve.evaluate_batch(interior, 2, Side::Left);
+  const CurveSamples right = curve.evaluate_batch(interior, 2, Side::Right);
+  const Manifold& M = curve.manifold();
+  const std::size_t P = left.stride();
+  std::vector<double> diff(P);
+  const auto norm_at = [&](const double* p, const double* v) {
+    double n;
+    M.norms(p, v, 1, &n);
+    return n;
+  };
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    const double* lp = left.value.data() + k * P;
+    const double* rp = right.value.data() + k * P;
+    const double* lv = left.velocity.data() + k * P;
+    const double* la = left.acceleration.data() + k * P;
+    const double* rv = right.velocity.data() + k * P;
+    const double* ra = right.acceleration.data() + k * P;
     // Both jets are centred at gamma(t_i), the same point to rounding, but
     // possibly in another representation (two bases of one plane on Gr):
     // the right jet's vectors are moved to the left one's point (a
-    // zero-length transport, the identity up to rounding elsewhere), and all
-    // norms are taken in the metric at that point.
-    r.velocity = M.transport(r.value, l.value, r.velocity);
-    r.acceleration = M.transport(r.value, l.value, r.acceleration);
+    // zero-length transport: nothing to do when the two values are the same
+    // numbers), and all norms are taken in the metric at that point.
+    Mat moved_v, moved_a;
+    if (!std::equal(lp, lp + P, rp)) {
+      const Mat lm = left.value_at(k), rm = right.value_at(k);
+      moved_v = M.transport(rm, lm, Mat(right.velocity_at(k)));
+      moved_a = M.transport(rm, lm, Mat(right.acceleration_at(k)));
+      rv = moved_v.data();
+      ra = moved_a.data();
+    }
     KnotDefect d;
-    d.t = b[i];
-    d.velocity_jump = M.norm(l.value, Mat(r.velocity - l.velocity));
-    d.acceleration_jump = M.norm(l.value, Mat(r.acceleration - l.acceleration));
-    d.acceleration_left = M.norm(l.value, l.acceleration);
-    d.acceleration_right = M.norm(l.value, r.acceleration);
+    d.t = interior[k];
+    for (std::size_t e = 0; e < P; ++e) diff[e] = rv[e] - lv[e];
+    d.velocity_jump = norm_at(lp, diff.data());
+    for (std::size_t e = 0; e < P; ++e) diff[e] = ra[e] - la[e];
+    d.acceleration_jump = norm_at(lp, diff.data());
+    d.acceleration_left = norm_at(lp, la);
+    d.acceleration_right = norm_at(lp, ra);
     if (!degrees.empty()) {
-      d.degree_left = degrees[i - 1];
-      d.degree_right = degrees[i];
+      d.degree_left = degrees[k];
+      d.degree_right = degrees[k + 1];
     }
     out.push_back(d);
   }
@@ -44,9 +67,12 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
 }
 
 std::vector<double> interpolation_errors(const Curve& curve, const InterpolationProblem& problem) {
+  std::vector<double> ts;
+  for (int i = 0; i <= problem.N(); ++i) ts.push_back(problem.time(i));
+  const std::vector<Mat> values = curve.evaluate_batch(ts);
   std::vector<double> e;
   for (int i = 0; i <= problem.N(); ++i)
-    e.push_back(problem.manifold->distance(curve.evaluate(problem.time(i)), problem.points[i]));
+    e.push_back(problem.manifold->distance(values[static_cast<std::size_t>(i)], problem.points[i]));
   return e;
 }
 
@@ -69,34 +95,77 @@ struct Quad {
   double point = 0.0;  // max |gamma|_F at the nodes (the ambient size of the points)
 };
 
-Quad gauss(const Curve& c, double a, double b, int& evals) {
-  Quad q;
-  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  for (int k = 0; k < kMsaGaussPoints; ++k) {
-    const CurveJet j = c.jet(mid + half * kGLx[k], Side::Right);
-    const double n = c.manifold().norm(j.value, j.acceleration);
-    q.sq += kGLw[k] * n * n;
-    q.abs += kGLw[k] * n;
-    q.point = std::max(q.point, j.value.norm());
+/// The Gauss rule on each interval [a_j, b_j], the jets of all nodes in
+/// batches (jet_batch: the curves' fast paths). Adds the evaluations to
+/// `evals`.
+std::vector<Quad> gauss(const Curve& c, const std::vector<std::pair<double, double>>& intervals, int& evals) {
+  constexpr std::size_t kBatch = 512;  // intervals per jet_batch call (bounded scratch memory)
+  const Manifold& M = c.manifold();
+  const std::size_t P = static_cast<std::size_t>(M.rows()) * static_cast<std::size_t>(M.cols());
+  std::vector<Quad> out(intervals.size());
+  std::vector<double> ts, value, velocity, acceleration, norms;
+  for (std::size_t i0 = 0; i0 < intervals.size(); i0 += kBatch) {
+    const std::size_t n = std::min(kBatch, intervals.size() - i0);
+    ts.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto [a, b] = intervals[i0 + j];
+      const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+      for (int k = 0; k < kMsaGaussPoints; ++k) ts.push_back(mid + half * kGLx[k]);
+    }
+    const std::size_t m = ts.size();
+    value.resize(m * P);
+    acceleration.resize(m * P);
+    velocity.resize(m * P);  // not needed, but jet_batch writes it with the acceleration
+    norms.resize(m);
+    c.jet_batch(ts.data(), m, 2, Side::Right, value.data(), velocity.data(), acceleration.data());
+    M.norms(value.data(), acceleration.data(), m, norms.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      Quad& q = out[i0 + j];
+      for (int k = 0; k < kMsaGaussPoints; ++k) {
+        const std::size_t p = j * kMsaGaussPoints + static_cast<std::size_t>(k);
+        const double a = norms[p];
+        q.sq += kGLw[k] * a * a;
+        q.abs += kGLw[k] * a;
+        double g = 0.0;
+        for (std::size_t e = 0; e < P; ++e) g += value[p * P + e] * value[p * P + e];
+        q.point = std::max(q.point, std::sqrt(g));
+      }
+      const double half = 0.5 * (intervals[i0 + j].second - intervals[i0 + j].first);
+      q.sq *= half;
+      q.abs *= half;
+    }
   }
-  evals += kMsaGaussPoints;
-  q.sq *= half;
-  q.abs *= half;
-  return q;
+  evals += static_cast<int>(intervals.size()) * kMsaGaussPoints;
+  return out;
 }
 
-Quad adaptive(const Curve& c, double a, double b, const Quad& whole, double abs_tol, int depth, int& evals,
-              double& err, int budget) {
-  const double m = 0.5 * (a + b);
-  const Quad l = gauss(c, a, m, evals), r = gauss(c, m, b, evals);
-  const double diff = std::abs(l.sq + r.sq - whole.sq);
-  if (diff <= abs_tol || depth >= kMaxDepth || evals >= budget) {
-    err += diff;
-    return {l.sq + r.sq, l.abs + r.abs};
+/// The adaptive bisection of pieces [b_i, b_{i+1}], i in [first, last):
+/// each interval is split in two and both halves integrated; the interval is
+/// kept when the halves agree with it to its tolerance (or at the depth limit
+/// or when the evaluation budget is spent), else each half is refined to half
+/// the tolerance. The halves of one level of all pieces are integrated
+/// together (one batch of jets per level); the sums are then formed over the
+/// tree in the order of a depth-first recursion.
+struct Node {
+  double a, b;
+  Quad whole;
+  double tol;
+  int depth;
+  Quad left, right;
+  int child = -1;  // index of the left child; the right one follows it
+};
+
+void sum_tree(const std::vector<Node>& nodes, int i, Quad& q, double& err) {
+  const Node& n = nodes[static_cast<std::size_t>(i)];
+  if (n.child < 0) {
+    err += std::abs(n.left.sq + n.right.sq - n.whole.sq);
+    q = {n.left.sq + n.right.sq, n.left.abs + n.right.abs};
+    return;
   }
-  const Quad ql = adaptive(c, a, m, l, 0.5 * abs_tol, depth + 1, evals, err, budget);
-  const Quad qr = adaptive(c, m, b, r, 0.5 * abs_tol, depth + 1, evals, err, budget);
-  return {ql.sq + qr.sq, ql.abs + qr.abs};
+  Quad l, r;
+  sum_tree(nodes, n.child, l, err);
+  sum_tree(nodes, n.child + 1, r, err);
+  q = {l.sq + r.sq, l.abs + r.abs};
 }
 
 }  // namespace
@@ -106,10 +175,11 @@ MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
   MsaResult res;
   // First pass: one Gauss rule per piece gives the scale for the absolute
   // tolerance; then each piece is refined to its share of it.
-  std::vector<Quad> first(b.size() - 1);
+  std::vector<std::pair<double, double>> pieces;
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) pieces.emplace_back(b[i], b[i + 1]);
+  const std::vector<Quad> first = gauss(curve, pieces, res.evaluations);
   double total = 0.0, noise = 0.0;
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
-    first[i] = gauss(curve, b[i], b[i + 1], res.evaluations);
     total += first[i].sq;
     // An acceleration is a second difference of point coordinates over a
     // piece of length h, so it carries rounding noise of about
@@ -129,10 +199,55 @@ MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
   const double abs_tol = std::max({rel_tol * total, 1e-20 * span, noise}) / static_cast<double>(first.size());
   double err = 0.0, sum_abs = 0.0;
   const int budget = kMsaEvaluationBudget + 32 * static_cast<int>(first.size());
-  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
-    const Quad q = adaptive(curve, b[i], b[i + 1], first[i], abs_tol, 0, res.evaluations, err, budget);
-    res.value += q.sq;
-    sum_abs += q.abs;
+  // Pieces in blocks, so that the trees (and the jets of one level) stay
+  // small on long curves.
+  constexpr std::size_t kBlock = 1024;
+  std::vector<Node> nodes;
+  std::vector<int> level, next;
+  std::vector<std::pair<double, double>> halves;
+  for (std::size_t i0 = 0; i0 < pieces.size(); i0 += kBlock) {
+    const std::size_t n = std::min(kBlock, pieces.size() - i0);
+    nodes.clear();
+    level.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+      nodes.push_back({pieces[i0 + j].first, pieces[i0 + j].second, first[i0 + j], abs_tol, 0, {}, {}, -1});
+      level.push_back(static_cast<int>(j));
+    }
+    while (!level.empty()) {
+      halves.clear();
+      for (int i : level) {
+        const Node& nd = nodes[static_cast<std::size_t>(i)];
+        const double m = 0.5 * (nd.a + nd.b);
+        halves.emplace_back(nd.a, m);
+        halves.emplace_back(m, nd.b);
+      }
+      const int before = res.evaluations;
+      const std::vector<Quad> q = gauss(curve, halves, res.evaluations);
+      next.clear();
+      for (std::size_t j = 0; j < level.size(); ++j) {
+        Node& nd = nodes[static_cast<std::size_t>(level[j])];
+        nd.left = q[2 * j];
+        nd.right = q[2 * j + 1];
+        const int evals = before + 2 * kMsaGaussPoints * static_cast<int>(j + 1);
+        const double diff = std::abs(nd.left.sq + nd.right.sq - nd.whole.sq);
+        if (diff <= nd.tol || nd.depth >= kMaxDepth || evals >= budget) continue;
+        nd.child = static_cast<int>(nodes.size());
+        const double m = 0.5 * (nd.a + nd.b);
+        const Node l{nd.a, m, nd.left, 0.5 * nd.tol, nd.depth + 1, {}, {}, -1};
+        const Node r{m, nd.b, nd.right, 0.5 * nd.tol, nd.depth + 1, {}, {}, -1};
+        nodes.push_back(l);  // invalidates nd
+        nodes.push_back(r);
+        next.push_back(static_cast<int>(nodes.size()) - 2);
+        next.push_back(static_cast<int>(nodes.size()) - 1);
+      }
+      level.swap(next);
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      Quad q;
+      sum_tree(nodes, static_cast<int>(j), q, err);
+      res.value += q.sq;
+      sum_abs += q.abs;
+    }
   }
   res.error_estimate = err;
   res.mean_acceleration = sum_abs / (curve.t_end() - curve.t_begin());

@@ -46,6 +46,11 @@ class BezierSpline : public Curve {
   /// points at a time; the generic de Casteljau for segments or points near
   /// the cut locus and on other manifolds. evaluate(t) is this at one time.
   void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
+  /// On SO(3) the kernel's jets (so3k::bezier_jets), the Taylor2 jet()
+  /// elsewhere and where the kernel declines a point.
+  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                 double* acceleration) const override;
+  /// The generic Taylor2 de Casteljau: the reference for every fast path.
   CurveJet jet(double t, Side side) const override;
   std::vector<double> breakpoints() const override;
   std::vector<int> piece_degrees() const override;
@@ -65,6 +70,9 @@ class BezierSpline : public Curve {
   /// segment. t outside [t_begin, t_end] is an error (no extrapolation).
   std::pair<int, double> locate(double t, Side side) const;
   Mat control_point(std::size_t index) const;
+  /// evaluate_batch (order 0, velocity and acceleration unused) and jet_batch.
+  void batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+             double* acceleration) const;
   /// The generic geodesic de Casteljau of segment i at u (any manifold).
   Mat evaluate_generic(int i, double u) const;
   void init(const std::vector<int>& degrees, const ControlPointFn& control);

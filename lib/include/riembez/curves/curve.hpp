@@ -20,6 +20,25 @@ struct CurveJet {
   Mat acceleration;
 };
 
+/// Values and derivatives at many times (Curve::evaluate_batch with an
+/// order): point k's value at value.data() + k P, P = rows * cols, column-major
+/// as Eigen stores a Mat, and likewise its velocity (order >= 1) and covariant
+/// acceleration (order 2), the vectors of CurveJet. Arrays of orders not asked
+/// for are empty.
+struct CurveSamples {
+  int rows = 0, cols = 0, order = 0;
+  std::vector<double> times;
+  std::vector<double> value, velocity, acceleration;
+
+  std::size_t size() const { return times.size(); }
+  std::size_t stride() const { return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols); }
+  Eigen::Map<const Mat> value_at(std::size_t k) const { return {value.data() + k * stride(), rows, cols}; }
+  Eigen::Map<const Mat> velocity_at(std::size_t k) const { return {velocity.data() + k * stride(), rows, cols}; }
+  Eigen::Map<const Mat> acceleration_at(std::size_t k) const {
+    return {acceleration.data() + k * stride(), rows, cols};
+  }
+};
+
 class Curve {
  public:
   virtual ~Curve() = default;
@@ -38,6 +57,20 @@ class Curve {
   virtual void evaluate_batch(const double* ts, std::size_t m, double* out) const;
   /// The same, as matrices.
   std::vector<Mat> evaluate_batch(const std::vector<double>& ts) const;
+  /// Values and exact derivatives at many times: order 0 (values), 1 (and
+  /// velocities) or 2 (and covariant accelerations), as CurveJet defines
+  /// them, derivatives per unit time. At a breakpoint `side` picks the
+  /// one-sided limit (the value is the same from both sides). Equal to
+  /// jet(t, side) per time up to round-off (the fast paths are held to it to
+  /// 1e-12 relative). Throws InputError for an order outside 0..2.
+  CurveSamples evaluate_batch(const std::vector<double>& ts, int order, Side side = Side::Right) const;
+  /// The same into caller arrays of m P doubles each (velocity may be null
+  /// for order 0, acceleration for order < 2). The default is evaluate_batch
+  /// for order 0 and jet() per time otherwise; curves with a fast path (the
+  /// SO(3) kernels) override it. On an error the arrays may be partly
+  /// written.
+  virtual void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                         double* acceleration) const;
   /// One-sided exact derivatives; at a point inside a smooth piece both sides
   /// agree.
   virtual CurveJet jet(double t, Side side) const = 0;
@@ -65,6 +98,14 @@ class Taylor2Curve : public Curve {
   /// selects the piece.
   virtual MatT2 evaluate_t2(const Taylor2& t, Side side) const = 0;
 };
+
+/// SO(3) only: the body angular rate w (R^T R' = hat(w)) and the body angular
+/// acceleration w' at each sample, 3 numbers per point (rates needs order >= 1,
+/// accelerations order 2; either may be null). This is the convention of
+/// scipy's RotationSpline(t, 1) and (t, 2). For the bi-invariant metric the
+/// covariant acceleration is R hat(w'), so w' = vee(R^T a). The spatial
+/// rate is R w (and the spatial acceleration R w', the same rotation).
+void so3_body_rates(const CurveSamples& samples, double* rates, double* accelerations);
 
 /// Helpers to move between double and Taylor2 matrices.
 MatT2 to_taylor2(const Mat& m);

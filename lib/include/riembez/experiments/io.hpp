@@ -188,6 +188,19 @@ std::string curve_csv(const Curve& curve, int K);
 /// speed = |xi'(0)|_F, acceleration = |xi''(0)|_F (the covariant
 /// acceleration: CurveJet). Rows are in time order, "-" before "+".
 std::string jets_csv(const Curve& curve, int K);
+/// Where jets_csv and derivatives_csv sample: the K sample times (side "+",
+/// "-" at t_end) and both sides of every interior breakpoint, in time order,
+/// "-" before "+".
+std::vector<std::pair<double, Side>> jet_sample_points(const Curve& curve, int K);
+/// The derivatives along a curve (`riembez interpolate --derivatives`), at
+/// jet_sample_points: header t,side,v_1..v_D,a_1..a_D (D = rows * cols) with
+/// the ambient velocity and covariant acceleration (CurveJet's vectors,
+/// row-major for matrix spaces, as the curve CSV writes points); on SO(3)
+/// also wx,wy,wz,ax,ay,az, the body angular rate and angular acceleration in
+/// the convention of scipy's RotationSpline(t, 1) and (t, 2)
+/// (so3_body_rates). Throws Error if a derivative is not finite.
+std::string derivatives_csv(const Curve& curve, int K);
+std::string derivatives_csv_header(const Manifold& manifold);
 
 // ---- summary JSON ----
 

@@ -23,6 +23,7 @@ class Euclidean {
   static constexpr bool kPowerSpec = true;
   static constexpr int kSizeCount = 1;
   static constexpr bool kLieGroup = true;
+  static constexpr bool kAmbientMetric = true;  // inner is the Frobenius product
   static std::string size_problem(const std::vector<int>& s) {
     return s[0] >= 1 ? "" : "R^m needs m >= 1, got m = " + std::to_string(s[0]);
   }

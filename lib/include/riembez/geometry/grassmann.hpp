@@ -56,6 +56,7 @@ class Grassmann {
   static constexpr bool kPowerSpec = false;
   static constexpr int kSizeCount = 2;
   static constexpr bool kLieGroup = false;
+  static constexpr bool kAmbientMetric = true;  // inner is the Frobenius product
   /// cos(largest principal angle) below this: on the cut locus.
   static constexpr double kCutCosTol = 1e-10;
   static std::string size_problem(const std::vector<int>& s) {

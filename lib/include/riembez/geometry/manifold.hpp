@@ -107,6 +107,10 @@ class Manifold {
   virtual MatT2 geodesic(const MatT2& p, const MatT2& q, const Taylor2& t) const = 0;
 
   double norm(const Mat& p, const Mat& v) const { return std::sqrt(inner(p, v, v)); }
+  /// norm(p_k, v_k) for m points and vectors stored flat (rows() * cols()
+  /// doubles each, column-major): the metrics' inner loop, without a matrix
+  /// per point where the metric is the ambient (Frobenius) one.
+  virtual void norms(const double* points, const double* vectors, std::size_t m, double* out) const = 0;
 
   /// The geometry class behind this manifold if it is exactly Geo, else
   /// nullptr. Fast paths (the SO(3) kernels, closed-form Jacobians) check

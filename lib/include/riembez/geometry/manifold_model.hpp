@@ -13,7 +13,12 @@
 //   from_coordinates, covariant_acceleration, injectivity_radius (scalar-
 //   generic where the curves need derivatives: exp, log, geodesic), and
 //   project_point, check_point, random_point, random_unit_tangent (double).
+// Optional: static constexpr bool kAmbientMetric = true where inner(p, u, v)
+// is the Frobenius product of the ambient matrices at every p (norms() then
+// needs no matrices).
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "riembez/core/error.hpp"
@@ -47,6 +52,24 @@ class ManifoldModel final : public Manifold {
   Mat covariant_acceleration(const Mat& p, const Mat& v, const Mat& a) const override {
     return g_.covariant_acceleration(p, v, a);
   }
+  void norms(const double* points, const double* vectors, std::size_t m, double* out) const override {
+    const Eigen::Index r = g_.rows(), c = g_.cols();
+    const std::size_t size = static_cast<std::size_t>(r * c);
+    if constexpr (kAmbientMetric) {
+      (void)points;
+      for (std::size_t k = 0; k < m; ++k) {
+        double s = 0.0;
+        for (std::size_t e = 0; e < size; ++e) s += vectors[k * size + e] * vectors[k * size + e];
+        out[k] = std::sqrt(s);
+      }
+    } else {
+      for (std::size_t k = 0; k < m; ++k) {
+        const Mat p = Eigen::Map<const Mat>(points + k * size, r, c);
+        const Mat v = Eigen::Map<const Mat>(vectors + k * size, r, c);
+        out[k] = std::sqrt(g_.inner(p, v, v));
+      }
+    }
+  }
   double injectivity_radius() const override { return g_.injectivity_radius(); }
   double injectivity_fraction(const Mat& p, const Mat& v) const override { return g_.injectivity_fraction(p, v); }
 
@@ -78,6 +101,11 @@ class ManifoldModel final : public Manifold {
   MatT2 geodesic(const MatT2& p, const MatT2& q, const Taylor2& t) const override { return gt_.geodesic(p, q, t); }
 
  private:
+  template <typename G, typename = void>
+  struct AmbientMetric : std::false_type {};
+  template <typename G>
+  struct AmbientMetric<G, std::void_t<decltype(G::kAmbientMetric)>> : std::bool_constant<G::kAmbientMetric> {};
+  static constexpr bool kAmbientMetric = AmbientMetric<Geo<double>>::value;
   Geo<double> g_;
   Geo<Taylor2> gt_;
 };

@@ -15,7 +15,13 @@
 //    tan(a/2) = s/(w + |(w, v)|), tan(a/4) = t/(1 + sqrt(1 + t^2)), ... to
 //    tan(a/8) <= tan(pi/16) ~ 0.199, then 11 terms of the atan series; a/s
 //    is formed as a product of bounded factors, so nothing is divided by a
-//    small number near the identity.
+//    small number near the identity. The steps run on the squares of the
+//    tangents (only s^2 enters, never s), so a^2 and a/s are smooth in the
+//    quaternion and their derivatives exist where s = 0.
+//  - jets: the same code on second-order Taylor numbers over the lanes
+//    (forward mode in t), then the body rate w = 2 vec(q* q') and its
+//    derivative w' = 2 vec(q* q''); the velocity is R hat(w) and the
+//    covariant acceleration of the bi-invariant metric R hat(w').
 // Tests hold the kernels to the scalar paths (std::sin, std::atan2) to 1e-13
 // on every ISA (So3Kernels.* in tests/test_so3_kernels.cpp).
 #include <cstddef>
@@ -43,6 +49,20 @@ std::size_t bezier(int k, const double* ctrl, const double* half, const std::int
 /// many.
 std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,
                    unsigned char* bad);
+
+/// The same curves with exact derivatives in t, where u(t) has derivative
+/// dudt (1/dt for knots dt apart): the rotation at value + 9 p, and for
+/// order >= 1 the velocity R hat(w) at velocity + 9 p, for order 2 the
+/// covariant acceleration R hat(w') at acceleration + 9 p (column-major; the
+/// vectors of CurveJet). bad[p] as for bezier().
+std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
+                        double dudt, std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                        unsigned char* bad);
+
+/// rotvec() with derivatives: theta[p](t) and its first two derivatives in t
+/// at theta + 9 p (theta, theta', theta''); outputs as for bezier_jets.
+std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, int order,
+                        double* value, double* velocity, double* acceleration, unsigned char* bad);
 
 /// Which build of the kernels runs. Avx2 is used by default where the CPU
 /// has AVX2 and FMA; tests switch to Generic to check both.

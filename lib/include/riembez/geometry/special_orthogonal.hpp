@@ -26,6 +26,7 @@ class SpecialOrthogonal {
   static constexpr bool kPowerSpec = false;
   static constexpr int kSizeCount = 1;
   static constexpr bool kLieGroup = true;
+  static constexpr bool kAmbientMetric = true;  // inner is the Frobenius product
   static std::string size_problem(const std::vector<int>& s) {
     return s[0] >= 2 ? "" : "SO(n) needs n >= 2, got n = " + std::to_string(s[0]);
   }

@@ -40,6 +40,7 @@ class Sphere {
   static constexpr bool kPowerSpec = true;
   static constexpr int kSizeCount = 1;
   static constexpr bool kLieGroup = false;
+  static constexpr bool kAmbientMetric = true;  // inner is the Frobenius product
   static std::string size_problem(const std::vector<int>& s) {
     return s[0] >= 1 ? "" : "S^d needs d >= 1, got d = " + std::to_string(s[0]);
   }

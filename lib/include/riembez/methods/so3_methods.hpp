@@ -93,6 +93,10 @@ class RotationSplineCurve : public Taylor2Curve {
   /// evaluate(t) is this at one time. Increasing times find their segment
   /// by walking forward.
   void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
+  /// The same with derivatives (so3k::rotvec_jets on theta and its
+  /// derivatives); the Taylor2 jet() where the kernel declines a point.
+  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                 double* acceleration) const override;
   std::vector<double> breakpoints() const override { return times_; }
 
   /// Body angular rate w(t) (R^T R' = hat(w)) and its derivative, rad per
@@ -116,6 +120,10 @@ class RotationSplineCurve : public Taylor2Curve {
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override;
 
  private:
+  /// evaluate_batch (order 0) and jet_batch.
+  void batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+             double* acceleration) const;
+
   ManifoldPtr manifold_;
   std::vector<double> times_;
   /// The unit quaternion of R_i (w >= 0) at quat4_[4 i .. 4 i + 3] as (w, x,
