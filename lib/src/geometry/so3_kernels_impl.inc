@@ -38,10 +38,13 @@ inline T4 operator-(const T4& a) { return {-a.v, -a.d, -a.dd}; }
 inline T4 operator*(const T4& a, const T4& b) {
   return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
 }
+// Division and sqrt divide once (vector division is the slowest operation
+// here) and multiply by the reciprocal for the derivatives.
 inline T4 operator/(const T4& a, const T4& b) {
-  const vd w = a.v / b.v;
-  const vd w1 = (a.d - w * b.d) / b.v;
-  return {w, w1, (a.dd - 2.0 * (w1 * b.d) - w * b.dd) / b.v};
+  const vd inv = 1.0 / b.v;
+  const vd w = a.v * inv;
+  const vd w1 = (a.d - w * b.d) * inv;
+  return {w, w1, (a.dd - 2.0 * (w1 * b.d) - w * b.dd) * inv};
 }
 // With constants (a vd or a double): no derivative terms to form.
 inline T4 operator*(const T4& a, vd c) { return {a.v * c, a.d * c, a.dd * c}; }
@@ -52,8 +55,9 @@ inline T4 operator+(const T4& a, double c) { return {a.v + c, a.d, a.dd}; }
 inline T4 operator+(double c, const T4& a) { return a + c; }
 inline T4 vsqrt(const T4& x) {
   const vd r = vsqrt(x.v);
-  const vd r1 = x.d / (2.0 * r);
-  return {r, r1, (x.dd - 2.0 * (r1 * r1)) / (2.0 * r)};
+  const vd half_inv = 0.5 / r;
+  const vd r1 = x.d * half_inv;
+  return {r, r1, (x.dd - 2.0 * (r1 * r1)) * half_inv};
 }
 /// Whether S carries derivatives, and a constant of type S.
 template <typename S>
@@ -130,6 +134,42 @@ inline S atan_over(const S& z) {
   S p = constant<S>(kCoef.atan[kAtan - 1]);
   for (int k = kAtan - 2; k >= 0; --k) p = p * z + kCoef.atan[k];
   return p;
+}
+
+/// On T4: the series' values and z-derivatives on the values (three Horner
+/// polynomials on plain lanes, cheaper than the series on Taylor numbers),
+/// then the chain rule. cos(sqrt z)' = -sinc/2, so cos needs no series of
+/// its own derivatives.
+struct DerivativeCoefficients {
+  double sinc1[kTrig - 1], sinc2[kTrig - 2], atan1[kAtan - 1], atan2[kAtan - 2];
+  constexpr DerivativeCoefficients() : sinc1(), sinc2(), atan1(), atan2() {
+    for (int k = 0; k + 1 < kTrig; ++k) sinc1[k] = (k + 1) * kCoef.sinc[k + 1];
+    for (int k = 0; k + 2 < kTrig; ++k) sinc2[k] = (k + 2) * (k + 1) * kCoef.sinc[k + 2];
+    for (int k = 0; k + 1 < kAtan; ++k) atan1[k] = (k + 1) * kCoef.atan[k + 1];
+    for (int k = 0; k + 2 < kAtan; ++k) atan2[k] = (k + 2) * (k + 1) * kCoef.atan[k + 2];
+  }
+};
+constexpr DerivativeCoefficients kDer{};
+
+template <int n>
+inline vd horner(const double (&a)[n], vd z) {
+  vd p = splat(a[n - 1]);
+  for (int k = n - 2; k >= 0; --k) p = p * z + a[k];
+  return p;
+}
+/// f(z(t)) from f(z), f'(z), f''(z) on the value of z.
+inline T4 chain(vd f, vd f1, vd f2, const T4& z) { return {f, f1 * z.d, f2 * (z.d * z.d) + f1 * z.dd}; }
+
+inline void cos_sinc(const T4& z, T4& c, T4& s) {
+  vd c0, s0;
+  cos_sinc(z.v, c0, s0);
+  const vd s1 = horner(kDer.sinc1, z.v), s2 = horner(kDer.sinc2, z.v);
+  c = chain(c0, -0.5 * s0, -0.5 * s1, z);
+  s = chain(s0, s1, s2, z);
+}
+
+inline T4 atan_over(const T4& z) {
+  return chain(atan_over(z.v), horner(kDer.atan1, z.v), horner(kDer.atan2, z.v), z);
 }
 
 /// For r = (w, v) with w >= 0 (any scale): the square of alpha = atan2(|v|, w)
@@ -239,11 +279,24 @@ std::size_t bezier_impl(int k, const double* ctrl, const double* half, const std
         for (int e = 0; e < 4; ++e) b[e][l] = c[e], b[4 + e][l] = h[e];
       }
       const Q4<vd> q{load(b[0]), load(b[1]), load(b[2]), load(b[3])};
-      const vd hn = load(b[7]);
-      S co, si;
-      cos_sinc(uu * uu * (hn * hn), co, si);
-      const S f = uu * si;
-      level[j] = mul(q, Q4<S>{co, f * load(b[4]), f * load(b[5]), f * load(b[6])});
+      const vd hn = load(b[7]), hx = load(b[4]), hy = load(b[5]), hz = load(b[6]);
+      const vd u0 = value(uu);
+      vd co, si;
+      cos_sinc(u0 * u0 * (hn * hn), co, si);
+      const vd f = u0 * si;
+      const Q4<vd> e{co, f * hx, f * hy, f * hz};  // Exp(u h)
+      if constexpr (kIsJet<S>) {
+        // Its derivatives in closed form: d/du Exp(u H) = Exp(u H) H with
+        // H = (0, h), and H^2 = -|h|^2.
+        const vd du = uu.d;
+        const Q4<vd> e1 = mul(e, Q4<vd>{splat(0.0), hx * du, hy * du, hz * du});
+        const vd c2 = -(hn * hn) * (du * du);
+        const Q4<vd> qe = mul(q, e), qe1 = mul(q, e1);
+        level[j] = {{qe.w, qe1.w, c2 * qe.w}, {qe.x, qe1.x, c2 * qe.x}, {qe.y, qe1.y, c2 * qe.y},
+                    {qe.z, qe1.z, c2 * qe.z}};
+      } else {
+        level[j] = mul(q, e);
+      }
     }
     // Later levels: level_j = level_j Exp(u Log(level_j* level_{j+1})).
     vm cut = {0, 0, 0, 0};

@@ -18,50 +18,60 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
                       std::to_string(b.size() - 1) + " pieces");
   std::vector<KnotDefect> out;
   if (b.size() < 3) return out;
-  const std::vector<double> interior(b.begin() + 1, b.end() - 1);
-  const CurveSamples left = curve.evaluate_batch(interior, 2, Side::Left);
-  const CurveSamples right = curve.evaluate_batch(interior, 2, Side::Right);
+  out.reserve(b.size() - 2);
   const Manifold& M = curve.manifold();
-  const std::size_t P = left.stride();
-  std::vector<double> diff(P);
+  const std::size_t P = static_cast<std::size_t>(M.rows()) * static_cast<std::size_t>(M.cols());
+  // Knots in chunks: the jets' scratch stays small and is reused.
+  constexpr std::size_t kChunk = 512;
+  std::vector<double> lv(kChunk * P), la(kChunk * P), lp(kChunk * P), rv(kChunk * P), ra(kChunk * P),
+      rp(kChunk * P), diff(P);
   const auto norm_at = [&](const double* p, const double* v) {
     double n;
     M.norms(p, v, 1, &n);
     return n;
   };
-  for (std::size_t k = 0; k < interior.size(); ++k) {
-    const double* lp = left.value.data() + k * P;
-    const double* rp = right.value.data() + k * P;
-    const double* lv = left.velocity.data() + k * P;
-    const double* la = left.acceleration.data() + k * P;
-    const double* rv = right.velocity.data() + k * P;
-    const double* ra = right.acceleration.data() + k * P;
-    // Both jets are centred at gamma(t_i), the same point to rounding, but
-    // possibly in another representation (two bases of one plane on Gr):
-    // the right jet's vectors are moved to the left one's point (a
-    // zero-length transport: nothing to do when the two values are the same
-    // numbers), and all norms are taken in the metric at that point.
-    Mat moved_v, moved_a;
-    if (!std::equal(lp, lp + P, rp)) {
-      const Mat lm = left.value_at(k), rm = right.value_at(k);
-      moved_v = M.transport(rm, lm, Mat(right.velocity_at(k)));
-      moved_a = M.transport(rm, lm, Mat(right.acceleration_at(k)));
-      rv = moved_v.data();
-      ra = moved_a.data();
+  for (std::size_t k0 = 1; k0 + 1 < b.size(); k0 += kChunk) {
+    const std::size_t n = std::min(kChunk, b.size() - 1 - k0);
+    curve.jet_batch(b.data() + k0, n, 2, Side::Left, lp.data(), lv.data(), la.data());
+    curve.jet_batch(b.data() + k0, n, 2, Side::Right, rp.data(), rv.data(), ra.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      const double* pl = lp.data() + j * P;
+      const double* pr = rp.data() + j * P;
+      const double* vl = lv.data() + j * P;
+      const double* al = la.data() + j * P;
+      const double* vr = rv.data() + j * P;
+      const double* ar = ra.data() + j * P;
+      // Both jets are centred at gamma(t_i), the same point to rounding, but
+      // possibly in another representation (two bases of one plane on Gr):
+      // then the right jet's vectors are moved to the left one's point (a
+      // zero-length transport). Between two representations that agree to
+      // 1e-12 the transport would move the vectors by that relative amount
+      // times their size, below the rounding they already carry: nothing is
+      // moved. All norms are taken in the metric at the left point.
+      double gap = 0.0, size = 0.0;
+      for (std::size_t e = 0; e < P; ++e) gap += (pl[e] - pr[e]) * (pl[e] - pr[e]), size += pl[e] * pl[e];
+      Mat moved_v, moved_a;
+      if (gap > 1e-24 * std::max(1.0, size)) {
+        const Mat ml = Eigen::Map<const Mat>(pl, M.rows(), M.cols()), mr = Eigen::Map<const Mat>(pr, M.rows(), M.cols());
+        moved_v = M.transport(mr, ml, Mat(Eigen::Map<const Mat>(vr, M.rows(), M.cols())));
+        moved_a = M.transport(mr, ml, Mat(Eigen::Map<const Mat>(ar, M.rows(), M.cols())));
+        vr = moved_v.data();
+        ar = moved_a.data();
+      }
+      KnotDefect d;
+      d.t = b[k0 + j];
+      for (std::size_t e = 0; e < P; ++e) diff[e] = vr[e] - vl[e];
+      d.velocity_jump = norm_at(pl, diff.data());
+      for (std::size_t e = 0; e < P; ++e) diff[e] = ar[e] - al[e];
+      d.acceleration_jump = norm_at(pl, diff.data());
+      d.acceleration_left = norm_at(pl, al);
+      d.acceleration_right = norm_at(pl, ar);
+      if (!degrees.empty()) {
+        d.degree_left = degrees[k0 + j - 1];
+        d.degree_right = degrees[k0 + j];
+      }
+      out.push_back(d);
     }
-    KnotDefect d;
-    d.t = interior[k];
-    for (std::size_t e = 0; e < P; ++e) diff[e] = rv[e] - lv[e];
-    d.velocity_jump = norm_at(lp, diff.data());
-    for (std::size_t e = 0; e < P; ++e) diff[e] = ra[e] - la[e];
-    d.acceleration_jump = norm_at(lp, diff.data());
-    d.acceleration_left = norm_at(lp, la);
-    d.acceleration_right = norm_at(lp, ra);
-    if (!degrees.empty()) {
-      d.degree_left = degrees[k];
-      d.degree_right = degrees[k + 1];
-    }
-    out.push_back(d);
   }
   return out;
 }
@@ -99,7 +109,9 @@ struct Quad {
 /// batches (jet_batch: the curves' fast paths). Adds the evaluations to
 /// `evals`.
 std::vector<Quad> gauss(const Curve& c, const std::vector<std::pair<double, double>>& intervals, int& evals) {
-  constexpr std::size_t kBatch = 512;  // intervals per jet_batch call (bounded scratch memory)
+  // Intervals per jet_batch call: the scratch (3 x 8 kBatch points) stays
+  // small enough to be reused from the heap rather than mapped afresh.
+  constexpr std::size_t kBatch = 64;
   const Manifold& M = c.manifold();
   const std::size_t P = static_cast<std::size_t>(M.rows()) * static_cast<std::size_t>(M.cols());
   std::vector<Quad> out(intervals.size());
