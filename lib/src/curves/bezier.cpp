@@ -45,18 +45,6 @@ using Q = quat::Quaternion<double>;
 constexpr int kMaxKernelDegree = 7;
 constexpr std::size_t kChunk = 256;  // points per kernel call
 
-/// The half rotation vector of the unit quaternion r (sign chosen so that
-/// r.w >= 0) and its norm: atan2(|v|, w) v / |v|, well conditioned at every
-/// angle. Returns false when the rotation is within 1e-6 rad of angle pi.
-bool half_log(Q r, double out[4]) {
-  if (r.w < 0.0) r = -r;
-  if (r.w < 5e-7) return false;  // rotation angle 2 acos(w) > pi - 1e-6
-  const double s = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
-  const double alpha = std::atan2(s, r.w);
-  const double f = s < 1e-8 ? 1.0 / r.w : alpha / s;  // atan2(s,w)/s = (1 - s^2/3 ...)/w
-  out[0] = f * r.x, out[1] = f * r.y, out[2] = f * r.z, out[3] = s < 1e-8 ? s / r.w : alpha;
-  return true;
-}
 }  // namespace
 
 BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments)
@@ -124,7 +112,10 @@ void BezierSpline::init(const std::vector<int>& degrees, const ControlPointFn& c
       for (const Mat& R : seg) q.push_back(quat::from_rotation(R));
       double h[4 * kMaxKernelDegree];
       bool ok = true;
-      for (int j = 0; ok && j < k; ++j) ok = half_log(conj(q[j]) * q[j + 1], h + 4 * j);
+      for (int j = 0; ok && j < k; ++j) {
+        const Q r = conj(q[j]) * q[j + 1];
+        ok = so3k::half_log(r.w, r.x, r.y, r.z, true, h + 4 * j);
+      }
       if (ok) {
         So3Degree& d = so3_[static_cast<std::size_t>(k)];
         slot = static_cast<std::int32_t>(d.half.size() / (4 * static_cast<std::size_t>(k)));

@@ -2,6 +2,7 @@
 #include "riembez/geometry/so3_kernels.hpp"
 
 #include <atomic>
+#include <cmath>
 
 namespace riembez::so3k {
 
@@ -14,7 +15,13 @@ namespace riembez::so3k {
                           const double* u, double dudt, std::size_t m, int order, double* value,               \
                           double* velocity, double* acceleration, unsigned char* bad);                         \
   std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m,    \
-                          int order, double* value, double* velocity, double* acceleration, unsigned char* bad);
+                          int order, double* value, double* velocity, double* acceleration, unsigned char* bad); \
+  std::size_t slerp_bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg,        \
+                                const double* u, double dudt, std::size_t m, int order, double* value,         \
+                                double* velocity, double* acceleration, unsigned char* bad);                   \
+  std::size_t squad_jets(const double* ctrl, const double* half, const std::int32_t* seg, const double* u,     \
+                         double dudt, std::size_t m, int order, double* value, double* velocity,               \
+                         double* acceleration, unsigned char* bad);
 namespace generic {
 RIEMBEZ_KERNEL_DECLS
 }
@@ -38,6 +45,16 @@ std::atomic<Isa>& current() {
   return isa;
 }
 }  // namespace
+
+bool half_log(double w, double x, double y, double z, bool short_arc, double out[4]) {
+  if (short_arc && w < 0.0) w = -w, x = -x, y = -y, z = -z;
+  if (w < 5e-7) return false;
+  const double s = std::sqrt(x * x + y * y + z * z);
+  const double alpha = std::atan2(s, w);
+  const double f = s < 1e-8 ? 1.0 / w : alpha / s;  // atan2(s,w)/s = (1 - s^2/3 ...)/w
+  out[0] = f * x, out[1] = f * y, out[2] = f * z, out[3] = s < 1e-8 ? s / w : alpha;
+  return true;
+}
 
 Isa active_isa() { return current().load(std::memory_order_relaxed); }
 
@@ -81,6 +98,26 @@ std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const doubl
   if (active_isa() == Isa::Avx2) return avx2::rotvec_jets(base, seg, theta, m, order, value, velocity, acceleration, bad);
 #endif
   return generic::rotvec_jets(base, seg, theta, m, order, value, velocity, acceleration, bad);
+}
+
+std::size_t slerp_bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg,
+                              const double* u, double dudt, std::size_t m, int order, double* value,
+                              double* velocity, double* acceleration, unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2)
+    return avx2::slerp_bezier_jets(k, ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
+#endif
+  return generic::slerp_bezier_jets(k, ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
+}
+
+std::size_t squad_jets(const double* ctrl, const double* half, const std::int32_t* seg, const double* u, double dudt,
+                       std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                       unsigned char* bad) {
+#if defined(RIEMBEZ_HAVE_AVX2_KERNELS)
+  if (active_isa() == Isa::Avx2)
+    return avx2::squad_jets(ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
+#endif
+  return generic::squad_jets(ctrl, half, seg, u, dudt, m, order, value, velocity, acceleration, bad);
 }
 
 }  // namespace riembez::so3k

@@ -248,77 +248,129 @@ inline void store(const Q4<T4>& q, int n, const Out& o, std::size_t p0) {
   }
 }
 
+/// q Exp(u h) for a fixed pure quaternion h = (hx, hy, hz), |h| = hn: on T4
+/// its derivatives in closed form, d/du Exp(u H) = Exp(u H) H with
+/// H = (0, h) and H^2 = -|h|^2.
+template <typename S>
+inline Q4<S> geodesic_from(const Q4<vd>& q, vd hx, vd hy, vd hz, vd hn, const S& uu) {
+  const vd u0 = value(uu);
+  vd co, si;
+  cos_sinc(u0 * u0 * (hn * hn), co, si);
+  const vd f = u0 * si;
+  const Q4<vd> e{co, f * hx, f * hy, f * hz};  // Exp(u h)
+  if constexpr (kIsJet<S>) {
+    const vd du = uu.d;
+    const Q4<vd> e1 = mul(e, Q4<vd>{splat(0.0), hx * du, hy * du, hz * du});
+    const vd c2 = -(hn * hn) * (du * du);
+    const Q4<vd> qe = mul(q, e), qe1 = mul(q, e1);
+    return {{qe.w, qe1.w, c2 * qe.w}, {qe.x, qe1.x, c2 * qe.x}, {qe.y, qe1.y, c2 * qe.y}, {qe.z, qe1.z, c2 * qe.z}};
+  } else {
+    return mul(q, e);
+  }
+}
+
+/// a Exp(t Log(a* b)): with ShortArc the SO(3) geodesic (the sign of a* b
+/// chosen so that its w >= 0), else Shoemake's S^3 slerp as printed. Marks
+/// in `bad` the lanes where the kernel cannot decide: a* b (after the sign
+/// choice) with w < 5e-7, a rotation angle within 1e-6 of pi (SO(3)), or an
+/// S^3 angle beyond pi/2 (outside the series' range: the long arc).
+template <bool ShortArc, typename S>
+inline Q4<S> slerp_step(const Q4<S>& a, const Q4<S>& b, const S& t, vm& bad) {
+  Q4<S> r = conj_mul(a, b);
+  if constexpr (ShortArc) {
+    const vm neg = value(r.w) < 0.0;
+    r = {negate_where(neg, r.w), negate_where(neg, r.x), negate_where(neg, r.y), negate_where(neg, r.z)};
+  }
+  bad |= value(r.w) < 5e-7;
+  S alpha_sq, ratio;
+  angle_sq_and_ratio(r, alpha_sq, ratio);
+  S co, si;
+  cos_sinc(t * t * alpha_sq, co, si);
+  const S f = t * ratio * si;
+  return mul(a, Q4<S>{co, f * r.x, f * r.y, f * r.z});
+}
+
+/// The lanes' u: loaded, with derivative dudt on T4. Fills lane[] with each
+/// lane's point (the last one repeated in a short block).
+template <typename S>
+inline S load_u(const std::int32_t* seg, const double* u, double dudt, std::size_t p0, int n, std::size_t lane[L]) {
+  double ub[L];
+  for (int l = 0; l < L; ++l) {
+    lane[l] = static_cast<std::size_t>(seg[p0 + static_cast<std::size_t>(l < n ? l : n - 1)]);
+    ub[l] = u[p0 + static_cast<std::size_t>(l < n ? l : n - 1)];
+  }
+  if constexpr (kIsJet<S>) {
+    return S{load(ub), splat(dudt), splat(0.0)};
+  } else {
+    (void)dudt;
+    return load(ub);
+  }
+}
+
+/// Quaternion j of each lane's segment (stride quaternions per segment) at
+/// base, and the half log at half (x, y, z, |h|) likewise: the first level's
+/// geodesic q_j Exp(u h_j).
+template <typename S>
+inline Q4<S> first_level(const double* base, const double* half, std::size_t stride, int j, const std::size_t lane[L],
+                         const S& uu) {
+  double b[8][L];
+  for (int l = 0; l < L; ++l) {
+    const double* c = base + 4 * stride * lane[l] + 4 * static_cast<std::size_t>(j);
+    const double* h = half + 4 * stride * lane[l] + 4 * static_cast<std::size_t>(j);
+    for (int e = 0; e < 4; ++e) b[e][l] = c[e], b[4 + e][l] = h[e];
+  }
+  const Q4<vd> q{load(b[0]), load(b[1]), load(b[2]), load(b[3])};
+  return geodesic_from(q, load(b[4]), load(b[5]), load(b[6]), load(b[7]), uu);
+}
+
+inline std::size_t mark_bad(vm cut, int n, std::size_t p0, unsigned char* bad) {
+  std::size_t nbad = 0;
+  for (int l = 0; l < n; ++l) {
+    bad[p0 + static_cast<std::size_t>(l)] = cut[l] ? 1 : 0;
+    nbad += cut[l] ? 1 : 0;
+  }
+  return nbad;
+}
+
 /// The composite Bezier kernel on S = vd (points) or T4 (jets); u(t) has
 /// derivative dudt.
-template <typename S>
+template <bool ShortArc, typename S>
 std::size_t bezier_impl(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
                         double dudt, std::size_t m, const Out& o, unsigned char* bad) {
   std::size_t nbad = 0;
   Q4<S> level[8];
   for (std::size_t p0 = 0; p0 < m; p0 += L) {
     const int n = m - p0 < static_cast<std::size_t>(L) ? static_cast<int>(m - p0) : L;
-    std::size_t lane[L];  // the point of each lane (the last one repeated in a short block)
-    double ub[L];
-    for (int l = 0; l < L; ++l) {
-      lane[l] = static_cast<std::size_t>(seg[p0 + static_cast<std::size_t>(l < n ? l : n - 1)]);
-      ub[l] = u[p0 + static_cast<std::size_t>(l < n ? l : n - 1)];
-    }
-    S uu;
-    if constexpr (kIsJet<S>) {
-      uu = S{load(ub), splat(dudt), splat(0.0)};
-    } else {
-      uu = load(ub);
-      (void)dudt;
-    }
+    std::size_t lane[L];
+    const S uu = load_u<S>(seg, u, dudt, p0, n, lane);
     // First level: level_j = q_j Exp(u h_j), h_j precomputed.
-    for (int j = 0; j < k; ++j) {
-      double b[8][L];
-      for (int l = 0; l < L; ++l) {
-        const double* c = ctrl + 4 * static_cast<std::size_t>(k) * lane[l] + 4 * static_cast<std::size_t>(j);
-        const double* h = half + 4 * static_cast<std::size_t>(k) * lane[l] + 4 * static_cast<std::size_t>(j);
-        for (int e = 0; e < 4; ++e) b[e][l] = c[e], b[4 + e][l] = h[e];
-      }
-      const Q4<vd> q{load(b[0]), load(b[1]), load(b[2]), load(b[3])};
-      const vd hn = load(b[7]), hx = load(b[4]), hy = load(b[5]), hz = load(b[6]);
-      const vd u0 = value(uu);
-      vd co, si;
-      cos_sinc(u0 * u0 * (hn * hn), co, si);
-      const vd f = u0 * si;
-      const Q4<vd> e{co, f * hx, f * hy, f * hz};  // Exp(u h)
-      if constexpr (kIsJet<S>) {
-        // Its derivatives in closed form: d/du Exp(u H) = Exp(u H) H with
-        // H = (0, h), and H^2 = -|h|^2.
-        const vd du = uu.d;
-        const Q4<vd> e1 = mul(e, Q4<vd>{splat(0.0), hx * du, hy * du, hz * du});
-        const vd c2 = -(hn * hn) * (du * du);
-        const Q4<vd> qe = mul(q, e), qe1 = mul(q, e1);
-        level[j] = {{qe.w, qe1.w, c2 * qe.w}, {qe.x, qe1.x, c2 * qe.x}, {qe.y, qe1.y, c2 * qe.y},
-                    {qe.z, qe1.z, c2 * qe.z}};
-      } else {
-        level[j] = mul(q, e);
-      }
-    }
+    for (int j = 0; j < k; ++j) level[j] = first_level(ctrl, half, static_cast<std::size_t>(k), j, lane, uu);
     // Later levels: level_j = level_j Exp(u Log(level_j* level_{j+1})).
     vm cut = {0, 0, 0, 0};
-    for (int mm = k - 1; mm >= 1; --mm) {
-      for (int j = 0; j < mm; ++j) {
-        Q4<S> r = conj_mul(level[j], level[j + 1]);
-        const vm neg = value(r.w) < 0.0;
-        r = {negate_where(neg, r.w), negate_where(neg, r.x), negate_where(neg, r.y), negate_where(neg, r.z)};
-        cut |= value(r.w) < 5e-7;  // rotation angle within 1e-6 of pi: the generic path decides
-        S alpha_sq, ratio;
-        angle_sq_and_ratio(r, alpha_sq, ratio);
-        S co, si;
-        cos_sinc(uu * uu * alpha_sq, co, si);
-        const S f = uu * ratio * si;
-        level[j] = mul(level[j], Q4<S>{co, f * r.x, f * r.y, f * r.z});
-      }
-    }
+    for (int mm = k - 1; mm >= 1; --mm)
+      for (int j = 0; j < mm; ++j) level[j] = slerp_step<ShortArc>(level[j], level[j + 1], uu, cut);
     store(level[0], n, o, p0);
-    for (int l = 0; l < n; ++l) {
-      bad[p0 + static_cast<std::size_t>(l)] = cut[l] ? 1 : 0;
-      nbad += cut[l] ? 1 : 0;
-    }
+    nbad += mark_bad(cut, n, p0, bad);
+  }
+  return nbad;
+}
+
+/// Squad: slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1-u)),
+/// Shoemake's unflipped slerps; per segment the quaternions (q_i, s_i) and the
+/// half logs of q_i* q_{i+1} and s_i* s_{i+1}.
+template <typename S>
+std::size_t squad_impl(const double* ctrl, const double* half, const std::int32_t* seg, const double* u, double dudt,
+                       std::size_t m, const Out& o, unsigned char* bad) {
+  std::size_t nbad = 0;
+  for (std::size_t p0 = 0; p0 < m; p0 += L) {
+    const int n = m - p0 < static_cast<std::size_t>(L) ? static_cast<int>(m - p0) : L;
+    std::size_t lane[L];
+    const S uu = load_u<S>(seg, u, dudt, p0, n, lane);
+    const Q4<S> a = first_level(ctrl, half, 2, 0, lane, uu), b = first_level(ctrl, half, 2, 1, lane, uu);
+    vm cut = {0, 0, 0, 0};
+    const S w = 2.0 * uu - 2.0 * (uu * uu);
+    store(slerp_step<false>(a, b, w, cut), n, o, p0);
+    nbad += mark_bad(cut, n, p0, bad);
   }
   return nbad;
 }
@@ -366,13 +418,29 @@ std::size_t rotvec_impl(const double* base, const std::int32_t* seg, const doubl
 
 std::size_t bezier(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
                    std::size_t m, double* out, unsigned char* bad) {
-  return bezier_impl<vd>(k, ctrl, half, seg, u, 0.0, m, Out{0, out, nullptr, nullptr}, bad);
+  return bezier_impl<true, vd>(k, ctrl, half, seg, u, 0.0, m, Out{0, out, nullptr, nullptr}, bad);
 }
 
 std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg, const double* u,
                         double dudt, std::size_t m, int order, double* value, double* velocity, double* acceleration,
                         unsigned char* bad) {
-  return bezier_impl<T4>(k, ctrl, half, seg, u, dudt, m, Out{order, value, velocity, acceleration}, bad);
+  return bezier_impl<true, T4>(k, ctrl, half, seg, u, dudt, m, Out{order, value, velocity, acceleration}, bad);
+}
+
+std::size_t slerp_bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg,
+                              const double* u, double dudt, std::size_t m, int order, double* value,
+                              double* velocity, double* acceleration, unsigned char* bad) {
+  const Out o{order, value, velocity, acceleration};
+  return order == 0 ? bezier_impl<false, vd>(k, ctrl, half, seg, u, dudt, m, o, bad)
+                    : bezier_impl<false, T4>(k, ctrl, half, seg, u, dudt, m, o, bad);
+}
+
+std::size_t squad_jets(const double* ctrl, const double* half, const std::int32_t* seg, const double* u, double dudt,
+                       std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                       unsigned char* bad) {
+  const Out o{order, value, velocity, acceleration};
+  return order == 0 ? squad_impl<vd>(ctrl, half, seg, u, dudt, m, o, bad)
+                    : squad_impl<T4>(ctrl, half, seg, u, dudt, m, o, bad);
 }
 
 std::size_t rotvec(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, double* out,

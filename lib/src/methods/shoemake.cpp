@@ -34,11 +34,14 @@
 //    chord velocities Log_{q_0}(q_1)/dt, Catmull-Rom's linear-extrapolation
 //    end condition x_{-1} = 2 x_0 - x_1 in flat space.
 //  - The curve is evaluated in quaternions (Shoemake's algorithm, cheap),
-//    as a Taylor2Curve for exact jets.
+//    as a Taylor2Curve for exact jets; batches of points and of jets go
+//    through the SO(3) kernel's unflipped slerp de Casteljau, which is held
+//    to those.
 #include <memory>
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/methods/so3_methods.hpp"
 
 namespace riembez {
@@ -51,6 +54,38 @@ class ShoemakeCurve : public Taylor2Curve {
   ShoemakeCurve(double t0, double dt, std::vector<std::vector<Quaternion<double>>> segments)
       : manifold_(make_special_orthogonal(3)), dt_(dt), segments_(std::move(segments)) {
     for (std::size_t i = 0; i <= segments_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
+    // The batch kernel's data: per segment its first three control
+    // quaternions and the half logs of the unflipped slerps between them
+    // (a segment with an S^3 angle beyond pi/2 there keeps the scalar path).
+    for (const auto& seg : segments_) {
+      double h[12];
+      bool ok = true;
+      for (int j = 0; ok && j < 3; ++j) {
+        const Quaternion<double> r = conj(seg[j]) * seg[j + 1];
+        ok = so3k::half_log(r.w, r.x, r.y, r.z, false, h + 4 * j);
+      }
+      slot_.push_back(ok ? static_cast<std::int32_t>(half_.size() / 12) : -1);
+      if (!ok) continue;
+      for (int j = 0; j < 3; ++j) ctrl_.insert(ctrl_.end(), {seg[j].w, seg[j].x, seg[j].y, seg[j].z});
+      half_.insert(half_.end(), h, h + 12);
+    }
+  }
+  using Curve::evaluate_batch;
+  void evaluate_batch(const double* ts, std::size_t m, double* out) const override {
+    jet_batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
+  }
+  /// The slerp de Casteljau kernel (so3k::slerp_bezier_jets); evaluate() and
+  /// the Taylor2 jet() where it declines a point.
+  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                 double* acceleration) const override {
+    const double dudt = 1.0 / dt_;
+    so3::quaternion_curve_batch(
+        *this, knots_, slot_,
+        [&](const std::int32_t* seg, const double* u, std::size_t n, int o, double* v, double* d, double* dd,
+            unsigned char* bad) {
+          return so3k::slerp_bezier_jets(3, ctrl_.data(), half_.data(), seg, u, dudt, n, o, v, d, dd, bad);
+        },
+        ts, m, order, side, value, velocity, acceleration);
   }
   const Manifold& manifold() const override { return *manifold_; }
   double t_begin() const override { return knots_.front(); }
@@ -77,6 +112,8 @@ class ShoemakeCurve : public Taylor2Curve {
   double dt_;
   std::vector<double> knots_;
   std::vector<std::vector<Quaternion<double>>> segments_;
+  std::vector<double> ctrl_, half_;
+  std::vector<std::int32_t> slot_;
 };
 
 class Shoemake : public Method {

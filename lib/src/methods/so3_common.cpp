@@ -19,5 +19,56 @@ void require_so3(const Manifold& M, const std::string& method) {
     throw MethodError(method + " works on SO(3) only, got " + M.name());
 }
 
+void quaternion_curve_batch(const Curve& c, const std::vector<double>& knots, const std::vector<std::int32_t>& slot,
+                            const QuaternionKernel& kernel, const double* ts, std::size_t m, int order, Side side,
+                            double* value, double* velocity, double* acceleration) {
+  constexpr std::size_t kChunk = 256;
+  const double dt = knots[1] - knots[0];
+  const auto scalar = [&](std::size_t k) {
+    if (order == 0) {
+      const Mat R = c.evaluate(ts[k]);
+      std::copy(R.data(), R.data() + 9, value + 9 * k);
+      return;
+    }
+    const CurveJet j = c.jet(ts[k], side);
+    std::copy(j.value.data(), j.value.data() + 9, value + 9 * k);
+    std::copy(j.velocity.data(), j.velocity.data() + 9, velocity + 9 * k);
+    if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + 9, acceleration + 9 * k);
+  };
+  std::int32_t seg[kChunk];
+  double u[kChunk];
+  std::size_t where[kChunk];
+  unsigned char bad[kChunk];
+  std::vector<double> buf(27 * kChunk);
+  double *bv = buf.data(), *bd = bv + 9 * kChunk, *bdd = bd + 9 * kChunk;
+  for (std::size_t c0 = 0; c0 < m; c0 += kChunk) {
+    const std::size_t c1 = std::min(m, c0 + kChunk);
+    std::size_t n = 0;
+    for (std::size_t k = c0; k < c1; ++k) {
+      const auto [i, tau] = knots::locate_piece(knots, ts[k], side);
+      const std::int32_t s = slot[static_cast<std::size_t>(i)];
+      if (s < 0) {
+        scalar(k);
+        continue;
+      }
+      seg[n] = s;
+      u[n] = tau / dt;
+      where[n++] = k;
+    }
+    if (n == 0) continue;
+    kernel(seg, u, n, order, bv, bd, bdd, bad);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t k = where[j];
+      if (bad[j]) {
+        scalar(k);
+        continue;
+      }
+      std::copy(bv + 9 * j, bv + 9 * (j + 1), value + 9 * k);
+      if (order >= 1) std::copy(bd + 9 * j, bd + 9 * (j + 1), velocity + 9 * k);
+      if (order >= 2) std::copy(bdd + 9 * j, bdd + 9 * (j + 1), acceleration + 9 * k);
+    }
+  }
+}
+
 }  // namespace so3
 }  // namespace riembez

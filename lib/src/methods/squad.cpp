@@ -28,6 +28,7 @@
 #include <memory>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/methods/so3_methods.hpp"
 
 namespace riembez {
@@ -40,6 +41,36 @@ class SquadCurve : public Taylor2Curve {
   SquadCurve(double t0, double dt, std::vector<Quaternion<double>> q, std::vector<Quaternion<double>> s)
       : manifold_(make_special_orthogonal(3)), dt_(dt), q_(std::move(q)), s_(std::move(s)) {
     for (std::size_t i = 0; i < q_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
+    // The batch kernel's data: per segment q_i, s_i and the half logs of the
+    // unflipped slerps q_i -> q_{i+1}, s_i -> s_{i+1} (a segment with an S^3
+    // angle beyond pi/2 there keeps the scalar path).
+    for (std::size_t i = 0; i + 1 < q_.size(); ++i) {
+      double h[8];
+      const Quaternion<double> rq = conj(q_[i]) * q_[i + 1], rs = conj(s_[i]) * s_[i + 1];
+      const bool ok = so3k::half_log(rq.w, rq.x, rq.y, rq.z, false, h) &&
+                      so3k::half_log(rs.w, rs.x, rs.y, rs.z, false, h + 4);
+      slot_.push_back(ok ? static_cast<std::int32_t>(half_.size() / 8) : -1);
+      if (!ok) continue;
+      ctrl_.insert(ctrl_.end(), {q_[i].w, q_[i].x, q_[i].y, q_[i].z, s_[i].w, s_[i].x, s_[i].y, s_[i].z});
+      half_.insert(half_.end(), h, h + 8);
+    }
+  }
+  using Curve::evaluate_batch;
+  void evaluate_batch(const double* ts, std::size_t m, double* out) const override {
+    jet_batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
+  }
+  /// The Squad kernel (so3k::squad_jets); evaluate() and the Taylor2 jet()
+  /// where it declines a point.
+  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                 double* acceleration) const override {
+    const double dudt = 1.0 / dt_;
+    so3::quaternion_curve_batch(
+        *this, knots_, slot_,
+        [&](const std::int32_t* seg, const double* u, std::size_t n, int o, double* v, double* d, double* dd,
+            unsigned char* bad) {
+          return so3k::squad_jets(ctrl_.data(), half_.data(), seg, u, dudt, n, o, v, d, dd, bad);
+        },
+        ts, m, order, side, value, velocity, acceleration);
   }
   const Manifold& manifold() const override { return *manifold_; }
   double t_begin() const override { return knots_.front(); }
@@ -70,6 +101,8 @@ class SquadCurve : public Taylor2Curve {
   double dt_;
   std::vector<double> knots_;
   std::vector<Quaternion<double>> q_, s_;
+  std::vector<double> ctrl_, half_;
+  std::vector<std::int32_t> slot_;
 };
 
 class Squad : public Method {

@@ -59,10 +59,38 @@ std::size_t bezier_jets(int k, const double* ctrl, const double* half, const std
                         double dudt, std::size_t m, int order, double* value, double* velocity, double* acceleration,
                         unsigned char* bad);
 
+/// Shoemake's slerp de Casteljau on S^3, as printed (quat::de_casteljau: no
+/// sign flips, so a pair with a negative dot product takes the long arc):
+/// the layout of bezier(), with the first-level half logs of the unflipped
+/// products q_j* q_{j+1} (|h_j| < pi/2). order 0 writes only the rotations,
+/// 1 and 2 the derivatives as bezier_jets. bad[p] = 1 where a later-level
+/// pair has w < 5e-7 (S^3 angle beyond pi/2 - 5e-7: the long arc, outside
+/// the series' range): the caller's generic path decides there.
+std::size_t slerp_bezier_jets(int k, const double* ctrl, const double* half, const std::int32_t* seg,
+                              const double* u, double dudt, std::size_t m, int order, double* value,
+                              double* velocity, double* acceleration, unsigned char* bad);
+
+/// Squad, slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1-u)) with
+/// unflipped slerps: per segment i, the quaternions q_i, s_i at ctrl + 8 i and
+/// the half logs (x, y, z, |h|) of q_i* q_{i+1} and s_i* s_{i+1} at
+/// half + 8 i (each |h| < pi/2). Outputs and bad[p] as slerp_bezier_jets.
+std::size_t squad_jets(const double* ctrl, const double* half, const std::int32_t* seg, const double* u, double dudt,
+                       std::size_t m, int order, double* value, double* velocity, double* acceleration,
+                       unsigned char* bad);
+
 /// rotvec() with derivatives: theta[p](t) and its first two derivatives in t
 /// at theta + 9 p (theta, theta', theta''); outputs as for bezier_jets.
 std::size_t rotvec_jets(const double* base, const std::int32_t* seg, const double* theta, std::size_t m, int order,
                         double* value, double* velocity, double* acceleration, unsigned char* bad);
+
+/// The kernels' first-level data: the half rotation vector (x, y, z) and its
+/// norm of the quaternion r = (w, x, y, z), atan2(|v|, w) v / |v|, well
+/// conditioned at every angle. short_arc: the sign of r is first chosen so
+/// that w >= 0 (the SO(3) geodesic); else r is taken as it is (Shoemake's
+/// S^3 slerp). Returns false, writing nothing, when w < 5e-7 after that
+/// choice: an SO(3) rotation within 1e-6 rad of angle pi, or an S^3 angle
+/// beyond pi/2 (the kernels' series stop there).
+bool half_log(double w, double x, double y, double z, bool short_arc, double out[4]);
 
 /// Which build of the kernels runs. Avx2 is used by default where the CPU
 /// has AVX2 and FMA; tests switch to Generic to check both.

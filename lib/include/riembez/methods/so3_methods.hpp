@@ -14,6 +14,8 @@
 // All three take rotation matrices and give rotation matrices; n != 3 is a
 // MethodError ("shoemake works on SO(3) only, got SO(4)"). The lead
 // registers the factories in lib/src/methods/registry.cpp.
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -35,6 +37,19 @@ namespace so3 {
 /// Throws MethodError "<method> works on SO(3) only, got <manifold>" unless
 /// M is SO(3).
 void require_so3(const Manifold& M, const std::string& method);
+
+/// The batch evaluation of the quaternion curves on knots dt apart
+/// (shoemake, squad) through their kernel: per segment i its slot in the
+/// kernel's arrays (-1: the curve's own scalar path), and the kernel as
+/// kernel(slots, u, n, order, value, velocity, acceleration, bad) (the
+/// so3k::slerp_bezier_jets / squad_jets signature with the data bound).
+/// Points the kernel marks bad, and the segments without a slot, go to
+/// c.evaluate(t) (order 0) or c.jet(t, side): those must not call this.
+using QuaternionKernel = std::function<std::size_t(const std::int32_t*, const double*, std::size_t, int, double*,
+                                                   double*, double*, unsigned char*)>;
+void quaternion_curve_batch(const Curve& c, const std::vector<double>& knots, const std::vector<std::int32_t>& slot,
+                            const QuaternionKernel& kernel, const double* ts, std::size_t m, int order, Side side,
+                            double* value, double* velocity, double* acceleration);
 
 // ------------------------------------------------------------- shoemake ---
 
