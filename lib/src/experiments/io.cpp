@@ -670,26 +670,43 @@ std::string curve_csv_header(int rows, int cols) {
 
 std::string curve_csv_header(const Manifold& manifold) { return curve_csv_header(manifold.rows(), manifold.cols()); }
 
-void write_curve_csv(std::ostream& out, const Curve& curve, int K) {
-  const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
-  const Manifold& M = curve.manifold();
-  out << curve_csv_header(M) << '\n';
-  const std::vector<Mat> values = curve.evaluate_batch(ts);  // equals evaluate(t) per time
-  for (std::size_t k = 0; k < ts.size(); ++k) {
-    const double t = ts[k];
-    const Mat& P = values[k];
-    std::string row = format_double(t);
-    for (Eigen::Index i = 0; i < P.rows(); ++i)
-      for (Eigen::Index j = 0; j < P.cols(); ++j) row += ',' + format_double(P(i, j));
-    out << row << '\n';
-  }
+namespace {
+/// format_double appended to s, without a temporary string.
+void append_double(std::string& s, double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  s.append(buf, r.ptr);
 }
+}  // namespace
 
 std::string curve_csv(const Curve& curve, int K) {
-  std::ostringstream os;
-  write_curve_csv(os, curve, K);
-  return os.str();
+  const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
+  const Manifold& M = curve.manifold();
+  const int r = M.rows(), c = M.cols();
+  const std::size_t P = static_cast<std::size_t>(r) * static_cast<std::size_t>(c);
+  std::string out = curve_csv_header(M) + "\n";
+  out.reserve(out.size() + ts.size() * (P + 1) * 24);  // at most 24 characters per number
+  // Values in chunks (equal to evaluate(t) per time), rows row-major.
+  constexpr std::size_t kChunk = 4096;
+  std::vector<double> values(kChunk * P);
+  for (std::size_t c0 = 0; c0 < ts.size(); c0 += kChunk) {
+    const std::size_t n = std::min(kChunk, ts.size() - c0);
+    curve.evaluate_batch(ts.data() + c0, n, values.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      append_double(out, ts[c0 + k]);
+      const double* v = values.data() + k * P;
+      for (int i = 0; i < r; ++i)
+        for (int j = 0; j < c; ++j) {
+          out += ',';
+          append_double(out, v[static_cast<std::size_t>(j * r + i)]);
+        }
+      out += '\n';
+    }
+  }
+  return out;
 }
+
+void write_curve_csv(std::ostream& out, const Curve& curve, int K) { out << curve_csv(curve, K); }
 
 std::vector<std::pair<double, Side>> jet_sample_points(const Curve& curve, int K) {
   const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);

@@ -32,10 +32,27 @@ S horner_series(const S& x2, Coef coef) {
 
 namespace detail {
 // 1/(m)! for m up to 26, as doubles.
-inline double inv_factorial(int m) {
+constexpr double inv_factorial(int m) {
   double f = 1.0;
   for (int i = 2; i <= m; ++i) f *= i;
   return 1.0 / f;
+}
+/// The series' coefficients sign^k / (2k + Offset)!, k < kSeriesTerms,
+/// computed at compile time (the same doubles inv_factorial gives at run
+/// time: IEEE arithmetic either way). Alternating: sign = -1, else +1.
+template <int Offset, bool Alternating>
+struct InvFactorialSeries {
+  double c[kSeriesTerms];
+  constexpr InvFactorialSeries() : c() {
+    for (int k = 0; k < kSeriesTerms; ++k) c[k] = (Alternating && k % 2 ? -1.0 : 1.0) * inv_factorial(2 * k + Offset);
+  }
+};
+template <int Offset, bool Alternating>
+inline constexpr InvFactorialSeries<Offset, Alternating> kInvFactorialSeries{};
+/// kInvFactorialSeries<Offset, Alternating>.c[k] as a Horner coefficient.
+template <int Offset, bool Alternating>
+constexpr double series_coefficient(int k) {
+  return kInvFactorialSeries<Offset, Alternating>.c[k];
 }
 }  // namespace detail
 
@@ -45,7 +62,7 @@ S sinc_sq(const S& x2) {
   using std::sin;
   using std::sqrt;
   if (value_of(x2) < kSeriesThresholdSq) {
-    return horner_series(x2, [](int k) { return (k % 2 ? -1.0 : 1.0) * detail::inv_factorial(2 * k + 1); });
+    return horner_series(x2, detail::series_coefficient<1, true>);
   }
   const S t = sqrt(x2);
   return sin(t) / t;
@@ -57,7 +74,7 @@ S one_minus_cos_over_sq(const S& x2) {
   using std::cos;
   using std::sqrt;
   if (value_of(x2) < kSeriesThresholdSq) {
-    return horner_series(x2, [](int k) { return (k % 2 ? -1.0 : 1.0) * detail::inv_factorial(2 * k + 2); });
+    return horner_series(x2, detail::series_coefficient<2, true>);
   }
   const S t = sqrt(x2);
   return (S(1.0) - cos(t)) / x2;
@@ -69,7 +86,7 @@ S theta_minus_sin_over_cube(const S& x2) {
   using std::sin;
   using std::sqrt;
   if (value_of(x2) < kSeriesThresholdSq) {
-    return horner_series(x2, [](int k) { return (k % 2 ? -1.0 : 1.0) * detail::inv_factorial(2 * k + 3); });
+    return horner_series(x2, detail::series_coefficient<3, true>);
   }
   const S t = sqrt(x2);
   return (t - sin(t)) / (x2 * t);
@@ -163,7 +180,7 @@ S cos_sq(const S& x2) {
   using std::cos;
   using std::sqrt;
   if (value_of(x2) < kSeriesThresholdSq) {
-    return horner_series(x2, [](int k) { return (k % 2 ? -1.0 : 1.0) * detail::inv_factorial(2 * k); });
+    return horner_series(x2, detail::series_coefficient<0, true>);
   }
   return cos(sqrt(x2));
 }
@@ -203,7 +220,7 @@ template <typename S>
 S cosh_sq(const S& x2) {
   using std::cosh;
   using std::sqrt;
-  if (value_of(x2) < kSeriesThresholdSq) return horner_series(x2, [](int k) { return detail::inv_factorial(2 * k); });
+  if (value_of(x2) < kSeriesThresholdSq) return horner_series(x2, detail::series_coefficient<0, false>);
   return cosh(sqrt(x2));
 }
 
@@ -213,7 +230,7 @@ S sinhc_sq(const S& x2) {
   using std::sinh;
   using std::sqrt;
   if (value_of(x2) < kSeriesThresholdSq)
-    return horner_series(x2, [](int k) { return detail::inv_factorial(2 * k + 1); });
+    return horner_series(x2, detail::series_coefficient<1, false>);
   const S t = sqrt(x2);
   return sinh(t) / t;
 }
