@@ -4,8 +4,10 @@
 //   bench_memory METHOD N EVALS
 // generates the random walk of bench_riembez (R_0 = I, sigma = 0.5, seed 1,
 // t_k = k) with N + 1 points, builds METHOD, evaluates it at EVALS sorted
-// times with evaluate_batch (chunks of 4096 points), and prints one JSON
-// line: method, N, evals, generate_s, build_s, eval_ns_per_point, the peak
+// times with evaluate_batch (chunks of 4096 points), computes the curve's
+// metrics (compute_metrics: interpolation errors, C1/C2 jumps at every knot,
+// msa), and prints one JSON line: method, N, evals, generate_s, build_s,
+// eval_ns_per_point, metrics_s, the peak
 // resident set size of the whole process (getrusage: data, curve and
 // everything else) in MiB, and a checksum of the values.
 #include <sys/resource.h>
@@ -21,6 +23,7 @@
 #include "riembez/core/error.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
+#include "riembez/metrics/metrics.hpp"
 #include "riembez/methods/method.hpp"
 
 int main(int argc, char** argv) {
@@ -59,15 +62,20 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < n; ++k) checksum += out[9 * k];
     }
     auto t4 = clock::now();
+    MetricOptions options;
+    options.eval_samples = 0;
+    const auto metrics = compute_metrics(*s.curve, p, options);
+    checksum += metrics.at("msa");
+    auto t5 = clock::now();
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     const double secs = std::chrono::duration<double>(t4 - t3).count();
     std::printf(
         "{\"method\": \"%s\", \"N\": %d, \"evals\": %ld, \"generate_s\": %.4g, \"build_s\": %.4g, "
-        "\"eval_ns_per_point\": %.4g, \"peak_rss_mib\": %.1f, \"status\": \"%s\", \"checksum\": %.17g}\n",
+        "\"eval_ns_per_point\": %.4g, \"metrics_s\": %.4g, \"peak_rss_mib\": %.1f, \"status\": \"%s\", \"checksum\": %.17g}\n",
         method.c_str(), N, evals, std::chrono::duration<double>(t1 - t0).count(),
         std::chrono::duration<double>(t2 - t1).count(), 1e9 * secs / static_cast<double>(ts.size()),
-        static_cast<double>(ru.ru_maxrss) / 1024.0, s.status.c_str(), checksum);
+        std::chrono::duration<double>(t5 - t4).count(), static_cast<double>(ru.ru_maxrss) / 1024.0, s.status.c_str(), checksum);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_memory: %s\n", e.what());

@@ -109,10 +109,11 @@ def main(argv=None):
         for k, m, _, v, _, _ in rows if k == "fit" and v is not None) + "."]
     if memory:
         md += ["", f"Build and evaluate at N = {memory[0]['N']:g} ({memory[0]['evals']:g} evaluations, one process each; "
-               "peak RSS of the whole process, data included; limit 1024 MiB):", "",
-               "| method | build | evaluate | peak RSS |", "|---|---|---|---|"]
+               "then the metrics; peak RSS of the whole process, data included; limit 1024 MiB):", "",
+               "| method | build | evaluate | metrics | peak RSS |", "|---|---|---|---|---|"]
         for m in memory:
             md.append(f"| `{m['method']}` | {m['build_s']:.3g} s | {m['eval_ns_per_point']:.3g} ns/point "
+                      f"| {m['metrics_s']:.3g} s "
                       f"| {m['peak_rss_mib']:.0f} MiB |")
     # Derivatives: ours against scipy's spline(t, 1) / (t, 2), and against our
     # own value-only batch and generic Taylor2 jets measured in the same run.

@@ -77,12 +77,20 @@ std::vector<KnotDefect> knot_defects(const Curve& curve) {
 }
 
 std::vector<double> interpolation_errors(const Curve& curve, const InterpolationProblem& problem) {
-  std::vector<double> ts;
-  for (int i = 0; i <= problem.N(); ++i) ts.push_back(problem.time(i));
-  const std::vector<Mat> values = curve.evaluate_batch(ts);
-  std::vector<double> e;
-  for (int i = 0; i <= problem.N(); ++i)
-    e.push_back(problem.manifold->distance(values[static_cast<std::size_t>(i)], problem.points[i]));
+  const Manifold& M = curve.manifold();
+  const std::size_t P = static_cast<std::size_t>(M.rows()) * static_cast<std::size_t>(M.cols());
+  constexpr std::size_t kChunk = 1024;  // the values in batches, scratch reused
+  const std::size_t count = static_cast<std::size_t>(problem.N()) + 1;
+  std::vector<double> ts(kChunk), values(kChunk * P), e;
+  e.reserve(count);
+  for (std::size_t i0 = 0; i0 < count; i0 += kChunk) {
+    const std::size_t n = std::min(kChunk, count - i0);
+    for (std::size_t j = 0; j < n; ++j) ts[j] = problem.time(static_cast<int>(i0 + j));
+    curve.evaluate_batch(ts.data(), n, values.data());
+    for (std::size_t j = 0; j < n; ++j)
+      e.push_back(problem.manifold->distance(Eigen::Map<const Mat>(values.data() + j * P, M.rows(), M.cols()),
+                                             problem.points[i0 + j]));
+  }
   return e;
 }
 
