@@ -15,6 +15,7 @@
 #include <charconv>
 #include <clocale>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
@@ -37,12 +38,15 @@
 namespace riembez::io {
 namespace {
 
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+// A loop, not find_first_not_of(" \t\r\n\v\f"): that one scans the set
+// for every byte, and every field of every data line is trimmed.
 std::string_view trim(std::string_view s) {
-  const char* ws = " \t\r\n\v\f";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
+  std::size_t b = 0, e = s.size();
+  while (b < e && is_space(s[b])) ++b;
+  while (e > b && is_space(s[e - 1])) --e;
+  return s.substr(b, e - b);
 }
 
 std::size_t count_fields(std::string_view line) {
@@ -59,16 +63,6 @@ void for_each_field(std::string_view line, F&& f) {
     if (comma == std::string_view::npos) return;
     start = comma + 1;
   }
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> out;
-  out.reserve(count_fields(line));
-  for_each_field(line, [&](std::string_view f) {
-    out.push_back(f);
-    return true;
-  });
-  return out;
 }
 
 /// A field quoted for a message: control bytes escaped, and cut short, so
@@ -107,6 +101,14 @@ long long exact_sqrt(std::size_t k) {
   while ((r + 1) * (r + 1) <= k) ++r;
   return r * r == k ? static_cast<long long>(r) : -1;
 }
+
+/// For rotations A, B of SO(n): every rotation angle of A^T B is below
+/// pi/2, so the pair is far from each other's cut locus (an angle of pi) and
+/// their log need not be tried to know it exists. trace(A^T B) =
+/// n - 2 sum_k (1 - cos theta_k) > n - 2 leaves no cos theta_k <= 0; the
+/// trace is the sum of the entrywise products (no matrix product), and its
+/// rounding is nothing beside the distance from pi/2 to pi.
+bool below_quarter_turn(const Mat& A, const Mat& B) { return A.cwiseProduct(B).sum() > A.rows() - 2.0; }
 
 std::string describe_nonfinite(double v) { return std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"); }
 
@@ -213,6 +215,30 @@ DataFormat parse_data_format(const std::string& text) {
 
 namespace {
 
+bool is_line_end(char c) { return c == '\n' || c == '\r' || c == '\0'; }
+
+/// The first "\n", "\r" or NUL at or after pos, or npos. This runs over
+/// every byte of the input, so it skips eight bytes at a time while none of
+/// them is below 0x0e ('\r' + 1): (w - 0x0e..0e) & ~w & 0x80..80 is nonzero
+/// iff some byte of w is (the "has a byte less than n" test, exact for
+/// n <= 128). A word with such a byte (a tab, say) is looked at bytewise.
+/// (find_first_of("\r\n\0") scans the set once for every byte.)
+std::size_t find_line_end(std::string_view s, std::size_t pos) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHighs = 0x8080808080808080ull;
+  const char* p = s.data();
+  const std::size_t n = s.size();
+  std::size_t i = pos;
+  while (true) {
+    for (std::uint64_t w; i + 8 <= n; i += 8) {
+      std::memcpy(&w, p + i, 8);
+      if ((w - kOnes * 0x0e) & ~w & kHighs) break;
+    }
+    for (const std::size_t stop = std::min(n, i + 8); i < stop; ++i)
+      if (is_line_end(p[i])) return i;
+    if (i >= n) return std::string_view::npos;
+  }
+}
+
 /// Splits a byte stream into lines: "\n", "\r\n" and a lone "\r" each end
 /// one line (a "\r\n" split across two chunks too). Lines inside a chunk are
 /// passed on as views into it; only a line that crosses a chunk boundary is
@@ -229,7 +255,7 @@ class LineSplitter {
       if (chunk[0] == '\n') pos = 1;  // the rest of a "\r\n"
     }
     while (pos < chunk.size()) {
-      const auto end = chunk.find_first_of(std::string_view("\r\n\0", 3), pos);
+      const auto end = find_line_end(chunk, pos);
       if (end == std::string_view::npos) {
         partial_.append(chunk.substr(pos));
         return;
@@ -292,11 +318,13 @@ class DataParser {
     if (named_) set_manifold(options.manifold);
   }
 
+  // The messages' "file:line" is built only when one is thrown: a data file
+  // has up to millions of lines and nearly all are fine.
   void line(std::string_view raw, int line_no) {
     if (line_no == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3);  // UTF-8 BOM (spreadsheet exports)
     const std::string_view text = trim(raw);
     if (text.empty()) return;
-    const std::string where = at_line(data_.source, line_no);
+    const auto where = [&] { return at_line(data_.source, line_no); };
     // The count first: a line is never split into more fields than a point can have.
     const std::size_t k = count_fields(text);
 
@@ -312,39 +340,40 @@ class DataParser {
     }
 
     if (!layout_) {
-      layout_ = make_layout(k, where);
+      layout_ = make_layout(k, where());
       layout_->first_line = line_no;
       data_.has_time_column = layout_->has_time;
     } else if (k != layout_->fields) {
-      throw InputError(where, "wrong number of fields: expected " + layout_->describe(options_.format, named_) +
+      throw InputError(where(), "wrong number of fields: expected " + layout_->describe(options_.format, named_) +
                                   ", got " + std::to_string(k));
     }
 
-    const std::vector<std::string_view> fields = split_fields(text);
-    values_.resize(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const std::string name = "field " + std::to_string(i + 1) + (layout_->has_time && i == 0 ? " (the time)" : "");
-      const std::optional<double> v = parse_number_view(fields[i]);
+    values_.resize(k);
+    std::size_t i = 0;
+    for_each_field(text, [&](std::string_view field) {
+      const auto name = [&] { return "field " + std::to_string(i + 1) + (layout_->has_time && i == 0 ? " (the time)" : ""); };
+      const std::optional<double> v = parse_number_view(field);
       if (!v) {
-        if (fields[i].empty()) throw InputError(where, name + " is empty");
-        throw InputError(where, name + " is not a number: " + quote_field(fields[i]));
+        if (field.empty()) throw InputError(where(), name() + " is empty");
+        throw InputError(where(), name() + " is not a number: " + quote_field(field));
       }
-      if (!std::isfinite(*v)) throw InputError(where, name + " is " + describe_nonfinite(*v) + " (not a finite number)");
-      values_[i] = *v;
-    }
+      if (!std::isfinite(*v)) throw InputError(where(), name() + " is " + describe_nonfinite(*v) + " (not a finite number)");
+      values_[i++] = *v;
+      return true;
+    });
 
     const std::size_t off = layout_->has_time ? 1 : 0;
     if (layout_->has_time) {
       const double t = values_[0];
       if (!data_.times.empty() && !(t > data_.times.back()))
-        throw InputError(where, "times must be strictly increasing: " + fmt_time(t) + " follows " +
+        throw InputError(where(), "times must be strictly increasing: " + fmt_time(t) + " follows " +
                                     fmt_time(data_.times.back()) + " (line " + std::to_string(data_.lines.back()) + ")");
       data_.times.push_back(t);
     }
 
-    Mat P = options_.format == DataFormat::Quaternion ? quaternion_point(off, where) : matrix_point(off);
-    if (named_) check_named_point(P, where, line_no);
-    else check_rotation(P, where, line_no);
+    Mat P = options_.format == DataFormat::Quaternion ? quaternion_point(off, line_no) : matrix_point(off);
+    if (named_) check_named_point(P, line_no);
+    else check_rotation(P, line_no);
     data_.points.push_back(std::move(P));
     data_.lines.push_back(line_no);
   }
@@ -464,59 +493,78 @@ class DataParser {
     return P;
   }
 
-  Mat quaternion_point(std::size_t off, const std::string& where) const {
+  Mat quaternion_point(std::size_t off, int line_no) const {
     const double w = values_[off], x = values_[off + 1], y = values_[off + 2], z = values_[off + 3];
     const double norm = std::sqrt(w * w + x * x + y * y + z * z);
     if (!(std::abs(norm - 1.0) <= kQuaternionNormTol))
-      throw InputError(where, "quaternion (w,x,y,z) has norm " + format_double(norm) + ", not 1 (tolerance " +
-                                  short_number(kQuaternionNormTol) + ")");
+      throw InputError(at_line(data_.source, line_no), "quaternion (w,x,y,z) has norm " + format_double(norm) +
+                                                           ", not 1 (tolerance " + short_number(kQuaternionNormTol) + ")");
     return quaternion_to_rotation(w / norm, x / norm, y / norm, z / norm);
   }
 
   /// SO(n) read from the row length: the rotation-specific messages.
-  void check_rotation(const Mat& R, const std::string& where, int line_no) const {
+  void check_rotation(const Mat& R, int line_no) const {
     const int n = layout_->rows;
-    const double orth = (R.transpose() * R - Mat::Identity(n, n)).norm();
-    if (!(orth <= kOrthogonalityTol))
-      throw InputError(where, "not a rotation matrix: |R^T R - I|_F = " + short_number(orth) + " exceeds " +
-                                  short_number(kOrthogonalityTol) +
-                                  " (write the data with 17 significant digits)");
-    const double det = R.determinant();
-    if (!(det > 0.0)) throw InputError(where, "det R = " + short_number(det) + ": a reflection, not a rotation");
+    // SO(3) first in fixed size (no allocation). It only passes a matrix the
+    // general expressions below pass too: its norm and determinant differ
+    // from theirs by rounding, far less than the margins taken here. Anything
+    // else goes to them, and the messages print their values.
+    bool passed = false;
+    if (n == 3) {
+      const Eigen::Matrix3d F = R;
+      passed = (F.transpose() * F - Eigen::Matrix3d::Identity()).norm() <= 0.5 * kOrthogonalityTol &&
+               F.determinant() > 0.5;
+    }
+    if (!passed) {
+      const double orth = (R.transpose() * R - Mat::Identity(n, n)).norm();
+      if (!(orth <= kOrthogonalityTol))
+        throw InputError(at_line(data_.source, line_no), "not a rotation matrix: |R^T R - I|_F = " +
+                                                             short_number(orth) + " exceeds " +
+                                                             short_number(kOrthogonalityTol) +
+                                                             " (write the data with 17 significant digits)");
+      const double det = R.determinant();
+      if (!(det > 0.0))
+        throw InputError(at_line(data_.source, line_no),
+                         "det R = " + short_number(det) + ": a reflection, not a rotation");
+    }
 
     // Consecutive points on each other's cut locus: the geodesic between
     // them, and so every geodesic-based interpolant, is not unique (ERRATA 14).
-    if (!data_.points.empty()) {
+    if (!data_.points.empty() && !below_quarter_turn(data_.points.back(), R)) {
       try {
         (void)data_.manifold->log(data_.points.back(), R);
       } catch (const CutLocusError&) {
-        throw InputError(where, "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
-                                    std::to_string(line_no) +
-                                    ") are on each other's cut locus: the rotation angle of R_k^T R_{k+1} is "
-                                    "within " + short_number(so::kCutLocusAngleTol) +
-                                    " of pi, so the geodesic between them is not unique");
+        throw InputError(at_line(data_.source, line_no),
+                         "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
+                             std::to_string(line_no) +
+                             ") are on each other's cut locus: the rotation angle of R_k^T R_{k+1} is "
+                             "within " + short_number(so::kCutLocusAngleTol) +
+                             " of pi, so the geodesic between them is not unique");
       }
     }
   }
 
   /// A named space: its own check_point and cut locus.
-  void check_named_point(const Mat& P, const std::string& where, int line_no) {
+  void check_named_point(const Mat& P, int line_no) {
     const std::string why = named_->check_point(P, kPointTol);
-    if (!why.empty()) throw InputError(where, "not a point of " + named_->name() + ": " + why);
-    if (!data_.points.empty()) {
+    if (!why.empty())
+      throw InputError(at_line(data_.source, line_no), "not a point of " + named_->name() + ": " + why);
+    if (!data_.points.empty() && !(data_.n > 0 && below_quarter_turn(data_.points.back(), P))) {
       try {
         (void)named_->log(data_.points.back(), P);
       } catch (const CutLocusError& e) {
-        throw InputError(where, "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
-                                    std::to_string(line_no) + ") are on each other's cut locus in " + named_->name() +
-                                    ", so the geodesic between them is not unique (" + e.what() + ")");
+        throw InputError(at_line(data_.source, line_no),
+                         "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
+                             std::to_string(line_no) + ") are on each other's cut locus in " + named_->name() +
+                             ", so the geodesic between them is not unique (" + e.what() + ")");
       } catch (const Error& e) {
         // Two points that each pass check_point but whose log the space
         // cannot compute (SPD(3) with entries of 1e17 next to entries of 1:
         // the whitened matrix is not numerically positive definite). Bad
         // input, reported as such, not an internal failure.
-        throw InputError(where, "the geodesic from the previous point (line " + std::to_string(data_.lines.back()) +
-                                    ") cannot be computed in " + named_->name() + ": " + e.what());
+        throw InputError(at_line(data_.source, line_no), "the geodesic from the previous point (line " +
+                                                             std::to_string(data_.lines.back()) + ") cannot be computed in " +
+                                                             named_->name() + ": " + e.what());
       }
     }
   }
