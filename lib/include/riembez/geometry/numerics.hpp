@@ -169,18 +169,33 @@ S cos_sq(const S& x2) {
 }
 
 namespace detail {
-/// sum_k sign^k (2k)! / (4^k (k!)^2 (2k+1)) s2^k: asin(s)/s (sign +1) or
-/// asinh(s)/s (sign -1). With 30 terms the truncation at s2 = 1/4 is below
-/// 0.25^30/61 ~ 1e-20.
-template <typename S>
-S arcsine_series(const S& s2, double sign) {
-  constexpr int terms = 30;
-  double coef[terms];
+/// The coefficients sign^k (2k)! / (4^k (k!)^2 (2k+1)) of arcsine_series.
+/// With 30 terms the truncation at s2 = 1/4 is below 0.25^30/61 ~ 1e-20.
+struct ArcsineCoefficients {
+  static constexpr int kTerms = 30;
+  double c[kTerms];
+};
+constexpr ArcsineCoefficients arcsine_coefficients(double sign) {
+  ArcsineCoefficients out{};
   double c = 1.0;  // (2k)! / (4^k (k!)^2)
-  for (int k = 0; k < terms; ++k) {
-    coef[k] = c / (2 * k + 1);
+  for (int k = 0; k < ArcsineCoefficients::kTerms; ++k) {
+    out.c[k] = c / (2 * k + 1);
     c *= sign * (2.0 * k + 1.0) / (2.0 * k + 2.0);
   }
+  return out;
+}
+// At compile time (IEEE arithmetic there too: the same doubles as computed
+// at run time), not in every call: the logs of SO(3) and S^3 call the
+// series in their inner loops.
+inline constexpr ArcsineCoefficients kArcsineCoefficients = arcsine_coefficients(1.0);
+inline constexpr ArcsineCoefficients kArcsinhCoefficients = arcsine_coefficients(-1.0);
+
+/// sum_k sign^k (2k)! / (4^k (k!)^2 (2k+1)) s2^k: asin(s)/s (sign +1) or
+/// asinh(s)/s (sign -1).
+template <typename S>
+S arcsine_series(const S& s2, double sign) {
+  const double* coef = (sign > 0 ? kArcsineCoefficients : kArcsinhCoefficients).c;
+  constexpr int terms = ArcsineCoefficients::kTerms;
   S acc = S(coef[terms - 1]);
   for (int k = terms - 2; k >= 0; --k) acc = acc * s2 + S(coef[k]);
   return acc;
