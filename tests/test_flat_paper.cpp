@@ -392,6 +392,28 @@ TEST(FlatPaperWindow, WeightsEqualTheFullRowInsideAndDecayOutside) {
   EXPECT_THROW((void)rf::msa_weights_window(10, 3, 0), MethodError);
 }
 
+// WeightWindows reuses one solve for the interior windows: every window,
+// interior or near an end, is bit for bit msa_weights_window's.
+TEST(FlatPaperWindow, CachedWindowsAreTheSolvedOnesBitForBit) {
+  for (int N : {3, 4, 9, 10, 11, 40, 200}) {
+    for (int h : {1, 2, 4, rf::kMsaWindowHalfWidth}) {
+      rf::WeightWindows windows(N, h);
+      for (int i = 1; i <= N - 1; ++i) {
+        const rf::WeightWindow want = rf::msa_weights_window(N, i, h);
+        const rf::WeightWindow& got = windows(i);
+        ASSERT_EQ(got.k_begin, want.k_begin) << "N=" << N << " h=" << h << " i=" << i;
+        ASSERT_EQ(got.weights.size(), want.weights.size()) << "N=" << N << " h=" << h << " i=" << i;
+        for (Eigen::Index j = 0; j < want.weights.size(); ++j)
+          ASSERT_EQ(got.weights(j), want.weights(j)) << "N=" << N << " h=" << h << " i=" << i << " j=" << j;
+      }
+    }
+  }
+  rf::WeightWindows bad(10, 4);
+  EXPECT_THROW((void)bad(0), MethodError);
+  rf::WeightWindows narrow(10, 0);
+  EXPECT_THROW((void)narrow(5), MethodError);
+}
+
 // ---------------------------------------------------------------------------
 // 4. ERRATA 4: the C1 optimum is C2 except at knots 1 and N-1, where
 // integration by parts gives beta''(1+) = 2 beta''(1-), beta''(N-1 -) = 2 beta''(N-1 +).

@@ -401,6 +401,81 @@ TEST(SaC1Local, StaysDefinedPastTheCutLocusAndMatchesTheFlatAnswer) {
   EXPECT_THROW((void)run("sa-c1-local", q), InputError);
 }
 
+// All knots at once (algorithm1_controls_local, what sa-c1-local runs) is
+// the knot-by-knot algorithm1_control_local: on SO(3), where each pair's log
+// is computed once in quaternions, to round-off, with the same far-pair
+// record; elsewhere bit for bit.
+TEST(SaC1Local, AllKnotsAtOnceEqualKnotByKnot) {
+  struct Case {
+    const char* space;
+    int N;
+    double sigma;
+    int h;
+  };
+  int cases = 0;
+  for (const Case c : {Case{"SO(3)", 3, 0.5, 32}, Case{"SO(3)", 4, 0.5, 1}, Case{"SO(3)", 40, 0.2, 32},
+                       Case{"SO(3)", 120, 0.5, 32}, Case{"SO(3)", 120, 1.5, 2}, Case{"SO(3)", 200, 0.8, 5},
+                       Case{"S^2", 80, 0.5, 32}, Case{"SPD(3)", 60, 0.3, 4}, Case{"SO(4)", 50, 0.4, 3}}) {
+    SCOPED_TRACE(std::string(c.space) + " N=" + std::to_string(c.N) + " h=" + std::to_string(c.h));
+    const ManifoldPtr M = make_manifold(c.space);
+    const std::vector<Mat> R = testing::random_walk(*M, c.N, c.sigma, 100 + cases, true);
+    paper::FarPairs far_each, far_all;
+    std::vector<Mat> each;
+    for (int i = 1; i <= c.N - 1; ++i) each.push_back(paper::algorithm1_control_local(*M, R, i, c.h, &far_each));
+    const std::vector<Mat> all = paper::algorithm1_controls_local(*M, R, c.h, &far_all);
+    ASSERT_EQ(all.size(), each.size());
+    const bool so3 = std::string(c.space) == "SO(3)";
+    for (std::size_t j = 0; j < all.size(); ++j) {
+      if (so3) {
+        EXPECT_LE((all[j] - each[j]).norm(), 1e-13 * each[j].norm()) << "Z_" << j + 1 << "^-";
+      } else {
+        EXPECT_EQ(all[j], each[j]) << "Z_" << j + 1 << "^-";
+      }
+    }
+    EXPECT_EQ(far_all.solves, far_each.solves);
+    EXPECT_EQ(far_all.pairs, far_each.pairs);
+    EXPECT_NEAR(far_all.max_distance, far_each.max_distance, 1e-13);
+    EXPECT_EQ(far_all.note(c.N - 1), far_each.note(c.N - 1));
+    ++cases;
+  }
+  EXPECT_GT(cases, 0);
+}
+
+// Pairs near a half turn apart take the knot-by-knot log: a pair exactly pi
+// apart is the same CutLocusError naming the same points, and pairs just
+// inside pi (within and beyond the 0.02 where the quaternion log is left)
+// give the same controls to round-off.
+TEST(SaC1Local, AllKnotsAtOnceNearTheCutLocus) {
+  auto M = make_special_orthogonal(3);
+  const auto about_z = [](double a) { return so::exp_skew(so::hat3(0.0, 0.0, a)); };
+  for (double gap : {0.0, 1e-3, 0.015, 0.03}) {
+    SCOPED_TRACE("gap " + std::to_string(gap));
+    // Rotations about z by 0, 1, 2, pi - gap, 4, 4.5: R_0 and R_3 are
+    // pi - gap apart, first met at knot 3.
+    std::vector<Mat> R;
+    for (double a : {0.0, 1.0, 2.0, so::kPi - gap, 4.0, 4.5}) R.push_back(about_z(a));
+    std::string each_error, all_error;
+    std::vector<Mat> each, all;
+    try {
+      for (int i = 1; i <= 4; ++i) each.push_back(paper::algorithm1_control_local(*M, R, i, 32));
+    } catch (const CutLocusError& e) {
+      each_error = e.what();
+    }
+    try {
+      all = paper::algorithm1_controls_local(*M, R, 32);
+    } catch (const CutLocusError& e) {
+      all_error = e.what();
+    }
+    EXPECT_EQ(all_error, each_error);
+    if (gap == 0.0) {
+      EXPECT_NE(all_error.find("data points 3 and 0"), std::string::npos) << all_error;
+      continue;
+    }
+    ASSERT_EQ(all.size(), each.size());
+    for (std::size_t j = 0; j < all.size(); ++j) EXPECT_LE((all[j] - each[j]).norm(), 1e-12) << "Z_" << j + 1 << "^-";
+  }
+}
+
 TEST(SaC1, FarApartDataIsACutLocusErrorNamingThePoints) {
   auto M = make_special_orthogonal(3);
   InterpolationProblem p;

@@ -328,6 +328,21 @@ WeightWindow msa_weights_window(int N, int i, int half_width) {
   return out;
 }
 
+const WeightWindow& WeightWindows::operator()(int i) {
+  // Interior as msa_bands_A and msa_C_row define it: rows 1 and 2 differ in
+  // A's bands and C's p_{r-1} entry, row N-1 in C's p_r and p_{r+1} entries.
+  if (i - h_ >= 3 && i + h_ <= N_ - 2) {
+    if (!have_interior_) {
+      interior_ = msa_weights_window(N_, i, h_);
+      have_interior_ = true;
+    }
+    interior_.k_begin = i - h_ - 1;
+    return interior_;
+  }
+  edge_ = msa_weights_window(N_, i, h_);
+  return edge_;
+}
+
 double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus) {
   const int N = check_P(P, "composite_energy");
   check_controls(Bminus, N, P.cols(), "Bminus", "composite_energy");

@@ -5,6 +5,9 @@
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/quaternion.hpp"
+#include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/methods/flat_paper.hpp"
 
 namespace riembez::paper {
@@ -144,6 +147,18 @@ std::pair<Mat, Mat> recursion_vectors(const Manifold& M, VectorReading reading, 
 }
 
 namespace {
+/// The pair (R_i, R_k) at distance d added to `far` when d exceeds pi/2.
+void note_distance(FarPairs& far, int i, int k, double d, bool& this_solve_far) {
+  if (!(d > FarPairs::kDistance)) return;
+  ++far.pairs;
+  this_solve_far = true;
+  if (d > far.max_distance) {
+    far.max_distance = d;
+    far.max_i = i;
+    far.max_k = k;
+  }
+}
+
 /// Log_{R_i} R_k in the frame at R_i (data_log), its length added to `far`
 /// when it exceeds pi/2: the length of the principal log is the distance.
 Mat solve_term(const Manifold& M, const std::vector<Mat>& R, int i, int k, const char* who, FarPairs* far,
@@ -151,15 +166,7 @@ Mat solve_term(const Manifold& M, const std::vector<Mat>& R, int i, int k, const
   if (!far) return data_log(M, R, i, k, who);
   double d = 0.0;
   const Mat v = data_log(M, R, i, k, who, &d);
-  if (d > FarPairs::kDistance) {
-    ++far->pairs;
-    this_solve_far = true;
-    if (d > far->max_distance) {
-      far->max_distance = d;
-      far->max_i = i;
-      far->max_k = k;
-    }
-  }
+  note_distance(*far, i, k, d, this_solve_far);
   return v;
 }
 }  // namespace
@@ -187,9 +194,10 @@ Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarP
   return M.exp(R[i], from_frame(M, R[i], y));
 }
 
-Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width, FarPairs* far) {
-  const int N = static_cast<int>(R.size()) - 1;
-  const flat::WeightWindow win = flat::msa_weights_window(N, i, half_width);
+namespace {
+/// Algorithm 1 at knot i with the weights of `win`.
+Mat windowed_control(const Manifold& M, const std::vector<Mat>& R, int i, const flat::WeightWindow& win,
+                     FarPairs* far) {
   Mat y = Mat::Zero(R[i].rows(), R[i].cols());
   bool this_solve_far = false;
   for (Eigen::Index j = 0; j < win.weights.size(); ++j) {
@@ -199,6 +207,109 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
   }
   if (this_solve_far) ++far->solves;
   return M.exp(R[i], from_frame(M, R[i], y));
+}
+
+/// algorithm1_controls_local on SO(3). In the algebra Log_{R_i} R_k is
+/// hat(w_ik), w_ik the rotation vector of R_i^T R_k: 2 log(d) for the unit
+/// quaternion d = q_i* q_k taken with d.w >= 0 (the principal log: angles in
+/// [0, pi]). q_k* q_i is the conjugate of d, to the bit (the same products,
+/// summed in the same order, negated), so w_ki = -w_ik: each pair is
+/// computed once, in the row of the earlier point, and the later knot reads
+/// it negated. Row a holds w_{a,a+d}, d = 1..h+1; knot i reads rows
+/// i-h-1..i, so h + 2 rows (and the quaternions of h + 2 points) are kept.
+/// A pair within 0.02 of pi (d.w < sin 0.01 ~ 0.01), where the log is
+/// ill-conditioned and the cut locus near, is taken from data_log when a
+/// knot uses it: that log, its cut-locus test and its error are the
+/// knot-by-knot path's.
+class So3WindowedControls {
+ public:
+  So3WindowedControls(const Manifold& M, const std::vector<Mat>& R, int half_width, FarPairs* far)
+      : M_(M), R_(R), N_(static_cast<int>(R.size()) - 1), h_(half_width), far_(far), windows_(N_, half_width),
+        q_(static_cast<std::size_t>(h_ + 2)), rows_(static_cast<std::size_t>(h_ + 2) * (h_ + 1)) {}
+
+  std::vector<Mat> run() {
+    std::vector<Mat> Z;
+    Z.reserve(static_cast<std::size_t>(N_ - 1));
+    for (int b = 0; b <= std::min(N_, h_ + 1); ++b) quaternion(b) = quat::from_rotation(R_[b]);
+    fill_row(0);
+    for (int i = 1; i <= N_ - 1; ++i) {
+      if (i + h_ + 1 <= N_) quaternion(i + h_ + 1) = quat::from_rotation(R_[i + h_ + 1]);
+      fill_row(i);
+      Z.push_back(control(i));
+    }
+    return Z;
+  }
+
+ private:
+  struct PairLog {
+    Eigen::Vector3d w;  ///< w_{a,b} (unused when near_pi)
+    double length = 0;  ///< |Log_{R_a} R_b| = sqrt(2) |w| (the Frobenius metric)
+    bool near_pi = false;
+  };
+  static constexpr double kNearPiCosHalf = 0.01;
+
+  quat::Quaternion<double>& quaternion(int b) { return q_[static_cast<std::size_t>(b % (h_ + 2))]; }
+  PairLog& pair(int a, int d) { return rows_[static_cast<std::size_t>(a % (h_ + 2)) * (h_ + 1) + (d - 1)]; }
+
+  void fill_row(int a) {
+    for (int d = 1; d <= h_ + 1 && a + d <= N_; ++d) {
+      quat::Quaternion<double> rel = conj(quaternion(a)) * quaternion(a + d);
+      if (rel.w < 0.0) rel = -rel;
+      PairLog& p = pair(a, d);
+      p.near_pi = rel.w < kNearPiCosHalf;
+      if (p.near_pi) continue;
+      p.w = 2.0 * quat::log_unit(rel);
+      p.length = std::sqrt(2.0 * p.w.squaredNorm());
+    }
+  }
+
+  Mat control(int i) {
+    const flat::WeightWindow& win = windows_(i);
+    Eigen::Vector3d y = Eigen::Vector3d::Zero();
+    bool this_solve_far = false;
+    for (Eigen::Index j = 0; j < win.weights.size(); ++j) {
+      const int k = win.k_begin + static_cast<int>(j);
+      if (k == i || win.weights(j) == 0.0) continue;
+      const PairLog& p = k > i ? pair(i, k - i) : pair(k, i - k);
+      Eigen::Vector3d w;
+      double length = p.length;
+      if (p.near_pi) {
+        w = so::vee(so::Mat3<double>(data_log(M_, R_, i, k, "sa-c1-local", &length)));
+      } else {
+        w = k > i ? p.w : Eigen::Vector3d(-p.w);
+      }
+      if (far_) note_distance(*far_, i, k, length, this_solve_far);
+      y += win.weights(j) * w;
+    }
+    if (this_solve_far) ++far_->solves;
+    return R_[i] * so::exp3(y);
+  }
+
+  const Manifold& M_;
+  const std::vector<Mat>& R_;
+  int N_, h_;
+  FarPairs* far_;
+  flat::WeightWindows windows_;
+  std::vector<quat::Quaternion<double>> q_;
+  std::vector<PairLog> rows_;
+};
+}  // namespace
+
+Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width, FarPairs* far) {
+  const int N = static_cast<int>(R.size()) - 1;
+  return windowed_control(M, R, i, flat::msa_weights_window(N, i, half_width), far);
+}
+
+std::vector<Mat> algorithm1_controls_local(const Manifold& M, const std::vector<Mat>& R, int half_width,
+                                           FarPairs* far) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (M.is<SpecialOrthogonal>() && M.rows() == 3 && N >= 3 && half_width >= 1)
+    return So3WindowedControls(M, R, half_width, far).run();
+  std::vector<Mat> Z;
+  Z.reserve(static_cast<std::size_t>(std::max(N - 1, 0)));
+  flat::WeightWindows windows(N, half_width);
+  for (int i = 1; i <= N - 1; ++i) Z.push_back(windowed_control(M, R, i, windows(i), far));
+  return Z;
 }
 
 }  // namespace riembez::paper

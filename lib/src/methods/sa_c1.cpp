@@ -49,9 +49,11 @@ class SaC1 : public Method {
     }
     std::vector<Mat> Zminus;
     paper::FarPairs far;
-    for (int i = 1; i <= N - 1; ++i)
-      Zminus.push_back(local_ ? paper::algorithm1_control_local(M, p.points, i, h, &far)
-                              : paper::algorithm1_control(M, p.points, i, &far));
+    if (local_) {
+      Zminus = paper::algorithm1_controls_local(M, p.points, h, &far);
+    } else {
+      for (int i = 1; i <= N - 1; ++i) Zminus.push_back(paper::algorithm1_control(M, p.points, i, &far));
+    }
     std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus);
     Solution s;
     paper::fill_solution(s, p, p.points, std::move(Zminus), std::move(Zplus));

@@ -103,6 +103,24 @@ struct WeightWindow {
 };
 WeightWindow msa_weights_window(int N, int i, int half_width);
 
+/// msa_weights_window(N, i, half_width) for many rows i of one N. A window
+/// whose rows i-h..i+h are all interior (3..N-2) meets the same bands
+/// [9 36 9] and C rows (18, 36, 0) wherever it lies, so its weights do not
+/// depend on i: they are solved once and reused (only k_begin moves), bit for
+/// bit what msa_weights_window returns. The windows near the ends are solved
+/// each time.
+class WeightWindows {
+ public:
+  WeightWindows(int N, int half_width) : N_(N), h_(half_width) {}
+  /// Valid until the next call.
+  const WeightWindow& operator()(int i);
+
+ private:
+  int N_, h_;
+  WeightWindow interior_, edge_;
+  bool have_interior_ = false;
+};
+
 /// The half width at which the neglected weights fall below 1e-17 of the
 /// largest (rho^32 = 5e-19; 2h + 3 points enter each tangent space).
 inline constexpr int kMsaWindowHalfWidth = 32;
