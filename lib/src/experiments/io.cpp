@@ -321,6 +321,7 @@ class DataParser {
   // The messages' "file:line" is built only when one is thrown: a data file
   // has up to millions of lines and nearly all are fine.
   void line(std::string_view raw, int line_no) {
+    bytes_seen_ += raw.size() + 1;
     if (line_no == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3);  // UTF-8 BOM (spreadsheet exports)
     const std::string_view text = trim(raw);
     if (text.empty()) return;
@@ -362,6 +363,7 @@ class DataParser {
       return true;
     });
 
+    if (data_.points.size() == data_.points.capacity()) reserve_more();
     const std::size_t off = layout_->has_time ? 1 : 0;
     if (layout_->has_time) {
       const double t = values_[0];
@@ -421,6 +423,7 @@ class DataParser {
                          "the last knot t0 + N dt = " + fmt_time(data.t0) + " + " + std::to_string(N) + " * " +
                              fmt_time(data.dt) + " overflows a double");
       data.times.clear();
+      data.times.reserve(static_cast<std::size_t>(N) + 1);
       for (int i = 0; i <= N; ++i) data.times.push_back(data.t0 + data.dt * i);
     }
     // The methods locate t in [t0 + i dt, t0 + (i + 1) dt]: every knot must
@@ -429,8 +432,16 @@ class DataParser {
       if (!(data.t0 + data.dt * i > data.t0 + data.dt * (i - 1)))
         throw InputError(source, "the knots t0 + i dt are not distinct doubles (t0 = " + fmt_time(data.t0) +
                                      ", dt = " + fmt_time(data.dt) + ": dt is below the rounding of the times)");
+    if (data.points.capacity() > 2 * data.points.size()) {  // an estimate far over (see reserve_more)
+      data.points.shrink_to_fit();
+      data.times.shrink_to_fit();
+      data.lines.shrink_to_fit();
+    }
     return std::move(data_);
   }
+
+  /// The size of the whole input, when known (a regular file, a string).
+  void expect_bytes(std::uint64_t bytes) { expected_bytes_ = bytes; }
 
  private:
   Layout make_layout(std::size_t k, const std::string& where) {
@@ -478,6 +489,26 @@ class DataParser {
     L.rows = L.cols = static_cast<int>(n);
     set_manifold(make_special_orthogonal(L.rows));
     return L;
+  }
+
+  /// Room for more points. Doubling would copy the vectors some twenty
+  /// times for 10^6 points, each time into fresh memory (a third of the
+  /// reading time); with the input's size known, the number of points is
+  /// estimated from the bytes per point so far, once a sample of lines has
+  /// been read, with a margin. Later lines longer than the sample's cost a
+  /// step of at least a quarter more; shorter ones over-reserve, which
+  /// finish() trims back once over twice.
+  void reserve_more() {
+    const std::size_t n = data_.points.size();
+    std::size_t want = 2 * n + 1;
+    if (expected_bytes_ > 0 && n >= 1024) {
+      const double estimate = 1.02 * static_cast<double>(expected_bytes_) * static_cast<double>(n) /
+                              static_cast<double>(bytes_seen_);
+      want = std::max(n + n / 4 + 1, static_cast<std::size_t>(estimate) + 64);
+    }
+    data_.points.reserve(want);
+    data_.lines.reserve(want);
+    if (layout_->has_time) data_.times.reserve(want);
   }
 
   void set_manifold(ManifoldPtr M) {
@@ -575,6 +606,7 @@ class DataParser {
   std::optional<Layout> layout_;
   std::vector<double> values_;
   bool seen_first_line_ = false;
+  std::uint64_t expected_bytes_ = 0, bytes_seen_ = 0;
 };
 
 /// What kind of file a stat() says, for messages.
@@ -621,6 +653,7 @@ DataSet read_data_csv(const std::string& path, const DataReadOptions& options) {
     throw InputError(source, "the file has " + std::to_string(st.st_size) + " bytes, more than the input cap of " +
                                  std::to_string(cap) + " (--max-input-bytes raises it)");
 
+  if (S_ISREG(st.st_mode)) parser.expect_bytes(static_cast<std::uint64_t>(st.st_size));
   LineSplitter lines(source, [&](std::string_view l, int no) { parser.line(l, no); });
   std::vector<char> buf(std::size_t{1} << 16);
   std::uint64_t total = 0;
@@ -647,6 +680,7 @@ DataSet read_data_csv(const std::string& path, const DataReadOptions& options) {
 
 DataSet parse_data_csv(const std::string& text, const std::string& source, const DataReadOptions& options) {
   DataParser parser(source, options);
+  parser.expect_bytes(text.size());
   LineSplitter lines(source, [&](std::string_view l, int no) { parser.line(l, no); });
   lines.feed(text);
   lines.finish();
