@@ -8,17 +8,27 @@
 //                             the N = kEvalN curve, chunks of 4096 (items =
 //                             points: ns per point)
 //   BM_EvaluateOne/<method>   evaluate(t) one call per time (the same times)
+//   BM_ReadCsv/N              io::read_data_csv of the N + 1 points written
+//                             as a data CSV (t,m11..m33, 17 digits; the
+//                             format `riembez interpolate --input` reads) to
+//                             a temporary file once (seconds per read; freeing
+//                             the DataSet is not timed)
 //
 // Data: R_0 = I, steps of sigma = 0.5 (Frobenius, 0.354 rad), seed 1, t_k = k.
 // With RIEMBEZ_BENCH_DATA=FILE the N = kEvalN data are also written to FILE
 // (t,m11..m33, 17 digits) for the scipy script.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,6 +43,7 @@ using namespace riembez;
 constexpr int kEvalN = 20000;
 constexpr int kEvalTimes = 1000000;
 constexpr double kSigma = 0.5;
+constexpr int kReadN = 1000000;
 
 const InterpolationProblem& problem(int N) {
   static std::map<int, InterpolationProblem> cache;
@@ -47,6 +58,49 @@ const InterpolationProblem& problem(int N) {
     it = cache.emplace(N, std::move(p)).first;
   }
   return it->second;
+}
+
+/// The data as a data CSV: header t,m11..m33, then t_k and R_k row-major.
+void write_data_csv(const std::string& path, const InterpolationProblem& p) {
+  std::ofstream out(path);
+  out << "t,m11,m12,m13,m21,m22,m23,m31,m32,m33\n";
+  std::string row;
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
+    row = io::format_double(p.t0 + p.dt * static_cast<double>(k));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) row += ',' + io::format_double(p.points[k](i, j));
+    out << row << '\n';
+  }
+  if (!out.flush()) throw std::runtime_error("bench_riembez: cannot write " + path);
+}
+
+/// A data CSV of N + 1 points in the temporary directory, removed at exit.
+class TempDataCsv {
+ public:
+  explicit TempDataCsv(int N)
+      : path_((std::filesystem::temp_directory_path() /
+               ("riembez-bench-read-" + std::to_string(::getpid()) + ".csv"))
+                  .string()) {
+    write_data_csv(path_, problem(N));
+  }
+  ~TempDataCsv() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+void BM_ReadCsv(benchmark::State& state) {
+  static const TempDataCsv file(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    io::DataSet d = io::read_data_csv(file.path());
+    benchmark::DoNotOptimize(d.points.data());
+    state.PauseTiming();
+    d = io::DataSet();
+    state.ResumeTiming();
+  }
+  state.counters["N"] = static_cast<double>(state.range(0));
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(file.path()));
 }
 
 void BM_Construct(benchmark::State& state, const std::string& method) {
@@ -114,20 +168,16 @@ void register_all() {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   }
+  benchmark::RegisterBenchmark("BM_ReadCsv", BM_ReadCsv)
+      ->Arg(kReadN)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(3)
+      ->UseRealTime();
 }
 
 void write_data_for_scipy() {
   const char* path = std::getenv("RIEMBEZ_BENCH_DATA");
-  if (!path) return;
-  const InterpolationProblem& p = problem(kEvalN);
-  std::ofstream out(path);
-  out << "t,m11,m12,m13,m21,m22,m23,m31,m32,m33\n";
-  for (std::size_t k = 0; k < p.points.size(); ++k) {
-    out << io::format_double(p.t0 + p.dt * static_cast<double>(k));
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) out << ',' << io::format_double(p.points[k](i, j));
-    out << '\n';
-  }
+  if (path) write_data_csv(path, problem(kEvalN));
 }
 
 }  // namespace

@@ -4,11 +4,12 @@ line of bench_scipy.py and the JSON lines of bench_memory, measured in the
 same run) into OUT/bench.csv, OUT/bench.md (the table the README shows) and
 OUT/construct.png.
 
-bench.csv: kind (construct | evaluate | evaluate_one | fit | memory), method,
-N, value, unit, speedup_vs_scipy (scipy's time / ours; > 1: ours is faster),
-target (the issue-6 target: a speed-up, or for memory the MiB limit), machine.
-evaluate is evaluate_batch (sorted times, chunks of 4096), evaluate_one one
-evaluate(t) call per time."""
+bench.csv: kind (construct | evaluate | evaluate_one | fit | memory | read),
+method, N, value, unit, speedup_vs_scipy (scipy's time / ours; > 1: ours is
+faster), target (the issue-6 target: a speed-up, for memory the MiB limit, for
+read the limit in seconds), machine. evaluate is evaluate_batch (sorted times,
+chunks of 4096), evaluate_one one evaluate(t) call per time, read
+io::read_data_csv of an N-point SO(3) data CSV (BM_ReadCsv)."""
 import argparse
 import json
 import os
@@ -21,7 +22,10 @@ from plotstyle import plt  # noqa: E402
 
 # issue 6: same-run speed-ups over scipy's RotationSpline at N = 2e4
 TARGETS = {("construct", "rotation-spline"): 20.0, ("evaluate", "rotation-spline"): 10.0,
-           ("construct", "sa-c2-exact"): 1.0, ("evaluate", "sa-c1-local"): 4.0, ("evaluate", "sa-c2-exact"): 4.0}
+           ("construct", "sa-c2-exact"): 1.0, ("construct", "sa-c1-local"): 1.0, ("evaluate", "sa-c1-local"): 4.0,
+           ("evaluate", "sa-c2-exact"): 4.0}
+READ_LIMIT_S = 1.0  # reading the data CSV at N = 10^6 SO(3) points
+UNIT_S = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}
 
 
 def main(argv=None):
@@ -42,16 +46,21 @@ def main(argv=None):
     model = ps.cpu_model()
     machine = (f"{model + ', ' if model else ''}{gb['context'].get('num_cpus', '?')} x "
                f"{gb['context'].get('mhz_per_cpu', '?')} MHz, host {platform.node()}")
-    rows, construct = [], {}
+    rows, construct, reads = [], {}, []
     for b in gb["benchmarks"]:
         parts = b["name"].split("/")
-        kind = {"BM_Construct": "construct", "BM_Evaluate": "evaluate", "BM_EvaluateOne": "evaluate_one"}.get(parts[0])
+        kind = {"BM_Construct": "construct", "BM_Evaluate": "evaluate", "BM_EvaluateOne": "evaluate_one",
+                "BM_ReadCsv": "read"}.get(parts[0])
         if kind is None:
             raise SystemExit(f"bench_report.py: unknown benchmark {b['name']}")
-        method = parts[1]
+        method = "read_data_csv" if kind == "read" else parts[1]
         N = int(b.get("N", 0))
-        if kind == "construct":
-            secs = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
+        if kind == "read":
+            secs = b["real_time"] * UNIT_S[b["time_unit"]]
+            reads.append((N, secs, b.get("bytes")))
+            rows.append(("read", method, N, secs, "s", None))
+        elif kind == "construct":
+            secs = b["real_time"] * UNIT_S[b["time_unit"]]
             construct.setdefault(method, []).append((N, secs))
             speed = sp["construct_s"] / secs if N == sp["N"] else None
             rows.append(("construct", method, N, secs, "s", speed))
@@ -73,6 +82,8 @@ def main(argv=None):
         t = TARGETS.get((kind, method)) if N == sp["N"] else None
         if kind == "memory":
             t = 1024.0
+        if kind == "read":
+            t = READ_LIMIT_S
         lines.append(",".join([kind, method, str(N), f"{v:.6g}", unit, "" if speed is None else f"{speed:.3g}",
                                "" if t is None else f"{t:g}", f'"{machine}"']))
     ps.write_text_atomic(os.path.join(args.out, "bench.csv"), "\n".join(lines) + "\n")
@@ -91,6 +102,10 @@ def main(argv=None):
     md += ["", "Fitted exponents of build time in N (range): " + ", ".join(
         f"`{m}` {v:.2f} ({fit_range[m][0]:g}..{fit_range[m][1]:g})"
         for k, m, _, v, _, _ in rows if k == "fit" and v is not None) + "."]
+    for N, secs, size in reads:
+        md += ["", f"Reading the data CSV (`riembez interpolate --input`: a time and the 9 entries of R_k per line, "
+               f"17 digits) of N = {N:g} SO(3) points{f', {size / 2**20:.0f} MiB' if size else ''}: {secs:.3g} s "
+               f"(limit {READ_LIMIT_S:g} s; `io::read_data_csv`, every check included)."]
     if memory:
         md += ["", f"Build and evaluate at N = {memory[0]['N']:g} ({memory[0]['evals']:g} evaluations, one process each; "
                "peak RSS of the whole process, data included; limit 1024 MiB):", "",

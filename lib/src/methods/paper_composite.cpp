@@ -230,10 +230,10 @@ class So3WindowedControls {
   std::vector<Mat> run() {
     std::vector<Mat> Z;
     Z.reserve(static_cast<std::size_t>(N_ - 1));
-    for (int b = 0; b <= std::min(N_, h_ + 1); ++b) quaternion(b) = quat::from_rotation(R_[b]);
+    for (int b = 0; b <= std::min(N_, h_ + 1); ++b) q_[slot(b)] = quat::from_rotation(R_[b]);
     fill_row(0);
     for (int i = 1; i <= N_ - 1; ++i) {
-      if (i + h_ + 1 <= N_) quaternion(i + h_ + 1) = quat::from_rotation(R_[i + h_ + 1]);
+      if (i + h_ + 1 <= N_) q_[slot(i + h_ + 1)] = quat::from_rotation(R_[i + h_ + 1]);
       fill_row(i);
       Z.push_back(control(i));
     }
@@ -248,14 +248,21 @@ class So3WindowedControls {
   };
   static constexpr double kNearPiCosHalf = 0.01;
 
-  quat::Quaternion<double>& quaternion(int b) { return q_[static_cast<std::size_t>(b % (h_ + 2))]; }
-  PairLog& pair(int a, int d) { return rows_[static_cast<std::size_t>(a % (h_ + 2)) * (h_ + 1) + (d - 1)]; }
+  // The ring slot of point (or row) a; the loops step slots by next_slot
+  // rather than dividing for every pair.
+  std::size_t slot(int a) const { return static_cast<std::size_t>(a % (h_ + 2)); }
+  std::size_t next_slot(std::size_t s) const { return s + 1 == q_.size() ? 0 : s + 1; }
+  PairLog* row(std::size_t s) { return rows_.data() + s * static_cast<std::size_t>(h_ + 1); }
 
   void fill_row(int a) {
+    const quat::Quaternion<double> qa_conj = conj(q_[slot(a)]);
+    PairLog* out = row(slot(a));
+    std::size_t sb = slot(a);
     for (int d = 1; d <= h_ + 1 && a + d <= N_; ++d) {
-      quat::Quaternion<double> rel = conj(quaternion(a)) * quaternion(a + d);
+      sb = next_slot(sb);
+      quat::Quaternion<double> rel = qa_conj * q_[sb];
       if (rel.w < 0.0) rel = -rel;
-      PairLog& p = pair(a, d);
+      PairLog& p = out[d - 1];
       p.near_pi = rel.w < kNearPiCosHalf;
       if (p.near_pi) continue;
       p.w = 2.0 * quat::log_unit(rel);
@@ -267,10 +274,14 @@ class So3WindowedControls {
     const flat::WeightWindow& win = windows_(i);
     Eigen::Vector3d y = Eigen::Vector3d::Zero();
     bool this_solve_far = false;
+    const PairLog* row_i = row(slot(i));
+    std::size_t sk = slot(win.k_begin);  // the row of k while k < i
     for (Eigen::Index j = 0; j < win.weights.size(); ++j) {
       const int k = win.k_begin + static_cast<int>(j);
+      const PairLog* row_k = row(sk);
+      if (k < i) sk = next_slot(sk);
       if (k == i || win.weights(j) == 0.0) continue;
-      const PairLog& p = k > i ? pair(i, k - i) : pair(k, i - k);
+      const PairLog& p = k > i ? row_i[k - i - 1] : row_k[i - k - 1];
       Eigen::Vector3d w;
       double length = p.length;
       if (p.near_pi) {
