@@ -403,8 +403,9 @@ TEST(SaC1Local, StaysDefinedPastTheCutLocusAndMatchesTheFlatAnswer) {
 
 // All knots at once (algorithm1_controls_local, what sa-c1-local runs) is
 // the knot-by-knot algorithm1_control_local: on SO(3), where each pair's log
-// is computed once in quaternions, to round-off, with the same far-pair
-// record; elsewhere bit for bit.
+// is computed once in quaternions (half widths up to 128; wider ones go knot
+// by knot), to round-off, with the same far-pair record; elsewhere bit for
+// bit.
 TEST(SaC1Local, AllKnotsAtOnceEqualKnotByKnot) {
   struct Case {
     const char* space;
@@ -415,6 +416,7 @@ TEST(SaC1Local, AllKnotsAtOnceEqualKnotByKnot) {
   int cases = 0;
   for (const Case c : {Case{"SO(3)", 3, 0.5, 32}, Case{"SO(3)", 4, 0.5, 1}, Case{"SO(3)", 40, 0.2, 32},
                        Case{"SO(3)", 120, 0.5, 32}, Case{"SO(3)", 120, 1.5, 2}, Case{"SO(3)", 200, 0.8, 5},
+                       Case{"SO(3)", 300, 0.3, 128}, Case{"SO(3)", 300, 0.3, 200},
                        Case{"S^2", 80, 0.5, 32}, Case{"SPD(3)", 60, 0.3, 4}, Case{"SO(4)", 50, 0.4, 3}}) {
     SCOPED_TRACE(std::string(c.space) + " N=" + std::to_string(c.N) + " h=" + std::to_string(c.h));
     const ManifoldPtr M = make_manifold(c.space);

@@ -223,6 +223,10 @@ Mat windowed_control(const Manifold& M, const std::vector<Mat>& R, int i, const 
 /// knot-by-knot path's.
 class So3WindowedControls {
  public:
+  /// The pair store grows like h^2 (40 bytes a pair): wider windows take
+  /// the knot-by-knot path, whose memory is O(h).
+  static constexpr int kMaxHalfWidth = 128;
+
   So3WindowedControls(const Manifold& M, const std::vector<Mat>& R, int half_width, FarPairs* far)
       : M_(M), R_(R), N_(static_cast<int>(R.size()) - 1), h_(half_width), far_(far), windows_(N_, half_width),
         q_(static_cast<std::size_t>(h_ + 2)), rows_(static_cast<std::size_t>(h_ + 2) * (h_ + 1)) {}
@@ -314,7 +318,8 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
 std::vector<Mat> algorithm1_controls_local(const Manifold& M, const std::vector<Mat>& R, int half_width,
                                            FarPairs* far) {
   const int N = static_cast<int>(R.size()) - 1;
-  if (M.is<SpecialOrthogonal>() && M.rows() == 3 && N >= 3 && half_width >= 1)
+  if (M.is<SpecialOrthogonal>() && M.rows() == 3 && N >= 3 && half_width >= 1 &&
+      half_width <= So3WindowedControls::kMaxHalfWidth)
     return So3WindowedControls(M, R, half_width, far).run();
   std::vector<Mat> Z;
   Z.reserve(static_cast<std::size_t>(std::max(N - 1, 0)));
