@@ -13,7 +13,9 @@
 // sa-c1-local (issue 6): the same curve, with each tangent-space sum
 // restricted to the data points whose weight is not negligible
 // (flat::msa_weights_window): O(N) logs in all, and far points never enter
-// a tangent space, so it stays defined where sa-c1 meets the cut locus.
+// a tangent space, so it stays defined where sa-c1 meets the cut locus. All
+// knots are built in one pass (paper::algorithm1_controls_local), which on
+// SO(3) computes each pair's log once.
 #include "riembez/core/error.hpp"
 #include "riembez/methods/builtin.hpp"
 #include "riembez/methods/flat_paper.hpp"

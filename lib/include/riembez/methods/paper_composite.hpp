@@ -108,8 +108,9 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
 
 /// algorithm1_control_local at every knot, Z_1^- .. Z_{N-1}^- in order, with
 /// the work the knots share done once: the interior windows' weights
-/// (flat::WeightWindows) and, on SO(3), the log of each pair of points
-/// (Log_{R_k} R_i is -Log_{R_i} R_k in the algebra), in unit quaternions.
+/// (flat::WeightWindows) and, on SO(3) with half widths up to 128, the log
+/// of each pair of points (Log_{R_k} R_i is -Log_{R_i} R_k in the algebra),
+/// in unit quaternions.
 /// Equal to the knot-by-knot calls to round-off; the same pair is named if
 /// one is on the cut locus, and `far` is kept the same way.
 std::vector<Mat> algorithm1_controls_local(const Manifold& M, const std::vector<Mat>& R, int half_width,
