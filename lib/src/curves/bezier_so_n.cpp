@@ -62,11 +62,10 @@
 #include "bezier_so_n.hpp"
 
 #include <cmath>
-#include <complex>
 #include <cstdint>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/so_n.hpp"
@@ -74,11 +73,36 @@
 namespace riembez::detail {
 namespace {
 
-using Cplx = std::complex<double>;
 template <int N>
 using MatN = Eigen::Matrix<double, N, N>;
+
+/// A complex number with trivial default construction: std::complex (and
+/// Eigen matrices of it) zero-fill on construction, which at a dozen
+/// matrices and four tables per geodesic step cost more than the
+/// arithmetic; only elementwise arithmetic is needed here.
+struct Cx {
+  double re, im;
+  Cx() = default;
+  constexpr Cx(double r, double i = 0.0) : re(r), im(i) {}  // NOLINT: implicit from a real
+};
+inline Cx operator+(Cx a, Cx b) { return {a.re + b.re, a.im + b.im}; }
+inline Cx operator-(Cx a, Cx b) { return {a.re - b.re, a.im - b.im}; }
+inline Cx operator*(Cx a, Cx b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
+inline Cx operator*(double s, Cx a) { return {s * a.re, s * a.im}; }
+inline Cx operator*(Cx a, double s) { return {s * a.re, s * a.im}; }
+inline Cx operator/(Cx a, double s) { return {a.re / s, a.im / s}; }
+inline Cx& operator+=(Cx& a, Cx b) { return a = a + b; }
+inline Cx conj(Cx a) { return {a.re, -a.im}; }
+/// i x z.
+inline Cx times_i(double x, Cx z) { return {-x * z.im, x * z.re}; }
+
+/// An n x n complex matrix, uninitialised on construction (see Cx).
 template <int N>
-using CMatN = Eigen::Matrix<Cplx, N, N>;
+struct CMatN {
+  Cx v[N][N];
+  Cx& operator()(int i, int j) { return v[i][j]; }
+  const Cx& operator()(int i, int j) const { return v[i][j]; }
+};
 
 constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
 /// Eigenvalue pairs closer than this (in angle) are confluent (see the file
@@ -116,7 +140,7 @@ double sinc_series(double x2) {
 /// m = kConfluent: (r+1) m^r/(r+2)! < 1e-18 at r = 10).
 constexpr int kSeriesMax = 12;
 static_assert(kSeriesMax + 2 < kFactorials);
-Cplx exp_dd2_series(double a, double b) {
+Cx exp_dd2_series(double a, double b) {
   const double m = std::max(std::abs(a), std::abs(b));
   double re = kInvFact.v[2], im = 0.0, h = 1.0, ar = 1.0, mr = 1.0;
   for (int r = 1; r <= kSeriesMax; ++r) {
@@ -135,169 +159,283 @@ Cplx exp_dd2_series(double a, double b) {
   return {re, im};
 }
 
-/// The real Schur basis of a rotation R = Q exp(Theta) Q^T (see the file
-/// comment): lead[k] marks the first index of a 2 x 2 block (k, k + 1), of
-/// angle theta[k] = t, theta[k + 1] = -t (the eigenvalues e^{+-it} in the
-/// complex basis F); other indices are 1 x 1 blocks, theta = 0.
+/// The real Schur basis of a rotation R = Q exp(Theta) Q^T: plane k of
+/// angle theta[k] in columns (2k, 2k + 1) of Q (Theta has the block
+/// [[0, -theta], [theta, 0]] there), for odd n the rotation axis in the last
+/// column.
 template <int N>
 struct Basis {
+  static constexpr int m = N / 2;
   MatN<N> Q;
-  bool lead[N];
-  double theta[N];
+  double theta[m > 0 ? m : 1];
 };
 
-/// False near the cut locus (or if the Schur iteration failed).
+/// The real Schur basis of the rotation R, without a nonsymmetric QR
+/// iteration (which costs more than the rest of a geodesic step):
+///  1. K = (R - I)(R + I)^{-1}, skew with eigenvalues i tan(theta/2), a
+///     function of the angle that is injective on (-pi, pi) and resolves
+///     small angles as well as R does (sin or cos of the angle would merge
+///     theta with pi - theta, or lose the small angles);
+///  2. Householder reduction of K to skew tridiagonal form (subdiagonal e_k);
+///     a skew tridiagonal matrix is, with the even and odd indices grouped,
+///     [[0, M], [-M^T, 0]] with M lower bidiagonal (M(a, a) = -e_{2a},
+///     M(a, a - 1) = e_{2a - 1});
+///  3. the SVD M = U diag(s) V^T: K y = s x, K x = -s y for y = (V column on
+///     the odd indices), x = (U column on the even indices), so (y, x) spans
+///     a plane of R, oriented so that its angle is 2 atan(s) >= 0;
+///  4. the angles from atan2 of the 2 x 2 blocks of Q^T R Q, accurate at
+///     every angle (the off-block residual is rounding).
+/// Every step is backward stable, so Q^T R Q is block diagonal to rounding
+/// for clustered and repeated angles too; near the cut locus the solve with
+/// R + I (condition ~ 2 / (pi - theta)) adds error of the same order as the
+/// log's own sensitivity there. False within kCutLocusMargin of pi.
 template <int N>
 bool decompose(const MatN<N>& R, Basis<N>& b) {
-  const Eigen::RealSchur<MatN<N>> schur(R);
-  if (schur.info() != Eigen::Success) return false;
-  const MatN<N>& T = schur.matrixT();
-  b.Q = schur.matrixU();
-  for (int k = 0; k < N;) {
-    if (k + 1 < N && T(k + 1, k) != 0.0) {
-      const double t = std::atan2(0.5 * (T(k + 1, k) - T(k, k + 1)), 0.5 * (T(k, k) + T(k + 1, k + 1)));
-      if (so::kPi - std::abs(t) < SoNBezierJets::kCutLocusMargin) return false;
-      b.lead[k] = true;
-      b.lead[k + 1] = false;
-      b.theta[k] = t;
-      b.theta[k + 1] = -t;
-      k += 2;
-    } else {
-      if (T(k, k) < 0.0) return false;  // a real eigenvalue -1: angle pi
-      b.lead[k] = false;
-      b.theta[k] = 0.0;
-      ++k;
+  constexpr int m = N / 2, me = (N + 1) / 2;
+  const MatN<N> I = MatN<N>::Identity();
+  // K = (R - I)(R + I)^{-1}: K^T solves (R + I)^T K^T = (R - I)^T, by
+  // Gaussian elimination with partial pivoting (Eigen's solve goes through
+  // its blocked triangular solver, slow at these sizes).
+  MatN<N> A = R.transpose() + I, K = R.transpose() - I;
+  for (int c = 0; c < N; ++c) {
+    int p = c;
+    for (int r = c + 1; r < N; ++r)
+      if (std::abs(A(r, c)) > std::abs(A(p, c))) p = r;
+    if (A(p, c) == 0.0) return false;  // R + I singular: an angle pi
+    if (p != c) {
+      A.row(p).swap(A.row(c));
+      K.row(p).swap(K.row(c));
     }
+    for (int r = c + 1; r < N; ++r) {
+      const double f = A(r, c) / A(c, c);
+      A.row(r) -= f * A.row(c);
+      K.row(r) -= f * K.row(c);
+    }
+  }
+  for (int c = N - 1; c >= 0; --c) {
+    K.row(c) /= A(c, c);
+    for (int r = 0; r < c; ++r) K.row(r) -= A(r, c) * K.row(c);
+  }
+  K = (0.5 * (K.transpose() - K)).eval();
+  if (!K.allFinite()) return false;
+  MatN<N> Q = I;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  for (int k = 0; k + 2 < N; ++k) {
+    double tail = 0.0;
+    for (int i = k + 2; i < N; ++i) tail += K(i, k) * K(i, k);
+    if (tail == 0.0) continue;
+    const double x0 = K(k + 1, k), norm = std::sqrt(tail + x0 * x0);
+    const double alpha = x0 >= 0.0 ? -norm : norm;
+    VecN v = VecN::Zero();
+    for (int i = k + 2; i < N; ++i) v(i) = K(i, k);
+    v(k + 1) = x0 - alpha;
+    const double beta = 2.0 / (tail + v(k + 1) * v(k + 1));
+    // H K H for skew K and H = I - beta v v^T: K + v p^T - p v^T, p = beta K v.
+    const VecN p = beta * K.lazyProduct(v);
+    K += v * p.transpose() - p * v.transpose();
+    const VecN qv = Q.lazyProduct(v);
+    Q -= (beta * qv) * v.transpose();
+  }
+  Eigen::Matrix<double, me, m> M = Eigen::Matrix<double, me, m>::Zero();
+  for (int a = 0; a < me; ++a) {
+    if (a < m) M(a, a) = -K(2 * a + 1, 2 * a);
+    if (a >= 1) M(a, a - 1) = K(2 * a, 2 * a - 1);
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix<double, me, m>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  for (int k = 0; k < m; ++k) {
+    VecN y = VecN::Zero(), x = VecN::Zero();
+    for (int c = 0; c < m; ++c) y += svd.matrixV()(c, k) * Q.col(2 * c + 1);
+    for (int a = 0; a < me; ++a) x += svd.matrixU()(a, k) * Q.col(2 * a);
+    b.Q.col(2 * k) = y;
+    b.Q.col(2 * k + 1) = x;
+  }
+  if (N % 2) {
+    VecN x = VecN::Zero();
+    for (int a = 0; a < me; ++a) x += svd.matrixU()(a, m) * Q.col(2 * a);
+    b.Q.col(N - 1) = x;
+  }
+  const MatN<N> RQ = R.lazyProduct(b.Q);
+  for (int k = 0; k < m; ++k) {
+    const auto q0 = b.Q.col(2 * k), q1 = b.Q.col(2 * k + 1);
+    const double c = 0.5 * (q0.dot(RQ.col(2 * k)) + q1.dot(RQ.col(2 * k + 1)));
+    const double s = 0.5 * (q1.dot(RQ.col(2 * k)) - q0.dot(RQ.col(2 * k + 1)));
+    const double t = std::atan2(s, c);
+    if (so::kPi - std::abs(t) < SoNBezierJets::kCutLocusMargin) return false;
+    b.theta[k] = t;
   }
   return true;
 }
 
-/// exp(s Theta) of a basis: its eigenvalue angles psi = s theta, the block
-/// rotations, and the table phi(i (psi_b - psi_a)) of Psi and its inverse.
+/// Complex eigenbasis indices: i < m is the eigenvalue e^{+i theta} of plane
+/// i, m <= i < 2m the eigenvalue e^{-i theta} of plane i - m, 2m the axis
+/// (odd n). The complex matrices of a real matrix X here, F^H X F, satisfy
+/// Z(p(i), p(j)) = conj(Z(i, j)) for the partner p (the other sign of the
+/// same plane; the axis is its own partner), so only the rows i < m and the
+/// axis row are stored and computed ("upper rows"); the others are read
+/// through `at`.
+template <int N>
+struct Layout {
+  static constexpr int m = N / 2;
+  static constexpr bool odd = N % 2 == 1;
+  static constexpr int axis = 2 * m;
+  static constexpr bool upper(int i) { return i < m || i == axis; }
+  static constexpr int partner(int i) { return i < m ? i + m : i < 2 * m ? i - m : i; }
+  template <class F>
+  static void for_upper(F f) {
+    for (int i = 0; i < m; ++i) f(i);
+    if constexpr (odd) f(axis);
+  }
+  static Cx at(const CMatN<N>& Z, int i, int j) {
+    return upper(i) ? Z(i, j) : conj(Z(partner(i), partner(j)));
+  }
+};
+
+/// F^H X F (upper rows) and back, for real X in the basis Q: with F per
+/// plane the columns (1, -i)/sqrt 2, (1, i)/sqrt 2, the 2 x 2 block
+/// [[x11, x12], [x21, x22]] of planes (P, R) gives
+/// Z(P+, R+) = ((x11 + x22) + i (x21 - x12))/2, Z(P+, R-) = ((x11 - x22) + i (x21 + x12))/2.
+template <int N>
+void to_complex(const MatN<N>& X, CMatN<N>& Z) {
+  using L = Layout<N>;
+  constexpr int m = L::m, a = L::axis;
+  for (int P = 0; P < m; ++P) {
+    for (int R = 0; R < m; ++R) {
+      const double x11 = X(2 * P, 2 * R), x12 = X(2 * P, 2 * R + 1);
+      const double x21 = X(2 * P + 1, 2 * R), x22 = X(2 * P + 1, 2 * R + 1);
+      Z(P, R) = Cx(0.5 * (x11 + x22), 0.5 * (x21 - x12));
+      Z(P, R + m) = Cx(0.5 * (x11 - x22), 0.5 * (x21 + x12));
+    }
+    if constexpr (L::odd) Z(P, a) = Cx(X(2 * P, a), X(2 * P + 1, a)) * kInvSqrt2;
+  }
+  if constexpr (L::odd) {
+    for (int R = 0; R < m; ++R) {
+      Z(a, R) = Cx(X(a, 2 * R), -X(a, 2 * R + 1)) * kInvSqrt2;
+      Z(a, R + m) = conj(Z(a, R));
+    }
+    Z(a, a) = X(a, a);
+  }
+}
+
+template <int N>
+void to_real(const CMatN<N>& Z, MatN<N>& X) {
+  using L = Layout<N>;
+  constexpr int m = L::m, a = L::axis;
+  constexpr double r2 = 1.41421356237309504880168872420969808;
+  for (int P = 0; P < m; ++P) {
+    for (int R = 0; R < m; ++R) {
+      const Cx p = Z(P, R) + Z(P, R + m), q = Z(P, R) - Z(P, R + m);
+      X(2 * P, 2 * R) = p.re;
+      X(2 * P + 1, 2 * R) = p.im;
+      X(2 * P + 1, 2 * R + 1) = q.re;
+      X(2 * P, 2 * R + 1) = -q.im;
+    }
+    if constexpr (L::odd) {
+      X(2 * P, a) = r2 * Z(P, a).re;
+      X(2 * P + 1, a) = r2 * Z(P, a).im;
+    }
+  }
+  if constexpr (L::odd) {
+    for (int R = 0; R < m; ++R) {
+      X(a, 2 * R) = r2 * Z(a, R).re;
+      X(a, 2 * R + 1) = -r2 * Z(a, R).im;
+    }
+    X(a, a) = Z(a, a).re;
+  }
+}
+
+/// The block rotation exp(s Theta) and, with tables, the eigenvalue angles
+/// psi = s theta per complex index and the table phi(i (psi_j - psi_i)) of
+/// Psi (upper rows), with its inverse for the log.
 template <int N>
 struct Spectrum {
-  const Basis<N>* basis = nullptr;
+  static constexpr int m = N / 2;
   double psi[N];
-  Cplx half[N];         ///< e^{i psi / 2}
-  double cs[N], sn[N];  ///< cos psi, sin psi at lead indices
-  Cplx phi[N][N];
-  Cplx inv_phi[N][N];  ///< 1/phi (used at s = 1: the log; |z| < 2 pi there)
+  Cx half[N];  ///< e^{i psi / 2}
+  double cs[m > 0 ? m : 1], sn[m > 0 ? m : 1];
+  Cx phi[N][N];
+  Cx inv_phi[N][N];
 
-  Spectrum(const Basis<N>& b, double s) : basis(&b) {
-    for (int k = 0; k < N; ++k) {
+  enum Tables { kRotationOnly, kPsi, kPsiAndInverse };
+
+  Spectrum(const Basis<N>& b, double s, Tables tables) {
+    for (int k = 0; k < m; ++k) {
+      const double c = std::cos(0.5 * s * b.theta[k]), d = std::sin(0.5 * s * b.theta[k]);
+      cs[k] = (c - d) * (c + d);
+      sn[k] = 2.0 * c * d;
       psi[k] = s * b.theta[k];
-      if (k + 1 < N && b.lead[k]) {
-        const double c = std::cos(0.5 * psi[k]), d = std::sin(0.5 * psi[k]);
-        half[k] = {c, d};
-        half[k + 1] = {c, -d};
-        cs[k] = (c - d) * (c + d);
-        sn[k] = 2.0 * c * d;
-      } else if (k == 0 || !b.lead[k - 1]) {
-        half[k] = 1.0;
-      }
+      psi[k + m] = -psi[k];
+      half[k] = {c, d};
+      half[k + m] = {c, -d};
     }
-    // phi(iz) = e^{iz/2} sin(z/2)/(z/2), z = psi_b - psi_a: the phase from the
-    // half angles (absolute error ~eps), sin(x)/x from the series of
-    // numerics.hpp below |x| = 1, else from the phase (no small divisor).
-    for (int a = 0; a < N; ++a)
-      for (int c = 0; c < N; ++c) {
-        const double x = 0.5 * (psi[c] - psi[a]);
-        const Cplx ph = half[c] * std::conj(half[a]);
-        const double sinc = x * x < numerics::kSeriesThresholdSq ? sinc_series(x * x) : ph.imag() / x;
-        phi[a][c] = ph * sinc;
-        inv_phi[a][c] = std::conj(ph) / sinc;
+    if constexpr (N % 2 == 1) {
+      psi[N - 1] = 0.0;
+      half[N - 1] = 1.0;
+    }
+    if (tables == kRotationOnly) return;
+    // phi(iz) = e^{iz/2} sin(z/2)/(z/2), z = psi_j - psi_i: the phase from the
+    // half angles (absolute error ~eps), sin(x)/x from its series below
+    // |x| = 1, else from the phase (no small divisor). phi(-iz) = conj(phi(iz))
+    // fills half of the upper rows from the other half.
+    auto set = [&](int i, int j) {
+      const double x = 0.5 * (psi[j] - psi[i]);
+      const Cx ph = half[j] * conj(half[i]);
+      const double sinc = x * x < numerics::kSeriesThresholdSq ? sinc_series(x * x) : ph.im / x;
+      phi[i][j] = ph * sinc;
+      if (tables == kPsiAndInverse) inv_phi[i][j] = conj(ph) / sinc;
+    };
+    auto mirror = [&](int i, int j, int i0, int j0, bool conjugate) {
+      phi[i][j] = conjugate ? conj(phi[i0][j0]) : phi[i0][j0];
+      if (tables == kPsiAndInverse) inv_phi[i][j] = conjugate ? conj(inv_phi[i0][j0]) : inv_phi[i0][j0];
+    };
+    for (int P = 0; P < m; ++P)
+      for (int R = P; R < m; ++R) {
+        set(P, R);          // psi_R - psi_P
+        set(P, R + m);      // -psi_R - psi_P
+        if (R == P) continue;
+        mirror(R, P, P, R, true);
+        mirror(R, P + m, P, R + m, false);
       }
+    if constexpr (N % 2 == 1) {
+      constexpr int a = N - 1;
+      for (int P = 0; P < m; ++P) {
+        set(P, a);                   // -psi_P
+        mirror(a, P, P, a, true);    // psi_P
+        mirror(a, P + m, P, a, false);
+      }
+      phi[a][a] = 1.0;
+      inv_phi[a][a] = 1.0;
+    }
   }
-  /// e^{-mu_a} = e^{-i psi_a}.
-  Cplx inv_eig(int a) const { return std::conj(half[a] * half[a]); }
+  /// e^{-mu_i} = e^{-i psi_i}.
+  Cx inv_eig(int i) const { return conj(half[i] * half[i]); }
 
-  /// X <- E X, X <- X E, X <- E^T X E for the block rotation E = exp(s Theta).
-  void rotate_left(MatN<N>& X) const {
-    for (int k = 0; k + 1 < N; ++k)
-      if (basis->lead[k]) {
-        const Eigen::Matrix<double, 1, N> r0 = X.row(k), r1 = X.row(k + 1);
-        X.row(k) = cs[k] * r0 - sn[k] * r1;
-        X.row(k + 1) = sn[k] * r0 + cs[k] * r1;
-      }
-  }
-  void rotate_left_transposed(MatN<N>& X) const {
-    for (int k = 0; k + 1 < N; ++k)
-      if (basis->lead[k]) {
-        const Eigen::Matrix<double, 1, N> r0 = X.row(k), r1 = X.row(k + 1);
-        X.row(k) = cs[k] * r0 + sn[k] * r1;
-        X.row(k + 1) = -sn[k] * r0 + cs[k] * r1;
-      }
+  /// X <- E X, X <- E^T X, X <- X E, X <- E^T X E for E = exp(s Theta).
+  void rotate_left(MatN<N>& X, double sign = 1.0) const {
+    for (int k = 0; k < m; ++k) {
+      const double c = cs[k], s = sign * sn[k];
+      const Eigen::Matrix<double, 1, N> r0 = X.row(2 * k), r1 = X.row(2 * k + 1);
+      X.row(2 * k) = c * r0 - s * r1;
+      X.row(2 * k + 1) = s * r0 + c * r1;
+    }
   }
   void rotate_right(MatN<N>& X) const {
-    for (int k = 0; k + 1 < N; ++k)
-      if (basis->lead[k]) {
-        const Eigen::Matrix<double, N, 1> c0 = X.col(k), c1 = X.col(k + 1);
-        X.col(k) = cs[k] * c0 + sn[k] * c1;
-        X.col(k + 1) = -sn[k] * c0 + cs[k] * c1;
-      }
+    for (int k = 0; k < m; ++k) {
+      const Eigen::Matrix<double, N, 1> c0 = X.col(2 * k), c1 = X.col(2 * k + 1);
+      X.col(2 * k) = cs[k] * c0 + sn[k] * c1;
+      X.col(2 * k + 1) = -sn[k] * c0 + cs[k] * c1;
+    }
   }
   void conjugate(MatN<N>& X) const {
-    rotate_left_transposed(X);
+    rotate_left(X, -1.0);
     rotate_right(X);
   }
 };
 
-/// F^H X F and Re(F Z F^H): between the real basis Q and the complex
-/// eigenbasis; F is block diagonal, so both are O(n^2).
-template <int N>
-void to_complex(const Basis<N>& b, const MatN<N>& X, CMatN<N>& Z) {
-  for (int j = 0; j < N;) {
-    if (j + 1 < N && b.lead[j]) {
-      for (int i = 0; i < N; ++i) {
-        Z(i, j) = Cplx(X(i, j), -X(i, j + 1)) * kInvSqrt2;
-        Z(i, j + 1) = Cplx(X(i, j), X(i, j + 1)) * kInvSqrt2;
-      }
-      j += 2;
-    } else {
-      for (int i = 0; i < N; ++i) Z(i, j) = X(i, j);
-      ++j;
-    }
-  }
-  const Cplx I(0.0, 1.0);
-  for (int i = 0; i + 1 < N; ++i)
-    if (b.lead[i])
-      for (int j = 0; j < N; ++j) {
-        const Cplx y0 = Z(i, j), y1 = I * Z(i + 1, j);
-        Z(i, j) = (y0 + y1) * kInvSqrt2;
-        Z(i + 1, j) = (y0 - y1) * kInvSqrt2;
-      }
-}
-
-template <int N>
-void to_real(const Basis<N>& b, const CMatN<N>& Z, MatN<N>& X) {
-  CMatN<N> W = Z;
-  const Cplx I(0.0, 1.0);
-  for (int i = 0; i + 1 < N; ++i)
-    if (b.lead[i])
-      for (int j = 0; j < N; ++j) {
-        const Cplx z0 = Z(i, j), z1 = Z(i + 1, j);
-        W(i, j) = (z0 + z1) * kInvSqrt2;
-        W(i + 1, j) = I * (z1 - z0) * kInvSqrt2;
-      }
-  for (int j = 0; j < N;) {
-    if (j + 1 < N && b.lead[j]) {
-      for (int i = 0; i < N; ++i) {
-        X(i, j) = (W(i, j).real() + W(i, j + 1).real()) * kInvSqrt2;
-        X(i, j + 1) = (W(i, j + 1).imag() - W(i, j).imag()) * kInvSqrt2;
-      }
-      j += 2;
-    } else {
-      for (int i = 0; i < N; ++i) X(i, j) = W(i, j).real();
-      ++j;
-    }
-  }
-}
-
-/// quad(X) of the file comment at X0 = s Theta, in the complex basis, given
-/// X (real basis and complex) and Y = Psi(X) (real basis).
+/// quad(X) of the file comment at X0 = s Theta (upper rows of the complex
+/// basis), given X (real basis and complex) and Y = Psi(X) (real basis).
 template <int N>
 void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN<N>& Xc, CMatN<N>& out) {
-  const Basis<N>& b = *sp.basis;
+  using L = Layout<N>;
   MatN<N> EY = Y;
   sp.rotate_left(EY);
   MatN<N> C;
@@ -306,34 +444,43 @@ void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN
   MatN<N> Y2;
   Y2.noalias() = Y.lazyProduct(Y);
   CMatN<N> Cc, Y2c;
-  to_complex(b, C, Cc);
-  to_complex(b, Y2, Y2c);
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) {
+  to_complex(C, Cc);
+  to_complex(Y2, Y2c);
+  // The commutator identity and the first-difference formula below have
+  // absolute error ~ n eps |X|^2 / |d|, which kConfluent min(1, |X|^2) <= |d|
+  // keeps below ~n eps / kConfluent max(1, |X|^2): relative for large
+  // arguments, absolute (to the tolerance of a jet) for small ones, where
+  // almost no pair is confluent then.
+  const double confluent = kConfluent * std::min(1.0, std::max(X.squaredNorm(), Y.squaredNorm()));
+  L::for_upper([&](int i) {
+    for (int j = 0; j < N; ++j) {
       const double d = sp.psi[i] - sp.psi[j];
-      if (std::abs(d) >= kConfluent) {
+      if (std::abs(d) >= confluent) {
         // 2 e^{-mu_i} C_ij / (mu_i - mu_j), mu_i - mu_j = i d
-        out(i, j) = sp.inv_eig(i) * Cc(i, j) * Cplx(0.0, -2.0 / d) - Y2c(i, j);
+        out(i, j) = times_i(-2.0 / d, sp.inv_eig(i) * Cc(i, j)) - Y2c(i, j);
         continue;
       }
       // e^{-mu_i} exp[mu_i, mu_k, mu_j] = exp[0, mu_k - mu_i, mu_j - mu_i]
       const double dj = sp.psi[j] - sp.psi[i];
-      const Cplx hj = sp.half[j] * std::conj(sp.half[i]);
-      const Cplx wj = hj * hj;  // e^{mu_j - mu_i}
-      Cplx s = 0.0;
+      const Cx hj = sp.half[j] * conj(sp.half[i]);
+      const Cx wj = hj * hj;  // e^{mu_j - mu_i}
+      Cx sum(0.0);
       for (int k = 0; k < N; ++k) {
         const double dk = sp.psi[k] - sp.psi[i];
-        Cplx c;
-        if (std::abs(dk) >= kConfluent) {
-          // exp[mu_i, mu_j, mu_k] = (exp[mu_i, mu_j] - exp[mu_j, mu_k]) / (mu_i - mu_k)
-          c = (sp.phi[i][j] - wj * sp.phi[j][k]) * Cplx(0.0, 1.0 / dk);
+        Cx c;
+        if (std::abs(dk) >= confluent) {
+          // exp[mu_i, mu_j, mu_k] = (exp[mu_i, mu_j] - exp[mu_j, mu_k]) / (mu_i - mu_k);
+          // phi is stored for upper rows, phi[p(j)][p(k)] = conj(phi[j][k]).
+          const Cx phi_jk = L::upper(j) ? sp.phi[j][k] : conj(sp.phi[L::partner(j)][L::partner(k)]);
+          c = times_i(1.0 / dk, sp.phi[i][j] - wj * phi_jk);
         } else {
           c = exp_dd2_series(dk, dj);
         }
-        s += c * (Xc(i, k) * Xc(k, j));
+        sum += c * (Xc(i, k) * L::at(Xc, k, j));
       }
-      out(i, j) = 2.0 * s - Y2c(i, j);
+      out(i, j) = 2.0 * sum - Y2c(i, j);
     }
+  });
 }
 
 /// A de Casteljau point with its body jet: P(u + h) = g exp(h w1 + h^2/2 w2 + O(h^3)).
@@ -369,72 +516,76 @@ MatN<N> commutator(const MatN<N>& X, const MatN<N>& Y) {
 /// cut locus.
 template <int N>
 bool geodesic_step(const Point<N>& A, const Point<N>& B, double u, int order, Point<N>& G) {
+  using L = Layout<N>;
+  constexpr int m = L::m;
   Basis<N> b;
   const MatN<N> R0 = A.g.transpose().lazyProduct(B.g);
   if (!decompose(R0, b)) return false;
   const MatN<N>& Q = b.Q;
-  const Spectrum<N> ex(b, u);
+  const Spectrum<N> ex(b, u, order == 0 ? Spectrum<N>::kRotationOnly : Spectrum<N>::kPsi);
   MatN<N> AQ;
   AQ.noalias() = A.g.lazyProduct(Q);
   ex.rotate_right(AQ);
   G.g.noalias() = AQ.lazyProduct(Q.transpose());
   if (order == 0) return true;
 
-  const Spectrum<N> lg(b, 1.0);
-  MatN<N> t, a1, b1;
+  const Spectrum<N> lg(b, 1.0, Spectrum<N>::kPsiAndInverse);
+  MatN<N> a1, b1;
   into_basis(Q, A.w1, a1);
   into_basis(Q, B.w1, b1);
   MatN<N> x1 = a1;
   lg.conjugate(x1);
   x1 = -x1;
   const MatN<N> rho1 = x1 + b1;
-  CMatN<N> rho1c, L1c, M1c;
-  to_complex(b, rho1, rho1c);
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) L1c(i, j) = rho1c(i, j) * lg.inv_phi[i][j];
-  MatN<N> L1, M1, nu1;
-  to_real(b, L1c, L1);
-  M1 = u * L1;
-  M1c = u * L1c;
-  for (int k = 0; k < N; ++k) {
-    M1c(k, k) += Cplx(0.0, b.theta[k]);
-    if (k + 1 < N && b.lead[k]) {
-      M1(k + 1, k) += b.theta[k];
-      M1(k, k + 1) -= b.theta[k];
+  CMatN<N> rho1c, L1c, M1c, nu1c;
+  to_complex(rho1, rho1c);
+  L::for_upper([&](int i) {
+    for (int j = 0; j < N; ++j) {
+      L1c(i, j) = rho1c(i, j) * lg.inv_phi[i][j];
+      M1c(i, j) = u * L1c(i, j);
     }
+  });
+  for (int k = 0; k < m; ++k) M1c(k, k) += Cx(0.0, b.theta[k]);
+  L::for_upper([&](int i) {
+    for (int j = 0; j < N; ++j) nu1c(i, j) = ex.phi[i][j] * M1c(i, j);
+  });
+  MatN<N> L1, M1, nu1;
+  to_real(L1c, L1);
+  to_real(nu1c, nu1);
+  M1 = u * L1;
+  for (int k = 0; k < m; ++k) {
+    M1(2 * k + 1, 2 * k) += b.theta[k];
+    M1(2 * k, 2 * k + 1) -= b.theta[k];
   }
-  CMatN<N> nu1c;
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) nu1c(i, j) = ex.phi[i][j] * M1c(i, j);
-  to_real(b, nu1c, nu1);
   MatN<N> y1 = a1;
   ex.conjugate(y1);
   out_of_basis(Q, MatN<N>(y1 + nu1), G.w1);
   G.w2_zero = true;
   if (order == 1) return true;
 
-  MatN<N> rho2 = b1 * 0.0, a2 = b1 * 0.0;
+  MatN<N> rho2 = commutator(x1, b1), a2, t;
   if (!A.w2_zero) {
     into_basis(Q, A.w2, a2);
-    rho2 = a2;
-    lg.conjugate(rho2);
-    rho2 = -rho2;
+    t = a2;
+    lg.conjugate(t);
+    rho2 -= t;
   }
   if (!B.w2_zero) {
     into_basis(Q, B.w2, t);
     rho2 += t;
   }
-  rho2 += commutator(x1, b1);
   CMatN<N> q, rho2c, M2c;
   quad(lg, rho1, L1, L1c, q);
-  to_complex(b, rho2, rho2c);
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) M2c(i, j) = 2.0 * L1c(i, j) + u * ((rho2c(i, j) - q(i, j)) * lg.inv_phi[i][j]);
+  to_complex(rho2, rho2c);
+  L::for_upper([&](int i) {
+    for (int j = 0; j < N; ++j) M2c(i, j) = 2.0 * L1c(i, j) + u * ((rho2c(i, j) - q(i, j)) * lg.inv_phi[i][j]);
+  });
   quad(ex, nu1, M1, M1c, q);
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) q(i, j) += ex.phi[i][j] * M2c(i, j);
+  L::for_upper([&](int i) {
+    for (int j = 0; j < N; ++j) q(i, j) += ex.phi[i][j] * M2c(i, j);
+  });
   MatN<N> nu2;
-  to_real(b, q, nu2);
+  to_real(q, nu2);
   if (!A.w2_zero) {
     ex.conjugate(a2);
     nu2 += a2;
@@ -466,8 +617,7 @@ class SoNJets final : public SoNBezierJets {
         }
         const MatN<N>& Q = leg.basis.Q;
         MatN<N> theta = MatN<N>::Zero();
-        for (int k = 0; k + 1 < N; ++k)
-          if (leg.basis.lead[k]) theta(k + 1, k) = leg.basis.theta[k], theta(k, k + 1) = -leg.basis.theta[k];
+        for (int k = 0; k < N / 2; ++k) theta(2 * k + 1, 2 * k) = leg.basis.theta[k], theta(2 * k, 2 * k + 1) = -leg.basis.theta[k];
         leg.X = Q * theta * Q.transpose();
         leg.X = 0.5 * (leg.X - leg.X.transpose()).eval();
         leg.C = b0 * Q;
@@ -484,7 +634,7 @@ class SoNJets final : public SoNBezierJets {
     Point<N> level[kMaxDegree];
     for (int j = 0; j < seg.degree; ++j) {
       const Leg& leg = legs_[seg.first_leg + static_cast<std::size_t>(j)];
-      const Spectrum<N> ex(leg.basis, u);
+      const Spectrum<N> ex(leg.basis, u, Spectrum<N>::kRotationOnly);
       MatN<N> C = leg.C;
       ex.rotate_right(C);
       level[j].g.noalias() = C.lazyProduct(leg.basis.Q.transpose());
