@@ -63,9 +63,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
 
 #include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/so_n.hpp"
@@ -170,6 +170,111 @@ struct Basis {
   double theta[m > 0 ? m : 1];
 };
 
+/// The SVD B = U diag(d) V^T of the small upper bidiagonal B (diagonal d,
+/// superdiagonal e; both overwritten), by Golub-Kahan steps (implicit QR on
+/// B^T B with the Wilkinson shift, rotations applied to the two bands
+/// directly) with the usual deflation and, for a zero diagonal entry, its
+/// row (or, at the end, its column) chased out by rotations. Backward stable,
+/// as the decomposition below needs; the singular values come unsorted and
+/// may be negative. Eigen's JacobiSVD does the same job ~2.5x slower at
+/// these sizes. False if it has not converged after 40 m steps.
+template <int m>
+bool bidiagonal_svd(double* d, double* e, Eigen::Matrix<double, m, m>& U, Eigen::Matrix<double, m, m>& V) {
+  U.setIdentity();
+  V.setIdentity();
+  if constexpr (m == 1) {
+    return true;
+  } else {
+    // W(:, j) <- c W(:, j) - s W(:, k), W(:, k) <- s W(:, j) + c W(:, k)
+    auto rotate_columns = [](Eigen::Matrix<double, m, m>& W, int j, int k, double c, double s) {
+      for (int r = 0; r < m; ++r) {
+        const double a = W(r, j), b = W(r, k);
+        W(r, j) = c * a - s * b;
+        W(r, k) = s * a + c * b;
+      }
+    };
+    // (c, s) with c y - s z = r, s y + c z = 0 (magnitudes here are far from
+    // over- and underflow, so no hypot).
+    auto givens = [](double y, double z, double& c, double& s) {
+      const double r = std::sqrt(y * y + z * z);
+      if (r == 0.0) {
+        c = 1.0, s = 0.0;
+      } else {
+        c = y / r, s = -z / r;
+      }
+    };
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    double norm = 0.0;
+    for (int i = 0; i < m; ++i) norm = std::max(norm, std::abs(d[i]) + (i + 1 < m ? std::abs(e[i]) : 0.0));
+    const double tiny = eps * norm;
+    for (int iter = 0; iter < 40 * m; ++iter) {
+      for (int i = 0; i + 1 < m; ++i)
+        if (std::abs(e[i]) <= eps * (std::abs(d[i]) + std::abs(d[i + 1])) || std::abs(e[i]) <= tiny * eps) e[i] = 0.0;
+      int hi = m - 1;
+      while (hi > 0 && e[hi - 1] == 0.0) --hi;
+      if (hi == 0) return true;
+      int lo = hi - 1;
+      while (lo > 0 && e[lo - 1] != 0.0) --lo;
+      int zero = -1;
+      for (int k = lo; k <= hi && zero < 0; ++k)
+        if (std::abs(d[k]) <= tiny) zero = k;
+      if (zero >= 0 && zero < hi) {
+        // rotations of rows (j, zero), j = zero+1..hi, each killing B(zero, j) = x with d_j
+        const int k = zero;
+        double x = e[k];
+        d[k] = e[k] = 0.0;
+        for (int j = k + 1; j <= hi; ++j) {
+          const double r = std::sqrt(d[j] * d[j] + x * x), c = d[j] / r, s = x / r;
+          d[j] = r;
+          if (j < hi) x = -s * e[j], e[j] *= c;
+          rotate_columns(U, j, k, c, -s);
+        }
+        continue;
+      }
+      if (zero == hi) {
+        // rotations of columns (j, hi), j = hi-1..lo, each killing B(j, hi) = x with d_j
+        double x = e[hi - 1];
+        d[hi] = e[hi - 1] = 0.0;
+        for (int j = hi - 1; j >= lo; --j) {
+          const double r = std::sqrt(d[j] * d[j] + x * x), c = d[j] / r, s = x / r;
+          d[j] = r;
+          if (j > lo) x = -s * e[j - 1], e[j - 1] *= c;
+          rotate_columns(V, j, hi, c, -s);
+        }
+        continue;
+      }
+      const double t11 = d[hi - 1] * d[hi - 1] + (hi - 1 > lo ? e[hi - 2] * e[hi - 2] : 0.0);
+      const double t12 = d[hi - 1] * e[hi - 1], t22 = d[hi] * d[hi] + e[hi - 1] * e[hi - 1];
+      const double h = 0.5 * (t11 - t22);
+      const double mu = t22 - t12 * t12 / (h + (h >= 0.0 ? 1.0 : -1.0) * std::sqrt(h * h + t12 * t12));
+      double y = d[lo] * d[lo] - mu, z = d[lo] * e[lo], c, s;
+      for (int k = lo; k < hi; ++k) {
+        // columns (k, k+1): [y z] -> [r 0]; then rows (k, k+1) kill the bulge below d_k
+        givens(y, z, c, s);
+        if (k > lo) e[k - 1] = c * y - s * z;
+        const double dk = d[k], ek = e[k];
+        d[k] = c * dk - s * ek;
+        e[k] = s * dk + c * ek;
+        const double below = -s * d[k + 1];
+        d[k + 1] *= c;
+        rotate_columns(V, k, k + 1, c, s);
+        givens(d[k], below, c, s);
+        d[k] = c * d[k] - s * below;
+        const double ek2 = e[k], dk1 = d[k + 1];
+        e[k] = c * ek2 - s * dk1;
+        d[k + 1] = s * ek2 + c * dk1;
+        if (k + 1 < hi) {
+          z = -s * e[k + 1];
+          e[k + 1] *= c;
+          y = e[k];
+        }
+        rotate_columns(U, k, k + 1, c, s);
+      }
+    }
+    return false;
+  }
+}
+
 /// The real Schur basis of the rotation R, without a nonsymmetric QR
 /// iteration (which costs more than the rest of a geodesic step):
 ///  1. K = (R - I)(R + I)^{-1}, skew with eigenvalues i tan(theta/2), a
@@ -180,9 +285,9 @@ struct Basis {
 ///     a skew tridiagonal matrix is, with the even and odd indices grouped,
 ///     [[0, M], [-M^T, 0]] with M lower bidiagonal (M(a, a) = -e_{2a},
 ///     M(a, a - 1) = e_{2a - 1});
-///  3. the SVD M = U diag(s) V^T: K y = s x, K x = -s y for y = (V column on
-///     the odd indices), x = (U column on the even indices), so (y, x) spans
-///     a plane of R, oriented so that its angle is 2 atan(s) >= 0;
+///  3. the SVD of M (bidiagonal_svd): for M v = s u, y = (v on the odd
+///     indices) and x = (u on the even indices) have K y = s x, K x = -s y,
+///     so (y, x) spans a plane of R, of angle 2 atan(s);
 ///  4. the angles from atan2 of the 2 x 2 blocks of Q^T R Q, accurate at
 ///     every angle (the off-block residual is rounding).
 /// Every step is backward stable, so Q^T R Q is block diagonal to rounding
@@ -236,22 +341,27 @@ bool decompose(const MatN<N>& R, Basis<N>& b) {
     const VecN qv = Q.lazyProduct(v);
     Q -= (beta * qv) * v.transpose();
   }
-  Eigen::Matrix<double, me, m> M = Eigen::Matrix<double, me, m>::Zero();
+  // The SVD of M through that of the upper bidiagonal B = M^T (m x me),
+  // square with a zero last row for odd n: M U(:, k) = d_k V(:, k), and for
+  // odd n V(:, m) is M's left null vector (the zero row is deflated first and
+  // stays at index m).
+  double d[me], e[me];
   for (int a = 0; a < me; ++a) {
-    if (a < m) M(a, a) = -K(2 * a + 1, 2 * a);
-    if (a >= 1) M(a, a - 1) = K(2 * a, 2 * a - 1);
+    d[a] = a < m ? -K(2 * a + 1, 2 * a) : 0.0;
+    e[a] = a + 1 < me ? K(2 * a + 2, 2 * a + 1) : 0.0;
   }
-  const Eigen::JacobiSVD<Eigen::Matrix<double, me, m>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix<double, me, me> U, V;
+  if (!bidiagonal_svd<me>(d, e, U, V)) return false;
   for (int k = 0; k < m; ++k) {
     VecN y = VecN::Zero(), x = VecN::Zero();
-    for (int c = 0; c < m; ++c) y += svd.matrixV()(c, k) * Q.col(2 * c + 1);
-    for (int a = 0; a < me; ++a) x += svd.matrixU()(a, k) * Q.col(2 * a);
+    for (int c = 0; c < m; ++c) y += U(c, k) * Q.col(2 * c + 1);
+    for (int a = 0; a < me; ++a) x += V(a, k) * Q.col(2 * a);
     b.Q.col(2 * k) = y;
     b.Q.col(2 * k + 1) = x;
   }
-  if (N % 2) {
+  if constexpr (N % 2 == 1) {
     VecN x = VecN::Zero();
-    for (int a = 0; a < me; ++a) x += svd.matrixU()(a, m) * Q.col(2 * a);
+    for (int a = 0; a < me; ++a) x += V(a, m) * Q.col(2 * a);
     b.Q.col(N - 1) = x;
   }
   const MatN<N> RQ = R.lazyProduct(b.Q);
@@ -645,7 +755,10 @@ class SoNJets final : public SoNBezierJets {
       for (int j = 0; j < m; ++j) {
         Point<N> next;
         if (!geodesic_step(level[j], level[j + 1], u, order, next)) return false;
-        level[j] = next;
+        level[j].g = next.g;
+        if (order >= 1) level[j].w1 = next.w1;
+        if (!next.w2_zero) level[j].w2 = next.w2;
+        level[j].w2_zero = next.w2_zero;
       }
     const Point<N>& p = level[0];
     Eigen::Map<MatN<N>> out_value(value);
