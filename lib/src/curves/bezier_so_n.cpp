@@ -341,27 +341,49 @@ bool decompose(const MatN<N>& R, Basis<N>& b) {
     const VecN qv = Q.lazyProduct(v);
     Q -= (beta * qv) * v.transpose();
   }
-  // The SVD of M through that of the upper bidiagonal B = M^T (m x me),
-  // square with a zero last row for odd n: M U(:, k) = d_k V(:, k), and for
-  // odd n V(:, m) is M's left null vector (the zero row is deflated first and
-  // stays at index m).
+  // The SVD of M through that of the upper bidiagonal B = M^T (m x me):
+  // B = U diag(d) W^T gives M U(:, k) = d_k W(:, k). For odd n, B has one
+  // more column than rows, holding only its last superdiagonal entry;
+  // rotations of columns (j, m), j = m-1..0, each killing B(j, m) with d_j,
+  // move it out first, so the rest is a square SVD and W's last column is
+  // M's left null vector (the rotation axis).
   double d[me], e[me];
   for (int a = 0; a < me; ++a) {
     d[a] = a < m ? -K(2 * a + 1, 2 * a) : 0.0;
     e[a] = a + 1 < me ? K(2 * a + 2, 2 * a + 1) : 0.0;
   }
-  Eigen::Matrix<double, me, me> U, V;
-  if (!bidiagonal_svd<me>(d, e, U, V)) return false;
+  Eigen::Matrix<double, me, me> W = Eigen::Matrix<double, me, me>::Identity();
+  if constexpr (N % 2 == 1) {
+    double x = e[m - 1];
+    e[m - 1] = 0.0;
+    for (int j = m - 1; j >= 0 && x != 0.0; --j) {
+      const double r = std::sqrt(d[j] * d[j] + x * x), c = d[j] / r, s = x / r;
+      d[j] = r;
+      for (int i = 0; i < me; ++i) {
+        const double wj = W(i, j), wm = W(i, m);
+        W(i, j) = c * wj + s * wm;
+        W(i, m) = -s * wj + c * wm;
+      }
+      x = j > 0 ? -s * e[j - 1] : 0.0;
+      if (j > 0) e[j - 1] *= c;
+    }
+  }
+  Eigen::Matrix<double, m, m> U, V;
+  if (!bidiagonal_svd<m>(d, e, U, V)) return false;
   for (int k = 0; k < m; ++k) {
     VecN y = VecN::Zero(), x = VecN::Zero();
     for (int c = 0; c < m; ++c) y += U(c, k) * Q.col(2 * c + 1);
-    for (int a = 0; a < me; ++a) x += V(a, k) * Q.col(2 * a);
+    for (int a = 0; a < me; ++a) {
+      double w = 0.0;
+      for (int c = 0; c < m; ++c) w += W(a, c) * V(c, k);
+      x += w * Q.col(2 * a);
+    }
     b.Q.col(2 * k) = y;
     b.Q.col(2 * k + 1) = x;
   }
   if constexpr (N % 2 == 1) {
     VecN x = VecN::Zero();
-    for (int a = 0; a < me; ++a) x += V(a, m) * Q.col(2 * a);
+    for (int a = 0; a < me; ++a) x += W(a, m) * Q.col(2 * a);
     b.Q.col(N - 1) = x;
   }
   const MatN<N> RQ = R.lazyProduct(b.Q);
@@ -565,7 +587,7 @@ void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN
   L::for_upper([&](int i) {
     for (int j = 0; j < N; ++j) {
       const double d = sp.psi[i] - sp.psi[j];
-      if (std::abs(d) >= confluent) {
+      if (std::abs(d) > confluent) {
         // 2 e^{-mu_i} C_ij / (mu_i - mu_j), mu_i - mu_j = i d
         out(i, j) = times_i(-2.0 / d, sp.inv_eig(i) * Cc(i, j)) - Y2c(i, j);
         continue;
@@ -578,7 +600,7 @@ void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN
       for (int k = 0; k < N; ++k) {
         const double dk = sp.psi[k] - sp.psi[i];
         Cx c;
-        if (std::abs(dk) >= confluent) {
+        if (std::abs(dk) > confluent) {
           // exp[mu_i, mu_j, mu_k] = (exp[mu_i, mu_j] - exp[mu_j, mu_k]) / (mu_i - mu_k);
           // phi is stored for upper rows, phi[p(j)][p(k)] = conj(phi[j][k]).
           const Cx phi_jk = L::upper(j) ? sp.phi[j][k] : conj(sp.phi[L::partner(j)][L::partner(k)]);
