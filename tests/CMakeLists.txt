@@ -21,6 +21,8 @@ foreach(src ${RIEMBEZ_TEST_SOURCES})
   add_dependencies(${name} riembez_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+# test_so_n_jets tests a class internal to the library (lib/src/curves/bezier_so_n.hpp).
+target_include_directories(test_so_n_jets PRIVATE ${CMAKE_SOURCE_DIR}/lib/src)
 
 # The Python scripts (plot.py, render_fig1.py, make_report.py) on a small
 # results folder made by the real binary: Debian's python3 (matplotlib).
