@@ -63,6 +63,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <limits>
 
 #include <Eigen/Core>
@@ -107,7 +108,7 @@ struct CMatN {
 constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
 /// Eigenvalue pairs closer than this (in angle) are confluent (see the file
 /// comment): the commutator identity would divide by less than this.
-constexpr double kConfluent = 0.05;
+constexpr double kConfluent = 0.02;
 
 /// 1/m!, m = 0..kFactorials - 1, for the two series below.
 constexpr int kFactorials = 2 * numerics::kSeriesTerms + 2;
@@ -196,11 +197,12 @@ bool bidiagonal_svd(double* d, double* e, Eigen::Matrix<double, m, m>& U, Eigen:
     // (c, s) with c y - s z = r, s y + c z = 0 (magnitudes here are far from
     // over- and underflow, so no hypot).
     auto givens = [](double y, double z, double& c, double& s) {
-      const double r = std::sqrt(y * y + z * z);
-      if (r == 0.0) {
+      const double r2 = y * y + z * z;
+      if (r2 == 0.0) {
         c = 1.0, s = 0.0;
       } else {
-        c = y / r, s = -z / r;
+        const double inv = 1.0 / std::sqrt(r2);
+        c = y * inv, s = -z * inv;
       }
     };
     constexpr double eps = std::numeric_limits<double>::epsilon();
@@ -298,30 +300,36 @@ template <int N>
 bool decompose(const MatN<N>& R, Basis<N>& b) {
   constexpr int m = N / 2, me = (N + 1) / 2;
   const MatN<N> I = MatN<N>::Identity();
-  // K = (R - I)(R + I)^{-1}: K^T solves (R + I)^T K^T = (R - I)^T, by
-  // Gaussian elimination with partial pivoting (Eigen's solve goes through
-  // its blocked triangular solver, slow at these sizes).
-  MatN<N> A = R.transpose() + I, K = R.transpose() - I;
+  // K = (R - I)(R + I)^{-1}, from K (R + I) = R - I by Gaussian elimination
+  // with partial pivoting on columns (column operations are contiguous in
+  // Eigen's storage; its own solvers go through blocked kernels, slow at
+  // these sizes): A = R + I is made lower triangular by column operations,
+  // applied to B = R - I as well, then K A = B is solved column by column.
+  MatN<N> A = R + I, K = R - I;
   for (int c = 0; c < N; ++c) {
     int p = c;
-    for (int r = c + 1; r < N; ++r)
-      if (std::abs(A(r, c)) > std::abs(A(p, c))) p = r;
-    if (A(p, c) == 0.0) return false;  // R + I singular: an angle pi
+    for (int j = c + 1; j < N; ++j)
+      if (std::abs(A(c, j)) > std::abs(A(c, p))) p = j;
+    if (A(c, p) == 0.0) return false;  // R + I singular: an angle pi
     if (p != c) {
-      A.row(p).swap(A.row(c));
-      K.row(p).swap(K.row(c));
+      A.col(p).swap(A.col(c));
+      K.col(p).swap(K.col(c));
     }
-    for (int r = c + 1; r < N; ++r) {
-      const double f = A(r, c) / A(c, c);
-      A.row(r) -= f * A.row(c);
-      K.row(r) -= f * K.row(c);
+    const double inv = 1.0 / A(c, c);
+    for (int j = c + 1; j < N; ++j) {
+      const double f = A(c, j) * inv;
+      if (f == 0.0) continue;
+      A.col(j) -= f * A.col(c);
+      K.col(j) -= f * K.col(c);
     }
   }
+  // column swaps permute the unknowns' columns only in A's triangular
+  // form: K A_perm = B_perm with the same permutation, so K is unchanged
   for (int c = N - 1; c >= 0; --c) {
-    K.row(c) /= A(c, c);
-    for (int r = 0; r < c; ++r) K.row(r) -= A(r, c) * K.row(c);
+    for (int j = c + 1; j < N; ++j) K.col(c) -= A(j, c) * K.col(j);
+    K.col(c) /= A(c, c);
   }
-  K = (0.5 * (K.transpose() - K)).eval();
+  K = (0.5 * (K - K.transpose())).eval();
   if (!K.allFinite()) return false;
   MatN<N> Q = I;
   using VecN = Eigen::Matrix<double, N, 1>;
@@ -584,31 +592,42 @@ void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN
   // arguments, absolute (to the tolerance of a jet) for small ones, where
   // almost no pair is confluent then.
   const double confluent = kConfluent * std::min(1.0, std::max(X.squaredNorm(), Y.squaredNorm()));
+  // All rows of X and phi for the explicit sums (the diagonal pairs always
+  // need them), the lower ones by conjugation.
+  CMatN<N> Xf, Pf;
+  for (int k = 0; k < N; ++k)
+    for (int j = 0; j < N; ++j) {
+      Xf(k, j) = L::at(Xc, k, j);
+      Pf(k, j) = L::upper(k) ? sp.phi[k][j] : conj(sp.phi[L::partner(k)][L::partner(j)]);
+    }
   L::for_upper([&](int i) {
+    const Cx inv_eig = sp.inv_eig(i);
+    double inv_dk[N];
+    bool near[N];
+    for (int k = 0; k < N; ++k) {
+      const double dk = sp.psi[k] - sp.psi[i];
+      near[k] = std::abs(dk) <= confluent;
+      inv_dk[k] = near[k] ? 0.0 : 1.0 / dk;
+    }
     for (int j = 0; j < N; ++j) {
       const double d = sp.psi[i] - sp.psi[j];
       if (std::abs(d) > confluent) {
         // 2 e^{-mu_i} C_ij / (mu_i - mu_j), mu_i - mu_j = i d
-        out(i, j) = times_i(-2.0 / d, sp.inv_eig(i) * Cc(i, j)) - Y2c(i, j);
+        out(i, j) = times_i(-2.0 / d, inv_eig * Cc(i, j)) - Y2c(i, j);
         continue;
       }
-      // e^{-mu_i} exp[mu_i, mu_k, mu_j] = exp[0, mu_k - mu_i, mu_j - mu_i]
-      const double dj = sp.psi[j] - sp.psi[i];
+      // e^{-mu_i} exp[mu_i, mu_k, mu_j] = exp[0, mu_k - mu_i, mu_j - mu_i]: for
+      // mu_k away from mu_i (and so from mu_j) by the first differences,
+      // exp[mu_i, mu_j, mu_k] = (exp[mu_i, mu_j] - exp[mu_j, mu_k]) / (mu_i - mu_k),
+      // else by the series.
+      const double dj = -d;
       const Cx hj = sp.half[j] * conj(sp.half[i]);
       const Cx wj = hj * hj;  // e^{mu_j - mu_i}
       Cx sum(0.0);
       for (int k = 0; k < N; ++k) {
-        const double dk = sp.psi[k] - sp.psi[i];
-        Cx c;
-        if (std::abs(dk) > confluent) {
-          // exp[mu_i, mu_j, mu_k] = (exp[mu_i, mu_j] - exp[mu_j, mu_k]) / (mu_i - mu_k);
-          // phi is stored for upper rows, phi[p(j)][p(k)] = conj(phi[j][k]).
-          const Cx phi_jk = L::upper(j) ? sp.phi[j][k] : conj(sp.phi[L::partner(j)][L::partner(k)]);
-          c = times_i(1.0 / dk, sp.phi[i][j] - wj * phi_jk);
-        } else {
-          c = exp_dd2_series(dk, dj);
-        }
-        sum += c * (Xc(i, k) * L::at(Xc, k, j));
+        const Cx c = near[k] ? exp_dd2_series(sp.psi[k] - sp.psi[i], dj)
+                             : times_i(inv_dk[k], sp.phi[i][j] - wj * Pf(j, k));
+        sum += c * (Xc(i, k) * Xf(k, j));
       }
       out(i, j) = 2.0 * sum - Y2c(i, j);
     }
@@ -763,7 +782,10 @@ class SoNJets final : public SoNBezierJets {
            double* acceleration) const override {
     const Segment& seg = segments_[static_cast<std::size_t>(i)];
     if (!seg.ok) return false;
-    Point<N> level[kMaxDegree];
+    // Two buffers of de Casteljau points, swapped per level (no copies).
+    Point<N> buffers[2][kMaxDegree];
+    Point<N>* level = buffers[0];
+    Point<N>* next = buffers[1];
     for (int j = 0; j < seg.degree; ++j) {
       const Leg& leg = legs_[seg.first_leg + static_cast<std::size_t>(j)];
       const Spectrum<N> ex(leg.basis, u, Spectrum<N>::kRotationOnly);
@@ -773,15 +795,11 @@ class SoNJets final : public SoNBezierJets {
       level[j].w1 = leg.X;
       level[j].w2_zero = true;
     }
-    for (int m = seg.degree - 1; m >= 1; --m)
-      for (int j = 0; j < m; ++j) {
-        Point<N> next;
-        if (!geodesic_step(level[j], level[j + 1], u, order, next)) return false;
-        level[j].g = next.g;
-        if (order >= 1) level[j].w1 = next.w1;
-        if (!next.w2_zero) level[j].w2 = next.w2;
-        level[j].w2_zero = next.w2_zero;
-      }
+    for (int m = seg.degree - 1; m >= 1; --m) {
+      for (int j = 0; j < m; ++j)
+        if (!geodesic_step(level[j], level[j + 1], u, order, next[j])) return false;
+      std::swap(level, next);
+    }
     const Point<N>& p = level[0];
     Eigen::Map<MatN<N>> out_value(value);
     out_value = p.g;
