@@ -634,25 +634,36 @@ void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN
   });
 }
 
-/// A de Casteljau point with its body jet: P(u + h) = g exp(h w1 + h^2/2 w2 + O(h^3)).
+/// A de Casteljau point with its body jet, kept in the basis Q of the step
+/// that made it (the next step changes basis with one product per point
+/// instead of going to the ambient basis and back):
+/// P(u + h) = g exp(Q (h w1 + h^2/2 w2) Q^T + O(h^3)), and gq = g Q.
+/// w1_block: w1 is block diagonal (a first-level leg's Theta); w2_zero: w2 = 0.
 template <int N>
 struct Point {
-  MatN<N> g, w1, w2;
+  MatN<N> g, gq, Q, w1, w2;
+  bool w1_block = false;
   bool w2_zero = true;
 };
 
-/// Q^T X Q and Q X Q^T. Every product here is a coefficient-based (lazy)
-/// product: for n >= 7 Eigen would otherwise use its packed GEMM kernel,
-/// several times slower at these sizes.
+/// W w W^T for the change of basis W (w block diagonal if `block`: then W w
+/// is two column scalings per plane). Every product here is a
+/// coefficient-based (lazy) product: for n >= 7 Eigen would otherwise use its
+/// packed GEMM kernel, several times slower at these sizes.
 template <int N>
-void into_basis(const MatN<N>& Q, const MatN<N>& X, MatN<N>& out) {
-  const MatN<N> t = X.lazyProduct(Q);
-  out.noalias() = Q.transpose().lazyProduct(t);
-}
-template <int N>
-void out_of_basis(const MatN<N>& Q, const MatN<N>& X, MatN<N>& out) {
-  const MatN<N> t = Q.lazyProduct(X);
-  out.noalias() = t.lazyProduct(Q.transpose());
+void change_basis(const MatN<N>& W, const MatN<N>& w, bool block, MatN<N>& out) {
+  MatN<N> t;
+  if (block) {
+    t.setZero();
+    for (int k = 0; k < N / 2; ++k) {
+      const double theta = w(2 * k + 1, 2 * k);
+      t.col(2 * k) = theta * W.col(2 * k + 1);
+      t.col(2 * k + 1) = -theta * W.col(2 * k);
+    }
+  } else {
+    t.noalias() = W.lazyProduct(w);
+  }
+  out.noalias() = t.lazyProduct(W.transpose());
 }
 
 /// [X, Y] for skew X, Y: XY - (XY)^T.
@@ -674,16 +685,20 @@ bool geodesic_step(const Point<N>& A, const Point<N>& B, double u, int order, Po
   if (!decompose(R0, b)) return false;
   const MatN<N>& Q = b.Q;
   const Spectrum<N> ex(b, u, order == 0 ? Spectrum<N>::kRotationOnly : Spectrum<N>::kPsi);
-  MatN<N> AQ;
-  AQ.noalias() = A.g.lazyProduct(Q);
-  ex.rotate_right(AQ);
-  G.g.noalias() = AQ.lazyProduct(Q.transpose());
+  G.gq.noalias() = A.g.lazyProduct(Q);
+  ex.rotate_right(G.gq);
+  G.g.noalias() = G.gq.lazyProduct(Q.transpose());
+  G.Q = Q;
+  G.w1_block = false;
+  G.w2_zero = true;
   if (order == 0) return true;
 
   const Spectrum<N> lg(b, 1.0, Spectrum<N>::kPsiAndInverse);
-  MatN<N> a1, b1;
-  into_basis(Q, A.w1, a1);
-  into_basis(Q, B.w1, b1);
+  MatN<N> WA, WB, a1, b1;
+  WA.noalias() = Q.transpose().lazyProduct(A.Q);
+  WB.noalias() = Q.transpose().lazyProduct(B.Q);
+  change_basis(WA, A.w1, A.w1_block, a1);
+  change_basis(WB, B.w1, B.w1_block, b1);
   MatN<N> x1 = a1;
   lg.conjugate(x1);
   x1 = -x1;
@@ -710,19 +725,18 @@ bool geodesic_step(const Point<N>& A, const Point<N>& B, double u, int order, Po
   }
   MatN<N> y1 = a1;
   ex.conjugate(y1);
-  out_of_basis(Q, MatN<N>(y1 + nu1), G.w1);
-  G.w2_zero = true;
+  G.w1 = y1 + nu1;
   if (order == 1) return true;
 
   MatN<N> rho2 = commutator(x1, b1), a2, t;
   if (!A.w2_zero) {
-    into_basis(Q, A.w2, a2);
+    change_basis(WA, A.w2, false, a2);
     t = a2;
     lg.conjugate(t);
     rho2 -= t;
   }
   if (!B.w2_zero) {
-    into_basis(Q, B.w2, t);
+    change_basis(WB, B.w2, false, t);
     rho2 += t;
   }
   CMatN<N> q, rho2c, M2c;
@@ -742,7 +756,7 @@ bool geodesic_step(const Point<N>& A, const Point<N>& B, double u, int order, Po
     nu2 += a2;
   }
   nu2 += commutator(y1, nu1);
-  out_of_basis(Q, nu2, G.w2);
+  G.w2 = nu2;
   G.w2_zero = false;
   return true;
 }
@@ -766,12 +780,12 @@ class SoNJets final : public SoNBezierJets {
           seg.ok = false;
           break;
         }
-        const MatN<N>& Q = leg.basis.Q;
-        MatN<N> theta = MatN<N>::Zero();
-        for (int k = 0; k < N / 2; ++k) theta(2 * k + 1, 2 * k) = leg.basis.theta[k], theta(2 * k, 2 * k + 1) = -leg.basis.theta[k];
-        leg.X = Q * theta * Q.transpose();
-        leg.X = 0.5 * (leg.X - leg.X.transpose()).eval();
-        leg.C = b0 * Q;
+        leg.theta.setZero();
+        for (int k = 0; k < N / 2; ++k) {
+          leg.theta(2 * k + 1, 2 * k) = leg.basis.theta[k];
+          leg.theta(2 * k, 2 * k + 1) = -leg.basis.theta[k];
+        }
+        leg.C = b0 * leg.basis.Q;
         legs_.push_back(leg);
       }
       if (!seg.ok) legs_.resize(seg.first_leg);
@@ -789,10 +803,12 @@ class SoNJets final : public SoNBezierJets {
     for (int j = 0; j < seg.degree; ++j) {
       const Leg& leg = legs_[seg.first_leg + static_cast<std::size_t>(j)];
       const Spectrum<N> ex(leg.basis, u, Spectrum<N>::kRotationOnly);
-      MatN<N> C = leg.C;
-      ex.rotate_right(C);
-      level[j].g.noalias() = C.lazyProduct(leg.basis.Q.transpose());
-      level[j].w1 = leg.X;
+      level[j].gq = leg.C;
+      ex.rotate_right(level[j].gq);
+      level[j].g.noalias() = level[j].gq.lazyProduct(leg.basis.Q.transpose());
+      level[j].Q = leg.basis.Q;
+      level[j].w1 = leg.theta;
+      level[j].w1_block = true;
       level[j].w2_zero = true;
     }
     for (int m = seg.degree - 1; m >= 1; --m) {
@@ -803,25 +819,30 @@ class SoNJets final : public SoNBezierJets {
     const Point<N>& p = level[0];
     Eigen::Map<MatN<N>> out_value(value);
     out_value = p.g;
+    // c Q w Q^T = (g Q) w Q^T
     if (order >= 1) {
       Eigen::Map<MatN<N>> out_velocity(velocity);
-      out_velocity.noalias() = p.g.lazyProduct(p.w1) * dudt;
+      const MatN<N> t = p.gq.lazyProduct(p.w1);
+      out_velocity.noalias() = t.lazyProduct(p.Q.transpose()) * dudt;
     }
     if (order >= 2) {
       Eigen::Map<MatN<N>> out_acceleration(acceleration);
-      if (p.w2_zero)
+      if (p.w2_zero) {
         out_acceleration.setZero();
-      else
-        out_acceleration.noalias() = p.g.lazyProduct(p.w2) * (dudt * dudt);
+      } else {
+        const MatN<N> t = p.gq.lazyProduct(p.w2);
+        out_acceleration.noalias() = t.lazyProduct(p.Q.transpose()) * (dudt * dudt);
+      }
     }
     return true;
   }
 
  private:
-  /// A first-level leg: b_j exp(u X_j) = C exp(u Theta) Q^T, C = b_j Q.
+  /// A first-level leg: b_j exp(u X_j) = C exp(u Theta) Q^T, C = b_j Q,
+  /// X_j = Q Theta Q^T (theta: Theta as a matrix).
   struct Leg {
     Basis<N> basis;
-    MatN<N> X, C;
+    MatN<N> theta, C;
   };
   struct Segment {
     int degree = 0;
