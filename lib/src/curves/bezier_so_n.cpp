@@ -169,6 +169,8 @@ struct Basis {
   static constexpr int m = N / 2;
   MatN<N> Q;
   double theta[m > 0 ? m : 1];
+  /// cos and sin of theta, normalised, as read off the blocks
+  double cos_theta[m > 0 ? m : 1], sin_theta[m > 0 ? m : 1];
 };
 
 /// The SVD B = U diag(d) V^T of the small upper bidiagonal B (diagonal d,
@@ -399,9 +401,11 @@ bool decompose(const MatN<N>& R, Basis<N>& b) {
     const auto q0 = b.Q.col(2 * k), q1 = b.Q.col(2 * k + 1);
     const double c = 0.5 * (q0.dot(RQ.col(2 * k)) + q1.dot(RQ.col(2 * k + 1)));
     const double s = 0.5 * (q1.dot(RQ.col(2 * k)) - q0.dot(RQ.col(2 * k + 1)));
-    const double t = std::atan2(s, c);
+    const double t = std::atan2(s, c), r = 1.0 / std::sqrt(c * c + s * s);
     if (so::kPi - std::abs(t) < SoNBezierJets::kCutLocusMargin) return false;
     b.theta[k] = t;
+    b.cos_theta[k] = c * r;
+    b.sin_theta[k] = s * r;
   }
   return true;
 }
@@ -499,7 +503,19 @@ struct Spectrum {
 
   Spectrum(const Basis<N>& b, double s, Tables tables) {
     for (int k = 0; k < m; ++k) {
-      const double c = std::cos(0.5 * s * b.theta[k]), d = std::sin(0.5 * s * b.theta[k]);
+      double c, d;  // cos and sin of s theta / 2
+      if (s == 1.0) {
+        // from the block's cos and sin: t = tan(theta/2) = sin/(1 + cos) or
+        // (1 - cos)/sin, whichever has no cancellation; e^{i theta/2} then has
+        // absolute error ~eps at every angle (no sine or cosine call)
+        const double cb = b.cos_theta[k], sb = b.sin_theta[k];
+        const double t = cb >= 0.0 ? sb / (1.0 + cb) : (1.0 - cb) / sb;
+        c = 1.0 / std::sqrt(1.0 + t * t);
+        d = t * c;
+      } else {
+        c = std::cos(0.5 * s * b.theta[k]);
+        d = std::sin(0.5 * s * b.theta[k]);
+      }
       cs[k] = (c - d) * (c + d);
       sn[k] = 2.0 * c * d;
       psi[k] = s * b.theta[k];
@@ -576,11 +592,15 @@ struct Spectrum {
 template <int N>
 void quad(const Spectrum<N>& sp, const MatN<N>& Y, const MatN<N>& X, const CMatN<N>& Xc, CMatN<N>& out) {
   using L = Layout<N>;
+  // C = EY X - X EY as one n x 2n by 2n x n product
+  Eigen::Matrix<double, N, 2 * N> left;
+  Eigen::Matrix<double, 2 * N, N> right;
   MatN<N> EY = Y;
   sp.rotate_left(EY);
+  left << EY, X;
+  right << X, -EY;
   MatN<N> C;
-  C.noalias() = EY.lazyProduct(X);
-  C.noalias() -= X.lazyProduct(EY);
+  C.noalias() = left.lazyProduct(right);
   MatN<N> Y2;
   Y2.noalias() = Y.lazyProduct(Y);
   CMatN<N> Cc, Y2c;
