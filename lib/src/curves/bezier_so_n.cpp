@@ -7,17 +7,15 @@
 // c log(c^T P(u + h)) = c (h w1 + h^2/2 w2) + O(h^3), so velocity = c w1 dudt
 // and acceleration = c w2 dudt^2 with no further log. The first level is
 // b_j exp(u X_j), X_j = log(b_j^T b_{j+1}), with w1 = X_j, w2 = 0 exactly;
-// the X_j and their real Schur forms are computed once per segment.
+// the X_j are computed once per segment, in their Schur bases. Bodies are
+// kept in the basis of the step that made them (Point).
 //
 // One geodesic step G(u) = A exp(u L), L = log(A^T B), for points A, B with
 // body jets (a1, a2), (b1, b2):
-//  1. R0 = A^T B and its real Schur form R0 = Q exp(Theta) Q^T (Eigen's
-//     RealSchur; R0 is normal, so the quasi-triangular factor is block
-//     diagonal up to rounding: for a normal matrix the part above any
-//     diagonal split has the same Frobenius norm as the part below, which
-//     is rounding). Theta has 2 x 2 blocks [[0, -t], [t, 0]] (t from atan2
-//     of the block, accurate at every angle) and zero 1 x 1 blocks; a block
-//     within kCutLocusMargin of pi, or an eigenvalue -1, returns false.
+//  1. R0 = A^T B and its real Schur form R0 = Q exp(Theta) Q^T: Theta has
+//     2 x 2 blocks [[0, -t], [t, 0]] (decompose: from the skew Cayley
+//     transform of R0, see there); a block within kCutLocusMargin of pi
+//     returns false.
 //  2. In the basis Q, A^T B (u + h) = exp(Theta) exp(rho(h)) with
 //     rho1 = b1 - Ad a1, rho2 = b2 - Ad a2 + [-Ad a1, b1] (second-order BCH,
 //     Ad = conjugation by exp(-Theta), block-diagonal: O(n^2)).
@@ -41,30 +39,39 @@
 // the divided differences of exp have simple, bounded closed forms (no
 // inverse scaling and squaring, no Newton iterations, no Pade). Divided
 // differences of log come for free as reciprocals (step 3), so only exp's
-// are ever evaluated.
+// are ever evaluated. Complex matrices of real ones are conjugate-symmetric
+// in F, so only half their rows are formed (Layout).
 //
-// The sum over k is n^3 per matrix; it is reduced to two real matrix
-// products by the identity (mu_i - mu_j) sum_k exp[mu_i, mu_k, mu_j] X_ik X_kj
+// The sum over k is n^3 per matrix; it is reduced to one real matrix
+// product by the identity (mu_i - mu_j) sum_k exp[mu_i, mu_k, mu_j] X_ik X_kj
 // = (E Psi(X) X - X E Psi(X))_ij, E = exp(X0) (since exp[mu_i, mu_k] X_ik =
 // (E Psi(X))_ik), computed in the real basis Q where E is a block rotation.
-// It divides by mu_i - mu_j, so it is used only for pairs at least
-// kConfluent apart (cancellation costs at most a factor 1/kConfluent = 10
-// over rounding). Pairs closer than that (always i = j; near the identity
-// all of them) sum over k explicitly: exp[mu_i, mu_k, mu_j] is formed from
-// the first divided differences divided by mu_i - mu_k where k is at least
-// kConfluent away, else from the Taylor series of exp[0, a, b] (all three
-// points then lie within kConfluent of each other).
+// It divides by mu_i - mu_j, so it is used only for pairs more than
+// kConfluent min(1, |X|^2) apart, which bounds the cancellation by
+// n eps / kConfluent max(1, |X|^2). Pairs closer than that (always i = j)
+// sum over k explicitly: exp[mu_i, mu_k, mu_j] is formed from the first
+// divided differences divided by mu_i - mu_k where k is far enough away,
+// else from the Taylor series of exp[0, a, b].
 //
-// Accuracy: the log's derivative Psi^{-1} has norm ~ pi / (pi - t) for a
-// block of angle t, so any algorithm's rounding is amplified by that much
-// near the cut locus (generic path included); elsewhere the results agree
-// with the generic path to ~1e-14 relative (tests/test_so_n_jets.cpp).
+// Accuracy: agreement with the generic path (Taylor2) to ~1e-13 relative for
+// leg angles up to pi - 0.35 (tests/test_so_n_jets.cpp). Near the cut locus
+// the jets themselves are ill-conditioned: Psi^{-1} has norm ~ kappa =
+// pi / (pi - t) for a block of angle t and the second derivative of the log
+// ~kappa^2, so rounding of the data moves the jets at the segment ends by
+// ~1e-16 kappa^2; this path stays within that (its reversal symmetry holds
+// to ~5e-17 kappa^2), while the generic path's Taylor2 log loses more there.
+//
+// Speed (no heap allocation per call): besides one decomposition per
+// geodesic instead of a Taylor2 log and exp, every product is a fixed-size
+// lazy product, the complex scratch is not zero-filled (Cx), and the small
+// dense solve and SVD are written out (Eigen's are slower at these sizes).
 #include "bezier_so_n.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <utility>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -106,8 +113,9 @@ struct CMatN {
 };
 
 constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
-/// Eigenvalue pairs closer than this (in angle) are confluent (see the file
-/// comment): the commutator identity would divide by less than this.
+/// Eigenvalue pairs closer than kConfluent min(1, |X|^2) (in angle) are
+/// confluent (see the file comment): the commutator identity would divide
+/// by less than that.
 constexpr double kConfluent = 0.02;
 
 /// 1/m!, m = 0..kFactorials - 1, for the two series below.
@@ -137,8 +145,8 @@ double sinc_series(double x2) {
 /// exp[0, i a, i b] = sum_r i^r h_r(a, b) / (r+2)!, h_r the complete
 /// homogeneous polynomial of degree r (h_r = b h_{r-1} + a^r). For
 /// |a|, |b| <= m, |h_r| <= (r+1) m^r; the loop stops when that bound is below
-/// 2^-60 (the sum is ~1/2), after at most kSeriesMax terms (enough for
-/// m = kConfluent: (r+1) m^r/(r+2)! < 1e-18 at r = 10).
+/// 2^-60 (the sum is ~1/2), after at most kSeriesMax terms (more than enough
+/// for m <= kConfluent: (r+1) m^r/(r+2)! < 1e-19 at r = 8).
 constexpr int kSeriesMax = 12;
 static_assert(kSeriesMax + 2 < kFactorials);
 Cx exp_dd2_series(double a, double b) {
@@ -325,8 +333,9 @@ bool decompose(const MatN<N>& R, Basis<N>& b) {
       K.col(j) -= f * K.col(c);
     }
   }
-  // column swaps permute the unknowns' columns only in A's triangular
-  // form: K A_perm = B_perm with the same permutation, so K is unchanged
+  // every column operation (swaps included) right-multiplied A and B by the
+  // same matrix E, so K still solves K (A E) = B E, now with A E lower
+  // triangular
   for (int c = N - 1; c >= 0; --c) {
     for (int j = c + 1; j < N; ++j) K.col(c) -= A(j, c) * K.col(j);
     K.col(c) /= A(c, c);
