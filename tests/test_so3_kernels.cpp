@@ -399,9 +399,21 @@ TEST(Jets, RotationSplineJetBatchEqualsTheGenericJetOnEveryIsa) {
   }
 }
 
+TEST(Jets, SoNJetBatchEqualsTheGenericJet) {
+  // SO(4..8): BezierSpline's jet_batch takes the fixed-size jets
+  // (tests/test_so_n_jets.cpp holds them to the generic path in detail).
+  for (int n = 4; n <= 8; n += 2) {
+    const BezierSpline c = composite(make_special_orthogonal(n), 6, 0.7, 40 + static_cast<std::uint64_t>(n));
+    std::vector<double> ts;
+    for (int i = 0; i <= 6; ++i) ts.push_back(c.knot(i));
+    for (int i = 0; i < 20; ++i) ts.push_back(c.t_begin() + (c.t_end() - c.t_begin()) * (i + 0.37) / 20.0);
+    for (int order = 1; order <= 2; ++order)
+      for (Side side : {Side::Left, Side::Right}) check_jets(c, ts, order, side, "SO(n)");
+  }
+}
+
 TEST(Jets, DefaultJetBatchIsTheJetOnOtherSpaces) {
-  for (const ManifoldPtr& M : {make_special_orthogonal(4), make_euclidean(3), make_manifold("S^2"),
-                               make_manifold("SPD(3)")}) {
+  for (const ManifoldPtr& M : {make_euclidean(3), make_manifold("S^2"), make_manifold("SPD(3)")}) {
     const BezierSpline c = composite(M, 5, 0.6, 41);
     std::vector<double> ts;
     for (int i = 0; i <= 5; ++i) ts.push_back(c.knot(i));

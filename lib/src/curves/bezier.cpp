@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "bezier_so_n.hpp"
 #include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/geometry/quaternion.hpp"
 #include "riembez/geometry/euclidean.hpp"
@@ -125,6 +126,7 @@ void BezierSpline::init(const std::vector<int>& degrees, const ControlPointFn& c
     }
     so3_slot_.push_back(slot);
   }
+  if (manifold_->is<SpecialOrthogonal>()) son_ = detail::SoNBezierJets::make(rows_, points_, offset_);
 }
 
 Mat BezierSpline::control_point(std::size_t index) const {
@@ -186,6 +188,10 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
       const auto [i, u] = locate(ts[k], side);
       if (order == 0 && (u == 0.0 || u == 1.0)) {
         knot_value(k, i, u);
+      } else if (order >= 1 && son_ &&
+                 son_->jet(i, u, 1.0 / dt_, order, value + k * p, velocity + k * p,
+                           order >= 2 ? acceleration + k * p : nullptr)) {
+        if (u == 0.0 || u == 1.0) knot_value(k, i, u);
       } else {
         generic(k, i, u);
       }

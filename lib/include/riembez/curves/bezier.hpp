@@ -16,6 +16,10 @@
 
 namespace riembez {
 
+namespace detail {
+class SoNBezierJets;
+}
+
 /// Geodesic de Casteljau at u (double), any degree >= 1.
 Mat de_casteljau(const Manifold& M, const std::vector<Mat>& control, double u);
 /// The same on Taylor2 matrices: exact derivatives of the point along u.
@@ -46,8 +50,9 @@ class BezierSpline : public Curve {
   /// points at a time; the generic de Casteljau for segments or points near
   /// the cut locus and on other manifolds. evaluate(t) is this at one time.
   void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
-  /// On SO(3) the kernel's jets (so3k::bezier_jets), the Taylor2 jet()
-  /// elsewhere and where the kernel declines a point.
+  /// On SO(3) the kernel's jets (so3k::bezier_jets), on SO(4..8) the
+  /// fixed-size jets (Daleckii-Krein in each geodesic's Schur basis), the
+  /// Taylor2 jet() elsewhere and where a fast path declines a point.
   void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
                  double* acceleration) const override;
   /// The generic Taylor2 de Casteljau: the reference for every fast path.
@@ -95,6 +100,9 @@ class BezierSpline : public Curve {
   };
   std::vector<So3Degree> so3_;
   std::vector<std::int32_t> so3_slot_;
+  /// SO(n), 4 <= n <= 8 (null elsewhere): the fixed-size exact jets
+  /// (curves/bezier_so_n.hpp), where jet_batch takes them.
+  std::shared_ptr<const detail::SoNBezierJets> son_;
 };
 
 }  // namespace riembez
