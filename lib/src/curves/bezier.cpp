@@ -222,7 +222,7 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
     std::vector<std::size_t> where;
   };
   std::vector<Bucket> bucket(so3_.size());
-  std::vector<double> buf(9 * kChunk * static_cast<std::size_t>(order + 1));
+  std::vector<double> buf(27 * kChunk);  // values, velocities, accelerations
   double* bv = buf.data();
   double* bd = bv + 9 * kChunk;
   double* bdd = bd + 9 * kChunk;
