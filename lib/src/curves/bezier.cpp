@@ -173,10 +173,7 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
       std::copy(v.data(), v.data() + p, value + k * p);
       return;
     }
-    const CurveJet j = jet(ts[k], side);
-    std::copy(j.value.data(), j.value.data() + p, value + k * p);
-    std::copy(j.velocity.data(), j.velocity.data() + p, velocity + k * p);
-    if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + p, acceleration + k * p);
+    store_jet(jet(ts[k], side), k, order, value, velocity, acceleration);
   };
   // At a knot the value is the stored control point, exactly.
   auto knot_value = [&](std::size_t k, int i, double u) {

@@ -32,13 +32,14 @@ void Curve::jet_batch(const double* ts, std::size_t m, int order, Side side, dou
     evaluate_batch(ts, m, value);
     return;
   }
-  const std::size_t p = static_cast<std::size_t>(manifold().rows()) * static_cast<std::size_t>(manifold().cols());
-  for (std::size_t k = 0; k < m; ++k) {
-    const CurveJet j = jet(ts[k], side);
-    std::copy(j.value.data(), j.value.data() + p, value + k * p);
-    std::copy(j.velocity.data(), j.velocity.data() + p, velocity + k * p);
-    if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + p, acceleration + k * p);
-  }
+  for (std::size_t k = 0; k < m; ++k) store_jet(jet(ts[k], side), k, order, value, velocity, acceleration);
+}
+
+void store_jet(const CurveJet& j, std::size_t k, int order, double* value, double* velocity, double* acceleration) {
+  const std::size_t p = static_cast<std::size_t>(j.value.size());
+  std::copy(j.value.data(), j.value.data() + p, value + k * p);
+  if (order >= 1) std::copy(j.velocity.data(), j.velocity.data() + p, velocity + k * p);
+  if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + p, acceleration + k * p);
 }
 
 CurveSamples Curve::evaluate_batch(const std::vector<double>& ts, int order, Side side) const {

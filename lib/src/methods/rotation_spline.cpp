@@ -395,10 +395,7 @@ void RotationSplineCurve::batch(const double* ts, std::size_t m, int order, Side
         std::copy(R.data(), R.data() + 9, value + 9 * (c0 + k));
         continue;
       }
-      const CurveJet j = jet(ts[c0 + k], side);
-      std::copy(j.value.data(), j.value.data() + 9, value + 9 * (c0 + k));
-      std::copy(j.velocity.data(), j.velocity.data() + 9, velocity + 9 * (c0 + k));
-      if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + 9, acceleration + 9 * (c0 + k));
+      store_jet(jet(ts[c0 + k], side), c0 + k, order, value, velocity, acceleration);
     }
   }
 }

@@ -49,10 +49,11 @@ namespace {
 
 using quat::Quaternion;
 
-class ShoemakeCurve : public Taylor2Curve {
+class ShoemakeCurve : public so3::QuaternionKernelCurve {
  public:
   ShoemakeCurve(double t0, double dt, std::vector<std::vector<Quaternion<double>>> segments)
-      : manifold_(make_special_orthogonal(3)), dt_(dt), segments_(std::move(segments)) {
+      : manifold_(make_special_orthogonal(3)), segments_(std::move(segments)) {
+    dt_ = dt;
     for (std::size_t i = 0; i <= segments_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
     // The batch kernel's data: per segment its first three control
     // quaternions and the half logs of the unflipped slerps between them
@@ -70,27 +71,7 @@ class ShoemakeCurve : public Taylor2Curve {
       half_.insert(half_.end(), h, h + 12);
     }
   }
-  using Curve::evaluate_batch;
-  void evaluate_batch(const double* ts, std::size_t m, double* out) const override {
-    jet_batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
-  }
-  /// The slerp de Casteljau kernel (so3k::slerp_bezier_jets); evaluate() and
-  /// the Taylor2 jet() where it declines a point.
-  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
-                 double* acceleration) const override {
-    const double dudt = 1.0 / dt_;
-    so3::quaternion_curve_batch(
-        *this, knots_, slot_,
-        [&](const std::int32_t* seg, const double* u, std::size_t n, int o, double* v, double* d, double* dd,
-            unsigned char* bad) {
-          return so3k::slerp_bezier_jets(3, ctrl_.data(), half_.data(), seg, u, dudt, n, o, v, d, dd, bad);
-        },
-        ts, m, order, side, value, velocity, acceleration);
-  }
   const Manifold& manifold() const override { return *manifold_; }
-  double t_begin() const override { return knots_.front(); }
-  double t_end() const override { return knots_.back(); }
-  std::vector<double> breakpoints() const override { return knots_; }
 
   Mat evaluate(double t) const override {
     const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
@@ -98,6 +79,11 @@ class ShoemakeCurve : public Taylor2Curve {
   }
 
  protected:
+  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
+                     double* velocity, double* acceleration, unsigned char* bad) const override {
+    return so3k::slerp_bezier_jets(3, ctrl_.data(), half_.data(), seg, u, 1.0 / dt_, n, order, value, velocity,
+                                   acceleration, bad);
+  }
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
     const int i = knots::locate_piece(knots_, t.v, side).first;
     // u(t) = (t - t_i)/dt: the derivatives are in t, not in u.
@@ -109,11 +95,7 @@ class ShoemakeCurve : public Taylor2Curve {
 
  private:
   ManifoldPtr manifold_;
-  double dt_;
-  std::vector<double> knots_;
   std::vector<std::vector<Quaternion<double>>> segments_;
-  std::vector<double> ctrl_, half_;
-  std::vector<std::int32_t> slot_;
 };
 
 class Shoemake : public Method {

@@ -19,21 +19,20 @@ void require_so3(const Manifold& M, const std::string& method) {
     throw MethodError(method + " works on SO(3) only, got " + M.name());
 }
 
-void quaternion_curve_batch(const Curve& c, const std::vector<double>& knots, const std::vector<std::int32_t>& slot,
-                            const QuaternionKernel& kernel, const double* ts, std::size_t m, int order, Side side,
-                            double* value, double* velocity, double* acceleration) {
+void QuaternionKernelCurve::evaluate_batch(const double* ts, std::size_t m, double* out) const {
+  jet_batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
+}
+
+void QuaternionKernelCurve::jet_batch(const double* ts, std::size_t m, int order, Side side, double* value,
+                                      double* velocity, double* acceleration) const {
   constexpr std::size_t kChunk = 256;
-  const double dt = knots[1] - knots[0];
   const auto scalar = [&](std::size_t k) {
     if (order == 0) {
-      const Mat R = c.evaluate(ts[k]);
+      const Mat R = evaluate(ts[k]);
       std::copy(R.data(), R.data() + 9, value + 9 * k);
-      return;
+    } else {
+      store_jet(jet(ts[k], side), k, order, value, velocity, acceleration);
     }
-    const CurveJet j = c.jet(ts[k], side);
-    std::copy(j.value.data(), j.value.data() + 9, value + 9 * k);
-    std::copy(j.velocity.data(), j.velocity.data() + 9, velocity + 9 * k);
-    if (order >= 2) std::copy(j.acceleration.data(), j.acceleration.data() + 9, acceleration + 9 * k);
   };
   std::int32_t seg[kChunk];
   double u[kChunk];
@@ -45,14 +44,14 @@ void quaternion_curve_batch(const Curve& c, const std::vector<double>& knots, co
     const std::size_t c1 = std::min(m, c0 + kChunk);
     std::size_t n = 0;
     for (std::size_t k = c0; k < c1; ++k) {
-      const auto [i, tau] = knots::locate_piece(knots, ts[k], side);
-      const std::int32_t s = slot[static_cast<std::size_t>(i)];
+      const auto [i, tau] = knots::locate_piece(knots_, ts[k], side);
+      const std::int32_t s = slot_[static_cast<std::size_t>(i)];
       if (s < 0) {
         scalar(k);
         continue;
       }
       seg[n] = s;
-      u[n] = tau / dt;
+      u[n] = tau / dt_;
       where[n++] = k;
     }
     if (n == 0) continue;

@@ -36,10 +36,11 @@ namespace {
 
 using quat::Quaternion;
 
-class SquadCurve : public Taylor2Curve {
+class SquadCurve : public so3::QuaternionKernelCurve {
  public:
   SquadCurve(double t0, double dt, std::vector<Quaternion<double>> q, std::vector<Quaternion<double>> s)
-      : manifold_(make_special_orthogonal(3)), dt_(dt), q_(std::move(q)), s_(std::move(s)) {
+      : manifold_(make_special_orthogonal(3)), q_(std::move(q)), s_(std::move(s)) {
+    dt_ = dt;
     for (std::size_t i = 0; i < q_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
     // The batch kernel's data: per segment q_i, s_i and the half logs of the
     // unflipped slerps q_i -> q_{i+1}, s_i -> s_{i+1} (a segment with an S^3
@@ -55,27 +56,7 @@ class SquadCurve : public Taylor2Curve {
       half_.insert(half_.end(), h, h + 8);
     }
   }
-  using Curve::evaluate_batch;
-  void evaluate_batch(const double* ts, std::size_t m, double* out) const override {
-    jet_batch(ts, m, 0, Side::Right, out, nullptr, nullptr);
-  }
-  /// The Squad kernel (so3k::squad_jets); evaluate() and the Taylor2 jet()
-  /// where it declines a point.
-  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
-                 double* acceleration) const override {
-    const double dudt = 1.0 / dt_;
-    so3::quaternion_curve_batch(
-        *this, knots_, slot_,
-        [&](const std::int32_t* seg, const double* u, std::size_t n, int o, double* v, double* d, double* dd,
-            unsigned char* bad) {
-          return so3k::squad_jets(ctrl_.data(), half_.data(), seg, u, dudt, n, o, v, d, dd, bad);
-        },
-        ts, m, order, side, value, velocity, acceleration);
-  }
   const Manifold& manifold() const override { return *manifold_; }
-  double t_begin() const override { return knots_.front(); }
-  double t_end() const override { return knots_.back(); }
-  std::vector<double> breakpoints() const override { return knots_; }
 
   Mat evaluate(double t) const override {
     const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
@@ -83,6 +64,11 @@ class SquadCurve : public Taylor2Curve {
   }
 
  protected:
+  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
+                     double* velocity, double* acceleration, unsigned char* bad) const override {
+    return so3k::squad_jets(ctrl_.data(), half_.data(), seg, u, 1.0 / dt_, n, order, value, velocity, acceleration,
+                            bad);
+  }
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
     const int i = knots::locate_piece(knots_, t.v, side).first;
     const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
@@ -98,11 +84,7 @@ class SquadCurve : public Taylor2Curve {
   }
 
   ManifoldPtr manifold_;
-  double dt_;
-  std::vector<double> knots_;
   std::vector<Quaternion<double>> q_, s_;
-  std::vector<double> ctrl_, half_;
-  std::vector<std::int32_t> slot_;
 };
 
 class Squad : public Method {

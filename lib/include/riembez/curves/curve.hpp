@@ -99,6 +99,11 @@ class Taylor2Curve : public Curve {
   virtual MatT2 evaluate_t2(const Taylor2& t, Side side) const = 0;
 };
 
+/// Writes jet j as sample k of jet_batch's arrays (value; velocity for
+/// order >= 1; acceleration for order 2), P = rows * cols doubles each: the
+/// fallback of every fast path.
+void store_jet(const CurveJet& j, std::size_t k, int order, double* value, double* velocity, double* acceleration);
+
 /// SO(3) only: the body angular rate w (R^T R' = hat(w)) and the body angular
 /// acceleration w' at each sample, 3 numbers per point (rates needs order >= 1,
 /// accelerations order 2; either may be null). This is the convention of

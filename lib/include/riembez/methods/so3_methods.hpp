@@ -15,7 +15,6 @@
 // MethodError ("shoemake works on SO(3) only, got SO(4)"). The lead
 // registers the factories in lib/src/methods/registry.cpp.
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -38,18 +37,34 @@ namespace so3 {
 /// M is SO(3).
 void require_so3(const Manifold& M, const std::string& method);
 
-/// The batch evaluation of the quaternion curves on knots dt apart
-/// (shoemake, squad) through their kernel: per segment i its slot in the
-/// kernel's arrays (-1: the curve's own scalar path), and the kernel as
-/// kernel(slots, u, n, order, value, velocity, acceleration, bad) (the
-/// so3k::slerp_bezier_jets / squad_jets signature with the data bound).
-/// Points the kernel marks bad, and the segments without a slot, go to
-/// c.evaluate(t) (order 0) or c.jet(t, side): those must not call this.
-using QuaternionKernel = std::function<std::size_t(const std::int32_t*, const double*, std::size_t, int, double*,
-                                                   double*, double*, unsigned char*)>;
-void quaternion_curve_batch(const Curve& c, const std::vector<double>& knots, const std::vector<std::int32_t>& slot,
-                            const QuaternionKernel& kernel, const double* ts, std::size_t m, int order, Side side,
-                            double* value, double* velocity, double* acceleration);
+/// The quaternion curves on knots dt apart (shoemake, squad): their batches
+/// of points and jets go through an SO(3) kernel (so3k::slerp_bezier_jets,
+/// squad_jets). A subclass fills knots_, dt_ and, per segment i, slot_[i]
+/// (its place in the kernel's arrays ctrl_ and half_, or -1: its own scalar
+/// path), and runs the kernel in kernel(). Points the kernel marks bad and
+/// segments without a slot go to evaluate(t) (order 0) or jet(t, side),
+/// the subclass's scalar paths, which must not call the batch.
+class QuaternionKernelCurve : public Taylor2Curve {
+ public:
+  double t_begin() const override { return knots_.front(); }
+  double t_end() const override { return knots_.back(); }
+  std::vector<double> breakpoints() const override { return knots_; }
+  using Curve::evaluate_batch;
+  void evaluate_batch(const double* ts, std::size_t m, double* out) const override;
+  void jet_batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
+                 double* acceleration) const override;
+
+ protected:
+  /// The kernel on slots seg[0..n) at u[0..n) (du/dt = 1/dt_), the outputs
+  /// and bad flags of so3k::slerp_bezier_jets.
+  virtual std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
+                             double* velocity, double* acceleration, unsigned char* bad) const = 0;
+
+  double dt_ = 1.0;
+  std::vector<double> knots_;
+  std::vector<double> ctrl_, half_;
+  std::vector<std::int32_t> slot_;
+};
 
 // ------------------------------------------------------------- shoemake ---
 
