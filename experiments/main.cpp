@@ -26,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/extrapolation.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/experiments/sweep.hpp"
 #include "riembez/geometry/manifold.hpp"
@@ -100,7 +101,8 @@ Command add_methods(CLI::App& app) {
         for (const std::string& c : claimed) spaces += (spaces.empty() ? "" : ", ") + c;
       }
       std::cout << std::left << std::setw(static_cast<int>(width + 2)) << name << method.description()
-                << " [spaces: " << (spaces.empty() ? "none" : spaces) << "]\n";
+                << " [spaces: " << (spaces.empty() ? "none" : spaces) << "]"
+                << (method.nonuniform_times() ? " [times: any increasing]" : " [times: uniform]") << "\n";
     }
     return kExitOk;
   }};
@@ -109,13 +111,15 @@ Command add_methods(CLI::App& app) {
 // ------------------------------------------------------------ interpolate --
 
 struct InterpolateArgs {
-  std::string method, input, output, json, jets, derivatives, format = "matrix", manifold;
+  std::string method, input, output, json, jets, derivatives, format = "matrix", manifold, at,
+      extrapolate = "error";
   std::vector<std::string> options;  // KEY=VALUE, the method's options
   double t0 = 0.0, dt = 1.0;
   bool t0_given = false, dt_given = false, manifold_given = false;
   int samples = 0;  // 0: io::default_sample_count(N)
   std::uint64_t max_input_bytes = riembez::io::kDefaultMaxInputBytes;
   int max_n = riembez::io::kDefaultMaxN;
+  double max_step_ratio = riembez::io::kDefaultMaxStepRatio;
 };
 
 int interpolate(const InterpolateArgs& a) {
@@ -147,6 +151,7 @@ int interpolate(const InterpolateArgs& a) {
   }
   read_options.max_input_bytes = a.max_input_bytes;
   read_options.max_n = a.max_n;
+  read_options.max_step_ratio = a.max_step_ratio;
   if (a.t0_given) read_options.t0 = a.t0;
   if (a.dt_given) read_options.dt = a.dt;
   if (!a.json.empty() && a.json == a.output)
@@ -168,6 +173,23 @@ int interpolate(const InterpolateArgs& a) {
     throw riembez::InputError(a.input, e.what());
   }
   const int K = a.samples > 0 ? a.samples : io::default_sample_count(data.N());
+  const riembez::Extrapolation extrapolation = riembez::parse_extrapolation(a.extrapolate, "--extrapolate");
+  // --at: the outputs' rows at the user's times. Outside the data's span
+  // the policy decides; with `error` such a time is bad input, found
+  // before the method runs.
+  io::TimesFile at;
+  if (!a.at.empty()) {
+    if (a.samples > 0) throw riembez::InputError("--at", "give either --at or --samples, not both");
+    at = io::read_times_csv(a.at);
+    const double lo = data.times.front(), hi = data.times.back(), tol = riembez::knots::piece_tolerance(lo, hi);
+    if (extrapolation == riembez::Extrapolation::Error)
+      for (std::size_t k = 0; k < at.times.size(); ++k)
+        if (!(at.times[k] >= lo - tol && at.times[k] <= hi + tol))
+          throw riembez::InputError(a.at + ":" + std::to_string(at.lines[k]),
+                                    "t = " + io::format_double(at.times[k]) + " is outside the data's span [" +
+                                        io::format_double(lo) + ", " + io::format_double(hi) +
+                                        "] (--extrapolate clamp or geodesic evaluates there)");
+  }
 
   // Temporaries now (an unwritable output directory is reported before the
   // method runs); renamed into place only at the very end.
@@ -189,9 +211,18 @@ int interpolate(const InterpolateArgs& a) {
   try {
     solution = method.solve(problem);
     if (!solution.curve) throw riembez::Error(method.name() + " returned no curve");
-    curve_text = io::curve_csv(*solution.curve, K);
-    if (jets_file) jets_text = io::jets_csv(*solution.curve, K);
-    if (derivatives_file) derivatives_text = io::derivatives_csv(*solution.curve, K);
+    if (at.times.empty()) {
+      curve_text = io::curve_csv(*solution.curve, K);
+      if (jets_file) jets_text = io::jets_csv(*solution.curve, K);
+      if (derivatives_file) derivatives_text = io::derivatives_csv(*solution.curve, K);
+    } else {
+      const riembez::ExtrapolatedCurve curve(solution.curve, extrapolation);
+      std::vector<std::pair<double, riembez::Side>> points;
+      for (double t : at.times) points.emplace_back(t, riembez::Side::Right);
+      curve_text = io::curve_csv_at(curve, at.times);
+      if (jets_file) jets_text = io::jets_csv_at(curve, points);
+      if (derivatives_file) derivatives_text = io::derivatives_csv_at(curve, points);
+    }
     summary.metrics = io::solution_metrics(solution, problem);
   } catch (const riembez::InputError&) {
     throw;  // e.g. a malformed method option: bad input, nothing written
@@ -227,7 +258,8 @@ Command add_interpolate(CLI::App& app) {
       "interpolate", "Interpolate the points of a data CSV with one method; write the sampled curve (and a JSON summary)");
   cmd->footer(
       "Data CSV: one point per line, an optional header line (a line with no numeric field), the point's D numbers\n"
-      "or 1 + D (time first; times strictly increasing and uniformly spaced). Without --manifold the points are\n"
+      "or 1 + D (time first; times strictly increasing, any spacing: non-uniform times need a method with a\n"
+      "non-uniform form, see `riembez methods`). Without --manifold the points are\n"
       "rotations: D = n*n (a row-major n x n matrix, n read from the row length). With --manifold SPEC the point\n"
       "matrix of SPEC row-major: D = m for R^m, n*n for SO(n). With --format quat: w,x,y,z or t,w,x,y,z (SO(3)).\n"
       "--input - reads standard input. Outputs are written atomically: on bad input nothing is written; if the\n"
@@ -249,6 +281,9 @@ Command add_interpolate(CLI::App& app) {
   cmd->add_option("--max-n", args->max_n,
                   "Refuse points with more rows or columns than this, e.g. SO(n) with n above it (default 64)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-step-ratio", args->max_step_ratio,
+                  "Refuse non-uniform times whose largest step is more than this many times the smallest (default 1e6)")
+      ->check(CLI::Range(1.0, 1e300));
   cmd->add_option("--json", args->json, "Summary JSON to write (method, n, N, status, control points, metrics, ...)");
   cmd->add_option("--jets", args->jets,
                   "CSV to write: t,side,speed,acceleration (exact one-sided jets) at the K sample times, and both "
@@ -263,6 +298,13 @@ Command add_interpolate(CLI::App& app) {
       ->each([args](const std::string&) { args->dt_given = true; });
   cmd->add_option("--format", args->format, "Data format: matrix (default) or quat")
       ->check(CLI::IsMember({"matrix", "quat"}));
+  cmd->add_option("--at", args->at,
+                  "CSV of evaluation times (one per line, any order): the curve, --jets and --derivatives rows are at "
+                  "these times (right limits at knots) instead of the K samples");
+  cmd->add_option("--extrapolate", args->extrapolate,
+                  "Outside the data's span [t_0, t_N]: error (default; exit 2), clamp (hold the end point) or geodesic "
+                  "(continue along the end geodesic with the end velocity)")
+      ->check(CLI::IsMember({"error", "clamp", "geodesic"}));
   cmd->add_option("--samples,-K", args->samples,
                   "Number K >= 2 of curve samples, equally spaced from t_0 to t_N inclusive (default: m N + 1 "
                   "with m = max(10, ceil(100/N)), so that every knot is a sample)")

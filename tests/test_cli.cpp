@@ -176,7 +176,7 @@ std::vector<BadInput> bad_inputs() {
       {"DetMinusOne", with_time("1,-1,0,0,0,1,0,0,0,1\n"), 4, "det R = -1"},
       {"NaN", with_time("1,1,0,0,0,nan,0,0,0,1\n"), 4, "field 6 is NaN"},
       {"Inf", with_time("1,1,0,0,0,1,0,0,0,inf\n"), 4, "field 10 is +Inf"},
-      {"NonUniformTimes", with_time(data_line(R[2], 1.2)), 4, "uniformly spaced"},
+      {"StepRatioAboveTheCap", with_time(data_line(R[2], 0.5 + 1e-8)), 4, "a ratio above the cap"},
       {"DecreasingTimes", with_time(data_line(R[2], 0.4)), 4, "strictly increasing"},
       {"ConsecutiveCutLocus", data_line(I) + data_line(rot(0.2, Eigen::Vector3d(0, 0, 1))) + "\n" + data_line(Rx) + data_line(I), 4,
        "lines 2 and 4"},
@@ -562,6 +562,61 @@ TEST_F(Cli, InterpolatesR3DataNamedWithManifold) {
   EXPECT_LT(j["metrics"]["interp_err_max"].get<double>(), 1e-12);
 }
 
+TEST_F(Cli, NonUniformTimesAndEvaluationTimesWithAnExtrapolationPolicy) {
+  std::vector<std::vector<double>> x;
+  const std::vector<double> t{0.0, 0.3, 1.5, 1.7, 3.0, 3.1};
+  std::string text = "t,x,y\n";
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    x.push_back({std::cos(t[k]), std::sin(2.0 * t[k])});
+    text += numbers_line(x.back(), t[k]);
+  }
+  write_file(input, text);
+  const std::string at = (root / "in" / "at.csv").string();
+  write_file(at, "t\n1.5\n0.3\n\n3.5\n-1\n");
+
+  // Default policy: a time outside [0, 3.1] is bad input naming its line.
+  RunResult r = interpolate("sa-c1", "--manifold 'R^2' --at " + quote(at));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("at.csv:5"));
+  EXPECT_THAT(r.err, HasSubstr("outside the data's span [0, 3.1000000000000001]"));
+  EXPECT_TRUE(outputs().empty());
+
+  // A method without a non-uniform form refuses, naming the ones that have one.
+  r = interpolate("sa-c2", "--manifold 'R^2'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("not uniformly spaced"));
+  EXPECT_TRUE(outputs().empty());
+
+  r = interpolate("sa-c1", "--manifold 'R^2' --at " + quote(at) + " --extrapolate clamp");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto [header, rows] = read_numbers(read_file(curve));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0][0], 1.5);
+  EXPECT_NEAR(rows[0][1], x[2][0], 1e-14) << "knots interpolated in physical time";
+  EXPECT_NEAR(rows[1][2], x[1][1], 1e-14);
+  EXPECT_EQ(rows[2][0], 3.5);
+  EXPECT_NEAR(rows[2][1], x[5][0], 1e-14) << "clamped to the last point";
+  EXPECT_NEAR(rows[3][2], x[0][1], 1e-14) << "clamped to the first point";
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_FALSE(j["uniform_times"].get<bool>());
+  EXPECT_TRUE(j["dt"].is_null());
+
+  // Geodesic: on R^2 the line through the end with the end velocity.
+  const std::string d = (root / "out" / "d.csv").string();
+  r = interpolate("sa-c1", "--manifold 'R^2' --at " + quote(at) + " --extrapolate geodesic --derivatives " + quote(d));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::tie(header, rows) = read_numbers(read_file(curve));
+  auto [dheader, drows] = read_numbers(read_file(d));
+  ASSERT_EQ(drows.size(), 4u);
+  for (int i = 0; i < 2; ++i) {
+    // drows: t, side (read as 0), v_1, v_2, a_1, a_2.
+    EXPECT_NEAR(rows[2][1 + i], x[5][static_cast<std::size_t>(i)] + 0.4 * drows[2][2 + i], 1e-12);
+    EXPECT_NEAR(drows[2][4 + i], 0.0, 1e-12) << "no acceleration on the geodesic";
+  }
+  EXPECT_THAT(interpolate("sa-c1", "--manifold 'R^2' --at " + quote(at) + " --samples 5").err,
+              HasSubstr("either --at or --samples"));
+}
+
 TEST_F(Cli, So3NamedEqualsTheDefault) {
   const auto R = smooth_data(5);
   std::string text = header();
@@ -825,6 +880,13 @@ TEST_F(Cli, MethodsListsEveryRegisteredMethod) {
   EXPECT_THAT(line_of("sa-c2-exact"), HasSubstr("[spaces: SO(n), R^m, S^d, SPD(n), Gr(n,k), H^d]"));
   EXPECT_THAT(line_of("msa-ceres"), HasSubstr("[spaces: SO(n), R^m, S^d, SPD(n), Gr(n,k), H^d]"));
   EXPECT_THAT(line_of("rotation-spline"), HasSubstr("[spaces: SO(3)]"));
+  // Which methods take non-uniform times.
+  for (const std::string& name : MethodRegistry::builtin().names())
+    EXPECT_THAT(line_of(name), HasSubstr(MethodRegistry::builtin().get(name).nonuniform_times()
+                                             ? "[times: any increasing]"
+                                             : "[times: uniform]"))
+        << name;
+  EXPECT_THAT(line_of("rotation-spline"), HasSubstr("[times: any increasing]"));
 }
 
 TEST_F(Cli, VersionAndHelp) {

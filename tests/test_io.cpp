@@ -246,17 +246,21 @@ TEST(IoReadDataCsv, TimesMustIncreaseStrictly) {
   EXPECT_THAT(e.problem(), AllOf(HasSubstr("strictly increasing"), HasSubstr("line 3")));
 }
 
-TEST(IoReadDataCsv, TimesMustBeUniform) {
+TEST(IoReadDataCsv, TimesOffTheUniformGridAreKeptAsRead) {
   const auto R = sample_rotations(5);
   const std::string text = line(R[0], 0.0) + line(R[1], 1.0) + line(R[2], 2.0) + line(R[3], 3.5) + line(R[4], 4.0);
-  const InputError e = parse_error(text);
-  EXPECT_EQ(e.where(), "data.csv:4");
-  EXPECT_THAT(e.problem(), AllOf(HasSubstr("uniformly spaced"), HasSubstr("should be 3")));
-  // The tolerance is 1e-9 relative to dt: 1e-8 off is rejected, 1e-11 accepted.
+  const io::DataSet d = io::parse_data_csv(text, "data.csv");
+  EXPECT_FALSE(d.uniform_times);
+  EXPECT_EQ(d.times, (std::vector<double>{0.0, 1.0, 2.0, 3.5, 4.0}));
+  EXPECT_EQ(io::make_problem(d).times, d.times);
+  // Uniform means within 1e-9 relative to dt: 1e-8 off is non-uniform, 1e-11 uniform.
   const std::string slightly = line(R[0], 0.0) + line(R[1], 1.0 + 1e-8) + line(R[2], 2.0) + line(R[3], 3.0);
-  EXPECT_EQ(parse_error(slightly).where(), "data.csv:2");
+  EXPECT_FALSE(io::parse_data_csv(slightly, "data.csv").uniform_times);
   const std::string tiny = line(R[0], 0.0) + line(R[1], 1.0 + 1e-11) + line(R[2], 2.0) + line(R[3], 3.0);
-  EXPECT_NO_THROW((void)io::parse_data_csv(tiny, "data.csv"));
+  const io::DataSet t = io::parse_data_csv(tiny, "data.csv");
+  EXPECT_TRUE(t.uniform_times);
+  EXPECT_TRUE(io::make_problem(t).uniform_times());
+  EXPECT_EQ(t.dt, 1.0);
 }
 
 TEST(IoReadDataCsv, InfersNFromTheFieldCount) {

@@ -318,16 +318,14 @@ TEST(RotationSplineScipy, MethodOnUniformTimes) {
   compare_with_scipy(*c, times, p.points, "method, uniform times");
 }
 
-TEST(RotationSplineScipy, CliDerivativesEqualScipy) {
-  // `riembez interpolate --derivatives`: its angular rate and acceleration
-  // columns against scipy's RotationSpline(t, 1) and (t, 2) at the same
-  // times (the K samples and both sides of every knot), to 1e-8 of their
-  // scale; the ambient velocity is R hat(w) and the acceleration R hat(a).
-  const int N = 30;
+/// `riembez interpolate --derivatives`: its angular rate and acceleration
+/// columns against scipy's RotationSpline(t, 1) and (t, 2) at the same
+/// times (the K samples and both sides of every knot), to 1e-8 of their
+/// scale; the ambient velocity is R hat(w) and the acceleration R hat(a).
+void expect_cli_derivatives_equal_scipy(const std::vector<double>& times) {
+  const int N = static_cast<int>(times.size()) - 1;
   const ManifoldPtr M = make_special_orthogonal(3);
   const std::vector<Mat> R = testing::random_walk(*M, N, 0.8, 2040);
-  std::vector<double> times;
-  for (int k = 0; k <= N; ++k) times.push_back(0.5 + 0.25 * k);
   const testing::TempDir tmp("riembez-test-cli-derivatives");
   const fs::path dir = tmp.path();
   {
@@ -391,6 +389,18 @@ TEST(RotationSplineScipy, CliDerivativesEqualScipy) {
   EXPECT_LE(dw, 1e-8 * rate_scale);
   EXPECT_LE(da, 1e-8 * acc_scale);
   EXPECT_LE(dv, 1e-8 * std::max(1.0, rate_scale));
+}
+
+TEST(RotationSplineScipy, CliDerivativesEqualScipy) {
+  std::vector<double> times;
+  for (int k = 0; k <= 30; ++k) times.push_back(0.5 + 0.25 * k);
+  expect_cli_derivatives_equal_scipy(times);
+}
+
+TEST(RotationSplineScipy, CliDerivativesEqualScipyOnNonUniformTimes) {
+  // The data file's time column is not uniform: the CLI keeps the times as
+  // read and rotation-spline builds on them, as scipy does.
+  expect_cli_derivatives_equal_scipy(random_times(30, 2041));
 }
 
 }  // namespace

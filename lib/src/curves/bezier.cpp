@@ -50,18 +50,44 @@ constexpr std::size_t kChunk = 256;  // points per kernel call
 
 BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, std::vector<std::vector<Mat>> segments)
     : manifold_(std::move(manifold)), t0_(t0), dt_(dt), rows_(manifold_->rows()), cols_(manifold_->cols()) {
-  std::vector<int> degrees;
-  for (const auto& seg : segments) {
-    if (seg.size() < 2) throw MethodError("BezierSpline: segment with fewer than 2 control points");
-    degrees.push_back(static_cast<int>(seg.size()) - 1);
-  }
-  init(degrees, [&](int i, int j) { return segments[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]; });
+  init(segment_degrees(segments),
+       [&](int i, int j) { return segments[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]; });
 }
 
 BezierSpline::BezierSpline(ManifoldPtr manifold, double t0, double dt, const std::vector<int>& degrees,
                            const ControlPointFn& control)
     : manifold_(std::move(manifold)), t0_(t0), dt_(dt), rows_(manifold_->rows()), cols_(manifold_->cols()) {
   init(degrees, control);
+}
+
+BezierSpline::BezierSpline(ManifoldPtr manifold, std::vector<double> knot_times, const std::vector<int>& degrees,
+                           const ControlPointFn& control)
+    : manifold_(std::move(manifold)), rows_(manifold_->rows()), cols_(manifold_->cols()) {
+  if (knot_times.size() != degrees.size() + 1)
+    throw MethodError("BezierSpline: " + std::to_string(knot_times.size()) + " knot times for " +
+                      std::to_string(degrees.size()) + " segments");
+  for (std::size_t i = 0; i < knot_times.size(); ++i)
+    if (!std::isfinite(knot_times[i]) || (i > 0 && !(knot_times[i] > knot_times[i - 1])))
+      throw MethodError("BezierSpline: the knot times must be finite and strictly increasing (knot " +
+                        std::to_string(i) + ")");
+  t0_ = knot_times.front();
+  dt_ = (knot_times.back() - knot_times.front()) / static_cast<double>(degrees.size());
+  knots_ = std::move(knot_times);
+  init(degrees, control);
+}
+
+BezierSpline::BezierSpline(ManifoldPtr manifold, std::vector<double> knot_times,
+                           std::vector<std::vector<Mat>> segments)
+    : BezierSpline(std::move(manifold), std::move(knot_times), segment_degrees(segments),
+                   [&](int i, int j) { return segments[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]; }) {}
+
+std::vector<int> BezierSpline::segment_degrees(const std::vector<std::vector<Mat>>& segments) {
+  std::vector<int> degrees;
+  for (const auto& seg : segments) {
+    if (seg.size() < 2) throw MethodError("BezierSpline: segment with fewer than 2 control points");
+    degrees.push_back(static_cast<int>(seg.size()) - 1);
+  }
+  return degrees;
 }
 
 void BezierSpline::init(const std::vector<int>& degrees, const ControlPointFn& control) {
@@ -144,7 +170,18 @@ std::vector<Mat> BezierSpline::control_points(int i) const {
 Mat BezierSpline::evaluate_generic(int i, double u) const { return de_casteljau(*manifold_, control_points(i), u); }
 
 std::pair<int, double> BezierSpline::locate(double t, Side side) const {
-  return knots::locate_uniform(t0_, dt_, segment_count(), t, side, "BezierSpline");
+  if (knots_.empty()) return knots::locate_uniform(t0_, dt_, segment_count(), t, side, "BezierSpline");
+  return knots::locate_unit(knots_, t, side);
+}
+
+double BezierSpline::inverse_step(int i) const {
+  return knots_.empty() ? 1.0 / dt_ : 1.0 / (knots_[static_cast<std::size_t>(i) + 1] - knots_[static_cast<std::size_t>(i)]);
+}
+
+double BezierSpline::knot(int i) const { return knots_.empty() ? t0_ + dt_ * i : knots_[static_cast<std::size_t>(i)]; }
+
+double BezierSpline::t_end() const {
+  return knots_.empty() ? t0_ + dt_ * static_cast<double>(segment_count()) : knots_.back();
 }
 
 Mat BezierSpline::evaluate(double t) const {
@@ -186,7 +223,7 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
       if (order == 0 && (u == 0.0 || u == 1.0)) {
         knot_value(k, i, u);
       } else if (order >= 1 && son_ &&
-                 son_->jet(i, u, 1.0 / dt_, order, value + k * p, velocity + k * p,
+                 son_->jet(i, u, inverse_step(i), order, value + k * p, velocity + k * p,
                            order >= 2 ? acceleration + k * p : nullptr)) {
         if (u == 0.0 || u == 1.0) knot_value(k, i, u);
       } else {
@@ -249,8 +286,9 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
       if (order == 0) {
         so3k::bezier(kd, so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), n, bv, bad.data());
       } else {
-        so3k::bezier_jets(kd, so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(), 1.0 / dt_, n,
-                          order, bv, bd, bdd, bad.data());
+        // Non-uniform knots: derivatives in u, scaled per point below.
+        so3k::bezier_jets(kd, so3_[deg].ctrl.data(), so3_[deg].half.data(), b.slot.data(), b.u.data(),
+                          knots_.empty() ? 1.0 / dt_ : 1.0, n, order, bv, bd, bdd, bad.data());
       }
       for (std::size_t j = 0; j < n; ++j) {
         const std::size_t k = b.where[j];
@@ -262,6 +300,14 @@ void BezierSpline::batch(const double* ts, std::size_t m, int order, Side side, 
         std::copy(bv + 9 * j, bv + 9 * (j + 1), value + 9 * k);
         if (order >= 1) std::copy(bd + 9 * j, bd + 9 * (j + 1), velocity + 9 * k);
         if (order >= 2) std::copy(bdd + 9 * j, bdd + 9 * (j + 1), acceleration + 9 * k);
+        if (order >= 1 && !knots_.empty()) {
+          // u = (t - t_i) / h_i is affine in t: d/dt = (1/h_i) d/du, and the
+          // covariant acceleration takes the square.
+          const double s = inverse_step(locate(ts[k], side).first);
+          for (int e = 0; e < 9; ++e) velocity[9 * k + static_cast<std::size_t>(e)] *= s;
+          if (order >= 2)
+            for (int e = 0; e < 9; ++e) acceleration[9 * k + static_cast<std::size_t>(e)] *= s * s;
+        }
         if (order >= 1 && (b.u[j] == 0.0 || b.u[j] == 1.0)) {
           const auto [i, u] = locate(ts[k], side);
           knot_value(k, i, u);
@@ -305,8 +351,8 @@ CurveJet BezierSpline::jet(double t, Side side) const {
   const auto [i, u] = locate(t, side);
   std::vector<MatT2> ctrl;
   for (const Mat& c : control_points(i)) ctrl.push_back(to_taylor2(c));
-  // u(s) = u + s / dt: derivatives in t, not in the local parameter.
-  const Taylor2 us(u, 1.0 / dt_, 0.0);
+  // u(s) = u + s / h_i: derivatives in t, not in the local parameter.
+  const Taylor2 us(u, inverse_step(i), 0.0);
   return jet_from_taylor2(*manifold_, de_casteljau(*manifold_, ctrl, us));
 }
 

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -382,6 +383,26 @@ class DataParser {
     data_.lines.push_back(line_no);
   }
 
+  /// Non-uniform times: the steps' spread is capped (max_step_ratio), since
+  /// every construction divides by the steps and squares their ratios. The
+  /// message names the lines of the smallest and the largest step.
+  void check_steps(const DataSet& data) const {
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t i = 1; i + 1 < data.times.size(); ++i) {
+      const double h = data.times[i + 1] - data.times[i];
+      if (h < data.times[lo + 1] - data.times[lo]) lo = i;
+      if (h > data.times[hi + 1] - data.times[hi]) hi = i;
+    }
+    const double h_lo = data.times[lo + 1] - data.times[lo], h_hi = data.times[hi + 1] - data.times[hi];
+    if (!(h_lo > 0.0) || !(h_hi <= options_.max_step_ratio * h_lo))
+      throw InputError(at_line(data.source, data.lines[lo + 1]),
+                       "the time steps range from " + short_number(h_lo) + " (lines " +
+                           std::to_string(data.lines[lo]) + "-" + std::to_string(data.lines[lo + 1]) + ") to " +
+                           short_number(h_hi) + " (lines " + std::to_string(data.lines[hi]) + "-" +
+                           std::to_string(data.lines[hi + 1]) + "), a ratio above the cap " +
+                           short_number(options_.max_step_ratio) + " (--max-step-ratio)");
+  }
+
   DataSet finish() {
     DataSet& data = data_;
     const std::string& source = data.source;
@@ -404,18 +425,11 @@ class DataParser {
       double tmax = 0.0;
       for (double t : data.times) tmax = std::max(tmax, std::abs(t));
       const double tol = kUniformTimeRelTol * data.dt + 8.0 * std::numeric_limits<double>::epsilon() * tmax;
-      for (int i = 1; i < N; ++i) {
-        const double expected = data.t0 + data.dt * i;
-        const double off = data.times[static_cast<std::size_t>(i)] - expected;
-        if (!(std::abs(off) <= tol))
-          throw InputError(at_line(source, data.lines[static_cast<std::size_t>(i)]),
-                           "times must be uniformly spaced (the methods use knots t_i = t0 + i dt): time " +
-                               fmt_time(data.times[static_cast<std::size_t>(i)]) + " of point " + std::to_string(i) +
-                               " should be " + fmt_time(expected) + " (t0 = " + fmt_time(data.t0) +
-                               ", dt = " + fmt_time(data.dt) + " from lines " + std::to_string(data.lines.front()) +
-                               " and " + std::to_string(data.lines.back()) + "), off by " + short_number(off) +
-                               " > tolerance " + short_number(tol));
+      for (int i = 1; i < N && data.uniform_times; ++i) {
+        const double off = data.times[static_cast<std::size_t>(i)] - (data.t0 + data.dt * i);
+        if (!(std::abs(off) <= tol)) data.uniform_times = false;
       }
+      if (!data.uniform_times) check_steps(data);
     } else {
       data.t0 = options_.t0.value_or(0.0);
       data.dt = options_.dt.value_or(1.0);
@@ -430,7 +444,7 @@ class DataParser {
     }
     // The methods locate t in [t0 + i dt, t0 + (i + 1) dt]: every knot must
     // be a distinct double (not so when dt is below the rounding of t0).
-    for (int i = 1; i <= N; ++i)
+    for (int i = 1; i <= N && data.uniform_times; ++i)
       if (!(data.t0 + data.dt * i > data.t0 + data.dt * (i - 1)))
         throw InputError(source, "the knots t0 + i dt are not distinct doubles (t0 = " + fmt_time(data.t0) +
                                      ", dt = " + fmt_time(data.dt) + ": dt is below the rounding of the times)");
@@ -713,6 +727,7 @@ InterpolationProblem make_problem(const DataSet& data) {
   p.points = data.points;
   p.t0 = data.t0;
   p.dt = data.dt;
+  if (!data.uniform_times) p.times = data.times;
   return p;
 }
 
@@ -761,8 +776,37 @@ void append_double(std::string& s, double x) {
 }
 }  // namespace
 
+TimesFile read_times_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open the times file");
+  TimesFile out;
+  std::string line;
+  bool header_allowed = true;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::optional<double> t = parse_number(line);
+    if (!t) {
+      if (header_allowed && line.find_first_of("0123456789") == std::string::npos) {
+        header_allowed = false;
+        continue;
+      }
+      throw InputError(at_line(path, line_no), "expected one time per line, got " + quote_field(line));
+    }
+    header_allowed = false;
+    if (!std::isfinite(*t)) throw InputError(at_line(path, line_no), "the time is not a finite number");
+    out.times.push_back(*t);
+    out.lines.push_back(line_no);
+  }
+  if (out.times.empty()) throw InputError(path, "no times in the file");
+  return out;
+}
+
 std::string curve_csv(const Curve& curve, int K) {
-  const std::vector<double> ts = sample_times(curve.t_begin(), curve.t_end(), K);
+  return curve_csv_at(curve, sample_times(curve.t_begin(), curve.t_end(), K));
+}
+
+std::string curve_csv_at(const Curve& curve, const std::vector<double>& ts) {
   const Manifold& M = curve.manifold();
   const int r = M.rows(), c = M.cols();
   const std::size_t P = static_cast<std::size_t>(r) * static_cast<std::size_t>(c);
@@ -840,8 +884,9 @@ CurveSamples samples_at(const Curve& curve, const std::vector<std::pair<double, 
 }
 }  // namespace
 
-std::string jets_csv(const Curve& curve, int K) {
-  const std::vector<std::pair<double, Side>> at = jet_sample_points(curve, K);
+std::string jets_csv(const Curve& curve, int K) { return jets_csv_at(curve, jet_sample_points(curve, K)); }
+
+std::string jets_csv_at(const Curve& curve, const std::vector<std::pair<double, Side>>& at) {
   const CurveSamples s = samples_at(curve, at, 2);
   std::ostringstream os;
   os << "t,side,speed,acceleration\n";
@@ -866,8 +911,11 @@ std::string derivatives_csv_header(const Manifold& manifold) {
 }
 
 std::string derivatives_csv(const Curve& curve, int K) {
+  return derivatives_csv_at(curve, jet_sample_points(curve, K));
+}
+
+std::string derivatives_csv_at(const Curve& curve, const std::vector<std::pair<double, Side>>& at) {
   const Manifold& M = curve.manifold();
-  const std::vector<std::pair<double, Side>> at = jet_sample_points(curve, K);
   const CurveSamples s = samples_at(curve, at, 2);
   const int r = M.rows(), c = M.cols();
   const std::size_t P = s.stride();
@@ -920,7 +968,9 @@ std::string summary_json(const RunSummary& s) {
     j["n"] = s.data->n > 0 ? Json(s.data->n) : Json(nullptr);
     j["N"] = s.data->N();
     j["t0"] = s.data->t0;
-    j["dt"] = s.data->dt;
+    // Non-uniform times have no step: dt is null and the knots are the data's.
+    j["dt"] = s.data->uniform_times ? Json(s.data->dt) : Json(nullptr);
+    j["uniform_times"] = s.data->uniform_times;
   } else {
     j["manifold"] = nullptr;
     j["n"] = nullptr;

@@ -65,6 +65,7 @@ GeneratedData generate(const SweepConfig& config, const Cell& cell, const Manifo
       d.points = g.data->points;
       d.t0 = g.data->t0;
       d.dt = g.data->dt;
+      if (!g.data->uniform_times) d.times = g.data->times;
       return d;
     }
   }
@@ -115,6 +116,7 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
     problem.points = data.points;
     problem.t0 = data.t0;
     problem.dt = data.dt;
+    problem.times = data.times;
   } catch (const std::exception& e) {
     data_error = "generator: " + describe(e);
   }

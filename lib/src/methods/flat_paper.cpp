@@ -5,6 +5,8 @@
 #include "riembez/core/error.hpp"
 #include "riembez/curves/knots.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -295,40 +297,55 @@ Eigen::VectorXd msa_weights_row(int N, int i) {
   return w;
 }
 
-WeightWindow msa_weights_window(int N, int i, int half_width) {
-  require_N(N, "msa_weights_window");
-  if (i < 1 || i > N - 1) {
-    throw MethodError("riembez::flat::msa_weights_window: row i must be in 1..N-1 = 1.." +
-                                std::to_string(N - 1) + ", got " + std::to_string(i));
-  }
+namespace {
+void check_window_args(int N, int i, int half_width) {
+  if (i < 1 || i > N - 1)
+    throw MethodError("riembez::flat::msa_weights_window: row i must be in 1..N-1 = 1.." + std::to_string(N - 1) +
+                      ", got " + std::to_string(i));
   if (half_width < 1)
-    throw MethodError("riembez::flat::msa_weights_window: half_width must be >= 1, got " +
-                                std::to_string(half_width));
-  const int lo = std::max(1, i - half_width), hi = std::min(N - 1, i + half_width);
-  const int n = hi - lo + 1;
-  // The bands of A for rows lo..hi (msa_bands_A's rules, without building all N - 1).
-  Eigen::VectorXd sub = Eigen::VectorXd::Zero(n), diag(n), sup = Eigen::VectorXd::Zero(n);
-  for (int r = lo; r <= hi; ++r) {
-    diag(r - lo) = (r == 1) ? 16.0 : 36.0;
-    if (r < hi) sup(r - lo) = (r == 1) ? 6.0 : 9.0;
-    if (r > lo) sub(r - lo) = (r == 2) ? 6.0 : 9.0;
-  }
+    throw MethodError("riembez::flat::msa_weights_window: half_width must be >= 1, got " + std::to_string(half_width));
+}
+
+/// Row i of the windowed A^{-1} C: A's bands and C's three weights per row
+/// (columns p_{r-1}, p_r, p_{r+1}) for rows lo..hi.
+WeightWindow window_weights(const Eigen::VectorXd& sub, const Eigen::VectorXd& diag, const Eigen::VectorXd& sup,
+                            const Eigen::MatrixXd& c_rows, int lo, int i) {
+  const int n = static_cast<int>(diag.size());
   Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, 1);
   e(i - lo, 0) = 1.0;
   const Eigen::VectorXd z = thomas(sub, diag, sup, e).col(0);
   WeightWindow out;
   out.k_begin = lo - 1;
   out.weights = Eigen::VectorXd::Zero(n + 2);
-  for (int r = lo; r <= hi; ++r) {
-    const CRow c = msa_C_row(N, r);
-    out.weights(r - 1 - out.k_begin) += z(r - lo) * c.prev;
-    out.weights(r - out.k_begin) += z(r - lo) * c.self;
-    out.weights(r + 1 - out.k_begin) += z(r - lo) * c.next;
-  }
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < 3; ++c) out.weights(r + c) += z(r) * c_rows(r, c);
   return out;
+}
+}  // namespace
+
+WeightWindow msa_weights_window(int N, int i, int half_width) {
+  require_N(N, "msa_weights_window");
+  check_window_args(N, i, half_width);
+  const int lo = std::max(1, i - half_width), hi = std::min(N - 1, i + half_width);
+  const int n = hi - lo + 1;
+  // The bands of A for rows lo..hi (msa_bands_A's rules, without building all N - 1).
+  Eigen::VectorXd sub = Eigen::VectorXd::Zero(n), diag(n), sup = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd c_rows(n, 3);
+  for (int r = lo; r <= hi; ++r) {
+    diag(r - lo) = (r == 1) ? 16.0 : 36.0;
+    if (r < hi) sup(r - lo) = (r == 1) ? 6.0 : 9.0;
+    if (r > lo) sub(r - lo) = (r == 2) ? 6.0 : 9.0;
+    const CRow c = msa_C_row(N, r);
+    c_rows.row(r - lo) << c.prev, c.self, c.next;
+  }
+  return window_weights(sub, diag, sup, c_rows, lo, i);
 }
 
 const WeightWindow& WeightWindows::operator()(int i) {
+  if (!steps_.empty()) {
+    edge_ = msa_weights_window(steps_, i, h_);
+    return edge_;
+  }
   // Interior as msa_bands_A and msa_C_row define it: rows 1 and 2 differ in
   // A's bands and C's p_{r-1} entry, row N-1 in C's p_r and p_{r+1} entries.
   if (i - h_ >= 3 && i + h_ <= N_ - 2) {
@@ -438,6 +455,275 @@ Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P) {
   const int N = check_P(P, "c2_exact_controls");
   const TriBands b = c2_bands(N);
   return thomas(b.sub, b.diag, b.sup, c2_rhs_impl(P));
+}
+
+// ---------------------------------------------------------------------------
+// Non-uniform times (the header derives the rules)
+// ---------------------------------------------------------------------------
+
+namespace {
+
+int check_steps(const std::vector<double>& steps, const char* fn) {
+  const int N = static_cast<int>(steps.size());
+  if (N < kMinSegments)
+    throw MethodError(std::string("riembez::flat::") + fn + ": need N >= 3 steps, got " + std::to_string(N));
+  for (int s = 0; s < N; ++s)
+    if (!(std::isfinite(steps[static_cast<std::size_t>(s)]) && steps[static_cast<std::size_t>(s)] > 0.0))
+      throw MethodError(std::string("riembez::flat::") + fn + ": step " + std::to_string(s) +
+                        " must be finite and > 0, got " + std::to_string(steps[static_cast<std::size_t>(s)]));
+  return N;
+}
+
+int degree_of(int s, int N) { return (s == 0 || s == N - 1) ? 2 : 3; }
+
+/// Segment s's control points b_0..b_k as rows over the local variables
+/// v = (x_s, x_{s+1}, p_s, p_{s+1}); an x that does not exist (x_0, x_N)
+/// keeps a zero column.
+struct SegmentMap {
+  int k = 0;
+  Eigen::Matrix<double, 4, 4> L = Eigen::Matrix<double, 4, 4>::Zero();  ///< rows 0..k used
+};
+
+SegmentMap segment_map(const std::vector<double>& steps, int s) {
+  const int N = static_cast<int>(steps.size());
+  SegmentMap m;
+  m.k = degree_of(s, N);
+  m.L(0, 2) = 1.0;      // b_0 = p_s
+  m.L(m.k, 3) = 1.0;    // b_k = p_{s+1}
+  if (s == 0) {
+    m.L(1, 1) = 1.0;    // b_1 = x_1
+    return m;
+  }
+  const double c = c1_tie_ratio(steps, s);
+  m.L(1, 0) = -c;       // b_1 = y_s = (1 + c_s) p_s - c_s x_s
+  m.L(1, 2) = 1.0 + c;
+  if (m.k == 3) m.L(2, 1) = 1.0;  // b_2 = x_{s+1}
+  return m;
+}
+
+/// Gram matrix of int_0^1 beta''(u) . beta''(u) du over the Bernstein
+/// coefficients (quad_energy and cubic_energy as quadratic forms).
+Eigen::Matrix<double, 4, 4> energy_gram(int k) {
+  Eigen::Matrix<double, 4, 4> G = Eigen::Matrix<double, 4, 4>::Zero();
+  if (k == 2) {
+    const Eigen::Vector3d d(1.0, -2.0, 1.0);
+    G.topLeftCorner<3, 3>() = 4.0 * d * d.transpose();
+    return G;
+  }
+  const Eigen::Vector4d a(1.0, -2.0, 1.0, 0.0), b(0.0, 1.0, -2.0, 1.0);
+  G = 12.0 * (a * a.transpose() + 0.5 * (a * b.transpose() + b * a.transpose()) + b * b.transpose());
+  return G;
+}
+
+/// The energy term h_s^-3 b^T G b of segment s as a form over v.
+Eigen::Matrix<double, 4, 4> segment_hessian(const std::vector<double>& steps, int s) {
+  const SegmentMap m = segment_map(steps, s);
+  const double h = steps[static_cast<std::size_t>(s)];
+  return (m.L.transpose() * energy_gram(m.k) * m.L) / (h * h * h);
+}
+
+/// beta''(0) / h^2 (at_end false) or beta''(1) / h^2 of segment s over v.
+Eigen::RowVector4d segment_acceleration(const std::vector<double>& steps, int s, bool at_end) {
+  const SegmentMap m = segment_map(steps, s);
+  const double h = steps[static_cast<std::size_t>(s)];
+  const int r0 = at_end ? m.k - 2 : 0;
+  const double scale = m.k * (m.k - 1) / (h * h);
+  return scale * (m.L.row(r0) - 2.0 * m.L.row(r0 + 1) + m.L.row(r0 + 2));
+}
+
+/// Row j of the MSA normal equations: x_j is v_1 of segment j - 1 and v_0 of
+/// segment j.
+void msa_step_row(const std::vector<double>& steps, int j, double* a, double* rhs) {
+  const Eigen::Matrix<double, 4, 4> Hl = segment_hessian(steps, j - 1), Hr = segment_hessian(steps, j);
+  a[0] = Hl(1, 0);
+  a[1] = Hl(1, 1) + Hr(0, 0);
+  a[2] = Hr(0, 1);
+  rhs[0] = -Hl(1, 2);
+  rhs[1] = -(Hl(1, 3) + Hr(0, 2));
+  rhs[2] = -Hr(0, 3);
+}
+
+/// Tridiagonal solve with partial pivoting (LAPACK's dgtsv scheme): the C2
+/// rows are not diagonally dominant for every step ratio.
+Eigen::MatrixXd tridiagonal_pivoted(Eigen::VectorXd sub, Eigen::VectorXd diag, Eigen::VectorXd sup,
+                                    Eigen::MatrixXd rhs) {
+  const Eigen::Index n = diag.size();
+  // dl(r) = M(r + 1, r), d(r) = M(r, r), du(r) = M(r, r + 1); du2 the fill-in.
+  Eigen::VectorXd dl = Eigen::VectorXd::Zero(n), du = Eigen::VectorXd::Zero(n), du2 = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index r = 0; r + 1 < n; ++r) {
+    dl(r) = sub(r + 1);
+    du(r) = sup(r);
+  }
+  for (Eigen::Index r = 0; r + 1 < n; ++r) {
+    if (std::abs(diag(r)) >= std::abs(dl(r))) {
+      if (diag(r) == 0.0) throw MethodError("riembez::flat: singular tridiagonal system");
+      const double f = dl(r) / diag(r);
+      diag(r + 1) -= f * du(r);
+      rhs.row(r + 1) -= f * rhs.row(r);
+    } else {
+      const double f = diag(r) / dl(r);
+      diag(r) = dl(r);
+      const double t = diag(r + 1);
+      diag(r + 1) = du(r) - f * t;
+      if (r + 2 < n) {
+        du2(r) = du(r + 1);
+        du(r + 1) = -f * du2(r);
+      }
+      du(r) = t;
+      rhs.row(r).swap(rhs.row(r + 1));
+      rhs.row(r + 1) -= f * rhs.row(r);
+    }
+  }
+  if (diag(n - 1) == 0.0) throw MethodError("riembez::flat: singular tridiagonal system");
+  rhs.row(n - 1) /= diag(n - 1);
+  if (n > 1) rhs.row(n - 2) = (rhs.row(n - 2) - du(n - 2) * rhs.row(n - 1)) / diag(n - 2);
+  for (Eigen::Index r = n - 3; r >= 0; --r)
+    rhs.row(r) = (rhs.row(r) - du(r) * rhs.row(r + 1) - du2(r) * rhs.row(r + 2)) / diag(r);
+  return rhs;
+}
+
+Eigen::MatrixXd step_rhs(const StepBands& b, const Eigen::MatrixXd& P) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  Eigen::MatrixXd rhs(N - 1, P.cols());
+  for (int j = 1; j <= N - 1; ++j)
+    rhs.row(j - 1) = b.rhs(j - 1, 0) * P.row(j - 1) + b.rhs(j - 1, 1) * P.row(j) + b.rhs(j - 1, 2) * P.row(j + 1);
+  return rhs;
+}
+
+void check_P_steps(const Eigen::MatrixXd& P, const std::vector<double>& steps, const char* fn) {
+  const int N = check_P(P, fn);
+  check_steps(steps, fn);
+  if (static_cast<int>(steps.size()) != N)
+    throw MethodError(std::string("riembez::flat::") + fn + ": " + std::to_string(steps.size()) + " steps for " +
+                      std::to_string(N + 1) + " data points");
+}
+
+}  // namespace
+
+double c1_tie_ratio(const std::vector<double>& steps, int j) {
+  const int N = check_steps(steps, "c1_tie_ratio");
+  if (j < 1 || j > N - 1)
+    throw MethodError("riembez::flat::c1_tie_ratio: knot j must be in 1..N-1, got " + std::to_string(j));
+  const double kl = degree_of(j - 1, N), kr = degree_of(j, N);
+  return (kl * steps[static_cast<std::size_t>(j)]) / (kr * steps[static_cast<std::size_t>(j) - 1]);
+}
+
+StepBands msa_step_bands(const std::vector<double>& steps) {
+  const int N = check_steps(steps, "msa_step_bands");
+  StepBands b{Eigen::VectorXd::Zero(N - 1), Eigen::VectorXd::Zero(N - 1), Eigen::VectorXd::Zero(N - 1),
+              Eigen::MatrixXd::Zero(N - 1, 3)};
+  for (int j = 1; j <= N - 1; ++j) {
+    double a[3], r[3];
+    msa_step_row(steps, j, a, r);
+    b.sub(j - 1) = j > 1 ? a[0] : 0.0;
+    b.diag(j - 1) = a[1];
+    b.sup(j - 1) = j < N - 1 ? a[2] : 0.0;
+    for (int c = 0; c < 3; ++c) b.rhs(j - 1, c) = r[c];
+  }
+  return b;
+}
+
+StepBands c2_step_bands(const std::vector<double>& steps) {
+  const int N = check_steps(steps, "c2_step_bands");
+  StepBands b{Eigen::VectorXd::Zero(N - 1), Eigen::VectorXd::Zero(N - 1), Eigen::VectorXd::Zero(N - 1),
+              Eigen::MatrixXd::Zero(N - 1, 3)};
+  for (int j = 1; j <= N - 1; ++j) {
+    // end of segment j - 1 (x_{j-1}, x_j, p_{j-1}, p_j) minus the start of
+    // segment j (x_j, x_{j+1}, p_j, p_{j+1}) = 0.
+    const Eigen::RowVector4d l = segment_acceleration(steps, j - 1, true), r = segment_acceleration(steps, j, false);
+    b.sub(j - 1) = j > 1 ? l(0) : 0.0;
+    b.diag(j - 1) = l(1) - r(0);
+    b.sup(j - 1) = j < N - 1 ? -r(1) : 0.0;
+    b.rhs(j - 1, 0) = -l(2);
+    b.rhs(j - 1, 1) = -(l(3) - r(2));
+    b.rhs(j - 1, 2) = r(3);
+  }
+  return b;
+}
+
+Eigen::MatrixXd c1_plus_from_minus(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                                   const std::vector<double>& steps) {
+  check_P_steps(P, steps, "c1_plus_from_minus");
+  const int N = static_cast<int>(steps.size());
+  check_controls(Bminus, N, P.cols(), "Bminus", "c1_plus_from_minus");
+  Eigen::MatrixXd Bplus(N - 1, P.cols());
+  for (int j = 1; j <= N - 1; ++j) {
+    const double c = c1_tie_ratio(steps, j);
+    Bplus.row(j - 1) = (1.0 + c) * P.row(j) - c * Bminus.row(j - 1);
+  }
+  return Bplus;
+}
+
+Eigen::MatrixXd c1_msa_controls(const Eigen::MatrixXd& P, const std::vector<double>& steps) {
+  check_P_steps(P, steps, "c1_msa_controls");
+  const StepBands b = msa_step_bands(steps);
+  return thomas(b.sub, b.diag, b.sup, step_rhs(b, P));  // A is SPD: no pivoting needed
+}
+
+Eigen::VectorXd msa_weights_row(const std::vector<double>& steps, int i) {
+  const int N = check_steps(steps, "msa_weights_row");
+  if (i < 1 || i > N - 1)
+    throw MethodError("riembez::flat::msa_weights_row: row i must be in 1..N-1 = 1.." + std::to_string(N - 1) +
+                      ", got " + std::to_string(i));
+  const StepBands b = msa_step_bands(steps);
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(N - 1, 1);
+  e(i - 1, 0) = 1.0;
+  const Eigen::VectorXd z = thomas(b.sub, b.diag, b.sup, e).col(0);  // A symmetric: row i of A^{-1}
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(N + 1);
+  for (int r = 1; r <= N - 1; ++r)
+    for (int c = 0; c < 3; ++c) w(r - 1 + c) += z(r - 1) * b.rhs(r - 1, c);
+  return w;
+}
+
+WeightWindow msa_weights_window(const std::vector<double>& steps, int i, int half_width) {
+  const int N = check_steps(steps, "msa_weights_window");
+  check_window_args(N, i, half_width);
+  for (int h = half_width;; h *= 2) {
+    const int lo = std::max(1, i - h), hi = std::min(N - 1, i + h);
+    const int n = hi - lo + 1;
+    Eigen::VectorXd sub = Eigen::VectorXd::Zero(n), diag(n), sup = Eigen::VectorXd::Zero(n);
+    Eigen::MatrixXd c_rows(n, 3);
+    for (int r = lo; r <= hi; ++r) {
+      double a[3], w3[3];
+      msa_step_row(steps, r, a, w3);
+      if (r > lo) sub(r - lo) = a[0];
+      diag(r - lo) = a[1];
+      if (r < hi) sup(r - lo) = a[2];
+      c_rows.row(r - lo) << w3[0], w3[1], w3[2];
+    }
+    WeightWindow out = window_weights(sub, diag, sup, c_rows, lo, i);
+    // The weights decay away from i; the first two and last two of a cut
+    // window stand for the ones beyond it. (Not the solved row of A^{-1}:
+    // with steps spread over decades its entries scale like h^-3.)
+    const double wmax = out.weights.cwiseAbs().maxCoeff();
+    const Eigen::Index m = out.weights.size();
+    const bool lo_cut = lo > 1, hi_cut = hi < N - 1;
+    const bool enough =
+        (!lo_cut || std::max(std::abs(out.weights(0)), std::abs(out.weights(1))) <= 1e-17 * wmax) &&
+        (!hi_cut || std::max(std::abs(out.weights(m - 1)), std::abs(out.weights(m - 2))) <= 1e-17 * wmax);
+    if (!enough && (lo_cut || hi_cut)) continue;
+    return out;
+  }
+}
+
+Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P, const std::vector<double>& steps) {
+  check_P_steps(P, steps, "c2_exact_controls");
+  const StepBands b = c2_step_bands(steps);
+  return tridiagonal_pivoted(b.sub, b.diag, b.sup, step_rhs(b, P));
+}
+
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus,
+                        const std::vector<double>& steps) {
+  check_P_steps(P, steps, "composite_energy");
+  const int N = static_cast<int>(steps.size());
+  check_controls(Bminus, N, P.cols(), "Bminus", "composite_energy");
+  check_controls(Bplus, N, P.cols(), "Bplus", "composite_energy");
+  const auto h3 = [&](int s) { return std::pow(steps[static_cast<std::size_t>(s)], 3); };
+  double e = quad_energy(P.row(0), Bminus.row(0), P.row(1)) / h3(0);
+  for (int i = 1; i <= N - 2; ++i)
+    e += cubic_energy(P.row(i), Bplus.row(i - 1), Bminus.row(i), P.row(i + 1)) / h3(i);
+  e += quad_energy(P.row(N - 1), Bplus.row(N - 2), P.row(N)) / h3(N - 1);
+  return e;
 }
 
 }  // namespace riembez::flat

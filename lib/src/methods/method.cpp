@@ -102,6 +102,30 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
   }
   if (!std::isfinite(p.t0) || !std::isfinite(p.dt) || !(p.dt > 0.0))
     throw MethodError(method.name() + ": need finite t0 and dt > 0");
+  if (!p.uniform_times()) {
+    if (p.times.size() != p.points.size()) {
+      std::ostringstream os;
+      os << method.name() << ": " << p.times.size() << " times for " << p.points.size() << " data points";
+      throw MethodError(os.str());
+    }
+    for (std::size_t k = 0; k < p.times.size(); ++k) {
+      if (!std::isfinite(p.times[k]) || (k > 0 && !(p.times[k] > p.times[k - 1]))) {
+        std::ostringstream os;
+        os.precision(17);
+        os << method.name() << ": the times must be finite and strictly increasing: time " << k << " is "
+           << p.times[k];
+        if (k > 0) os << " after " << p.times[k - 1];
+        throw MethodError(os.str());
+      }
+    }
+    if (!method.nonuniform_times()) {
+      std::string have;
+      for (const std::string& name : MethodRegistry::builtin().names())
+        if (MethodRegistry::builtin().get(name).nonuniform_times()) have += (have.empty() ? "" : ", ") + name;
+      throw MethodError(method.name() + ": the times are not uniformly spaced and this method has no non-uniform "
+                        "form yet (methods that take any increasing times: " + (have.empty() ? "none" : have) + ")");
+    }
+  }
   for (std::size_t k = 0; k < p.points.size(); ++k) {
     const std::string why = p.manifold->check_point(p.points[k], 1e-9);
     if (!why.empty()) {
@@ -110,6 +134,21 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
       throw MethodError(os.str());
     }
   }
+}
+
+std::vector<double> InterpolationProblem::knot_times() const {
+  if (!times.empty()) return times;
+  std::vector<double> out(points.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = time(static_cast<int>(i));
+  return out;
+}
+
+std::vector<double> InterpolationProblem::nonuniform_steps() const {
+  std::vector<double> h;
+  if (times.empty()) return h;
+  h.reserve(times.size() - 1);
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) h.push_back(times[i + 1] - times[i]);
+  return h;
 }
 
 Solution Method::solve(const InterpolationProblem& problem) const {

@@ -12,7 +12,8 @@
 
 namespace riembez::paper {
 
-double c1_tie_coefficient(int j, int N) {
+double c1_tie_coefficient(int j, int N, const std::vector<double>& steps) {
+  if (!steps.empty()) return -flat::c1_tie_ratio(steps, j);
   // Degree 2 against 3 at knot 1: 2 Log(Z1-) = -3 Log(Z1+), so -2/3;
   // degree 3 against 2 at knot N-1: -3/2; cubic against cubic: -1.
   // For N = 2 (not used by the paper) both ends are quadratic: -1.
@@ -22,17 +23,18 @@ double c1_tie_coefficient(int j, int N) {
   return -1.0;
 }
 
-Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N) {
-  const double c = c1_tie_coefficient(j, N);
+Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N, const std::vector<double>& steps) {
+  const double c = c1_tie_coefficient(j, N, steps);
   if (c == -1.0) return M.symmetry(Rj, Zminus_j);  // exact geodesic symmetry
   return M.exp(Rj, M.log(Rj, Zminus_j) * c);
 }
 
-std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus) {
+std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                    const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
   std::vector<Mat> Zplus;
   Zplus.reserve(Zminus.size());
-  for (int j = 1; j <= N - 1; ++j) Zplus.push_back(c1_plus(M, R[j], Zminus[j - 1], j, N));
+  for (int j = 1; j <= N - 1; ++j) Zplus.push_back(c1_plus(M, R[j], Zminus[j - 1], j, N, steps));
   return Zplus;
 }
 
@@ -67,7 +69,10 @@ void curve_from_labelled(Solution& solution, const InterpolationProblem& problem
     if (a == N - 1 && degrees[ua] == 2) return plus(N - 1);
     return j == 1 ? plus(a) : minus(a + 1);
   };
-  solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.t0, problem.dt, degrees, control);
+  if (problem.uniform_times())
+    solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.t0, problem.dt, degrees, control);
+  else
+    solution.curve = std::make_shared<BezierSpline>(problem.manifold, problem.times, degrees, control);
 }
 
 void fill_labelled(Solution& solution, const std::vector<Mat>& Zminus, const std::vector<Mat>& Zplus) {
@@ -181,9 +186,10 @@ std::string FarPairs::note(int total_solves) const {
   return os.str();
 }
 
-Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far) {
+Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far,
+                       const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
-  const Eigen::VectorXd w = flat::msa_weights_row(N, i);
+  const Eigen::VectorXd w = steps.empty() ? flat::msa_weights_row(N, i) : flat::msa_weights_row(steps, i);
   Mat y = Mat::Zero(R[i].rows(), R[i].cols());
   bool this_solve_far = false;
   for (int k = 0; k <= N; ++k) {
@@ -310,20 +316,25 @@ class So3WindowedControls {
 };
 }  // namespace
 
-Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width, FarPairs* far) {
+Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width, FarPairs* far,
+                             const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
-  return windowed_control(M, R, i, flat::msa_weights_window(N, i, half_width), far);
+  return windowed_control(
+      M, R, i, steps.empty() ? flat::msa_weights_window(N, i, half_width) : flat::msa_weights_window(steps, i, half_width),
+      far);
 }
 
 std::vector<Mat> algorithm1_controls_local(const Manifold& M, const std::vector<Mat>& R, int half_width,
-                                           FarPairs* far) {
+                                           FarPairs* far, const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
-  if (M.is<SpecialOrthogonal>() && M.rows() == 3 && N >= 3 && half_width >= 1 &&
+  // The SO(3) pair store holds pairs up to h + 1 apart; non-uniform windows
+  // may widen beyond that, so they take the knot-by-knot path.
+  if (steps.empty() && M.is<SpecialOrthogonal>() && M.rows() == 3 && N >= 3 && half_width >= 1 &&
       half_width <= So3WindowedControls::kMaxHalfWidth)
     return So3WindowedControls(M, R, half_width, far).run();
   std::vector<Mat> Z;
   Z.reserve(static_cast<std::size_t>(std::max(N - 1, 0)));
-  flat::WeightWindows windows(N, half_width);
+  flat::WeightWindows windows(N, half_width, steps);
   for (int i = 1; i <= N - 1; ++i) Z.push_back(windowed_control(M, R, i, windows(i), far));
   return Z;
 }

@@ -434,6 +434,7 @@ class RotationSplineMethod : public Method {
   int min_N() const override { return 1; }
   std::vector<std::string> option_keys() const override { return {"max_iterations", "tolerance"}; }
   void check_manifold(const Manifold& M) const override { so3::require_so3(M, name()); }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -444,9 +445,7 @@ class RotationSplineMethod : public Method {
     if (settings.max_iterations < 1)
       throw InputError("option 'max_iterations'", "must be >= 1, got " + std::to_string(settings.max_iterations));
     if (!(settings.tolerance >= 0.0)) throw InputError("option 'tolerance'", "must be >= 0");
-    std::vector<double> times;
-    for (int i = 0; i <= p.N(); ++i) times.push_back(p.time(i));
-    auto curve = std::make_shared<so3::RotationSplineCurve>(std::move(times), p.points, settings);
+    auto curve = std::make_shared<so3::RotationSplineCurve>(p.knot_times(), p.points, settings);
     Solution s;
     s.extra["iterations"] = curve->iterations();
     s.extra["converged"] = curve->converged() ? 1.0 : 0.0;
@@ -463,7 +462,7 @@ class RotationSplineMethod : public Method {
          << curve->last_relative_change() << ", so the curve is C2 only to about that";
     }
     s.notes.push_back(os.str());
-    s.notes.push_back("ends clamped to the chord rates w_0 = r_0/dt, w_N = r_{N-1}/dt (scipy)");
+    s.notes.push_back("ends clamped to the chord rates w_0 = r_0/h_0, w_N = r_{N-1}/h_{N-1} (scipy)");
     s.curve = std::move(curve);
     return s;
   }

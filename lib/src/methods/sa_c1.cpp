@@ -39,6 +39,7 @@ class SaC1 : public Method {
   std::vector<std::string> option_keys() const override {
     return local_ ? std::vector<std::string>{"window"} : std::vector<std::string>{};
   }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -49,14 +50,15 @@ class SaC1 : public Method {
       h = p.options.get_int("window", flat::kMsaWindowHalfWidth);
       if (h < 1) throw InputError("option 'window'", "the half width must be >= 1, got " + std::to_string(h));
     }
+    const std::vector<double> steps = p.nonuniform_steps();
     std::vector<Mat> Zminus;
     paper::FarPairs far;
     if (local_) {
-      Zminus = paper::algorithm1_controls_local(M, p.points, h, &far);
+      Zminus = paper::algorithm1_controls_local(M, p.points, h, &far, steps);
     } else {
-      for (int i = 1; i <= N - 1; ++i) Zminus.push_back(paper::algorithm1_control(M, p.points, i, &far));
+      for (int i = 1; i <= N - 1; ++i) Zminus.push_back(paper::algorithm1_control(M, p.points, i, &far, steps));
     }
-    std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus);
+    std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus, steps);
     Solution s;
     paper::fill_solution(s, p, p.points, std::move(Zminus), std::move(Zplus));
     // The curve is still returned and measured: the broken hypothesis is

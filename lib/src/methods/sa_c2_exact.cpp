@@ -61,6 +61,14 @@
 // knots, i.e. their V <- V + residual/4; 12 and 18 at the two end knots), a
 // Jacobi iteration with contraction ~1/2 per sweep on flat data.
 //
+// Non-uniform times (KnotScales, c2_methods.hpp): the same unknowns with
+// the physical-time ties c_j = -(k_{j-1} h_j)/(k_j h_{j-1}), and each side's
+// acceleration per unit of its local parameter divided by its segment's
+// squared duration: r_i = f_R/h_i^2 G(...) - f_L/h_{i-1}^2 G(...). The steps
+// are normalised to mean 1 (the solution does not depend on the time unit),
+// so the tolerance means what it means for uniform times. On R^m this is
+// flat::c2_exact_controls with steps.
+//
 // Starts (ExactC2Options): sa-c1 (Algorithm 1: O(N^2) logs, since every
 // point is mapped into every tangent space; it throws on an exactly
 // antipodal pair, and far pairs' logs wrap silently, harmless only because
@@ -366,18 +374,20 @@ class PaperC2System {
     }
   };
 
-  PaperC2System(const L& lie, const std::vector<Mat>& R) : lie_(lie), N_(static_cast<int>(R.size()) - 1) {
+  PaperC2System(const L& lie, const std::vector<Mat>& R, const KnotScales& sc = {})
+      : lie_(lie), N_(static_cast<int>(R.size()) - 1), sc_(sc) {
     for (const Mat& m : R) R_.push_back(lie.point(m));
-    for (int j = 1; j <= N_ - 1; ++j) c_.push_back(paper::c1_tie_coefficient(j, N_));
+    for (int j = 1; j <= N_ - 1; ++j) c_.push_back(sc.uniform() ? paper::c1_tie_coefficient(j, N_) : sc.tie[j - 1]);
   }
 
   int N() const { return N_; }
   int unknowns() const { return N_ - 1; }
   const Pt& R(int k) const { return R_[k]; }
   double tie(int j) const { return c_[j - 1]; }
-  /// k(k-1) of the segment on the right of knot i, and on its left.
-  double f_right(int i) const { return i == N_ - 1 ? 2.0 : 6.0; }
-  double f_left(int i) const { return i == 1 ? 2.0 : 6.0; }
+  /// k(k-1) of the segment on the right of knot i, and on its left, over
+  /// that segment's squared (normalised) duration.
+  double f_right(int i) const { return (i == N_ - 1 ? 2.0 : 6.0) * (sc_.uniform() ? 1.0 : sc_.right[i - 1]); }
+  double f_left(int i) const { return (i == 1 ? 2.0 : 6.0) * (sc_.uniform() ? 1.0 : sc_.left[i - 1]); }
   /// The flat diagonal of dr_i/dx_i (BMV's fixed-point scaling).
   double flat_diagonal(int i) const { return -2.0 * tie(i) * f_right(i) + 2.0 * f_left(i); }
 
@@ -454,6 +464,7 @@ class PaperC2System {
  private:
   const L& lie_;
   int N_;
+  KnotScales sc_;
   std::vector<Pt> R_;
   std::vector<double> c_;
 };
@@ -473,11 +484,12 @@ class GenericC2System {
       std::swap(acc_scale, o.acc_scale);
     }
   };
-  GenericC2System(const GeoCoords& g, const std::vector<Mat>& R) : g_(g), R_(R), N_(static_cast<int>(R.size()) - 1) {}
+  GenericC2System(const GeoCoords& g, const std::vector<Mat>& R, const KnotScales& sc = {})
+      : g_(g), R_(R), N_(static_cast<int>(R.size()) - 1), sc_(sc) {}
   int unknowns() const { return N_ - 1; }
-  double tie(int j) const { return paper::c1_tie_coefficient(j, N_); }
-  double f_right(int i) const { return i == N_ - 1 ? 2.0 : 6.0; }
-  double f_left(int i) const { return i == 1 ? 2.0 : 6.0; }
+  double tie(int j) const { return sc_.uniform() ? paper::c1_tie_coefficient(j, N_) : sc_.tie[j - 1]; }
+  double f_right(int i) const { return (i == N_ - 1 ? 2.0 : 6.0) * (sc_.uniform() ? 1.0 : sc_.right[i - 1]); }
+  double f_left(int i) const { return (i == 1 ? 2.0 : 6.0) * (sc_.uniform() ? 1.0 : sc_.left[i - 1]); }
   double flat_diagonal(int i) const { return -2.0 * tie(i) * f_right(i) + 2.0 * f_left(i); }
   /// False if some c_j B_j x_j reaches the injectivity radius (within the
   /// margin); CutLocusError if a log of the curve is not unique.
@@ -488,7 +500,7 @@ class GenericC2System {
       // accepted: its residual (bit for bit what a new pass would give) and
       // its injectivity check are known, only the blocks are computed.
       GenericC2Eval e;
-      generic_c2_evaluate(M, R_, x, true, e, false);
+      generic_c2_evaluate(M, R_, x, true, e, false, sc_);
       out.lower = std::move(e.lower);
       out.diag = std::move(e.diag);
       out.upper = std::move(e.upper);
@@ -505,7 +517,7 @@ class GenericC2System {
       if (!(f < 1.0 - kAngleMargin / so::kPi)) return false;
     }
     GenericC2Eval e;
-    generic_c2_evaluate(M, R_, x, jacobian, e);
+    generic_c2_evaluate(M, R_, x, jacobian, e, true, sc_);
     for (const Eigen::VectorXd& r : e.r)
       if (!r.allFinite()) return false;
     last_x_ = x;
@@ -530,6 +542,7 @@ class GenericC2System {
   const GeoCoords& g_;
   const std::vector<Mat>& R_;
   int N_;
+  KnotScales sc_;
   // The last point evaluated successfully and its residual (a cache: the
   // system is logically const).
   mutable std::vector<Eigen::VectorXd> last_x_;
@@ -780,21 +793,37 @@ SolverOutcome run_solver(const L& lie, const Sys& sys, std::vector<typename L::V
 // Starts
 // ---------------------------------------------------------------------------
 
+/// The start velocity at knot i from its neighbours' logs: their central
+/// difference for uniform times, the three-point derivative of the
+/// parabola through them for steps hl = h_{i-1}, hr = h_i otherwise, as the
+/// coordinates x_i (the left segment ends with velocity -k_L x_i / h_{i-1},
+/// ERRATA 9).
 template <class L>
-std::vector<typename L::Vec> catmull_rom_coordinates(const L& lie, const std::vector<Mat>& R) {
+typename L::Vec three_point_coordinates(const typename L::Vec& to_next, const typename L::Vec& to_prev, int i,
+                                        const std::vector<double>& steps) {
+  const double kL = i == 1 ? 2.0 : 3.0;
+  if (steps.empty()) return -(0.5 * (to_next - to_prev)) / kL;
+  const double hl = steps[i - 1], hr = steps[i];
+  const typename L::Vec v = (hl / hr * to_next - hr / hl * to_prev) / (hl + hr);
+  return -(v * hl) / kL;
+}
+
+template <class L>
+std::vector<typename L::Vec> catmull_rom_coordinates(const L& lie, const std::vector<Mat>& R,
+                                                     const std::vector<double>& steps = {}) {
   const int N = static_cast<int>(R.size()) - 1;
   std::vector<typename L::Vec> x;
   for (int i = 1; i <= N - 1; ++i) {
     const auto Ri = lie.point(R[i]);
-    const typename L::Vec v = 0.5 * (lie.log_between(Ri, lie.point(R[i + 1])) - lie.log_between(Ri, lie.point(R[i - 1])));
-    // The left segment ends with velocity -k_L x_i (ERRATA 9).
-    x.push_back(-v / (i == 1 ? 2.0 : 3.0));
+    x.push_back(three_point_coordinates<L>(lie.log_between(Ri, lie.point(R[i + 1])),
+                                           lie.log_between(Ri, lie.point(R[i - 1])), i, steps));
   }
   return x;
 }
 
 template <class L>
-std::vector<typename L::Vec> window_coordinates(const L& lie, const std::vector<Mat>& R, int w) {
+std::vector<typename L::Vec> window_coordinates(const L& lie, const std::vector<Mat>& R, int w,
+                                                const std::vector<double>& steps = {}) {
   using Vec = typename L::Vec;
   const int N = static_cast<int>(R.size()) - 1;
   const int d = lie.dim();
@@ -817,8 +846,8 @@ std::vector<typename L::Vec> window_coordinates(const L& lie, const std::vector<
     grow(right, +1);
     const int lo = i - static_cast<int>(left.size()), hi = i + static_cast<int>(right.size());
     if (left.empty() || right.empty() || hi - lo < flat::kMinSegments) {
-      const Vec v = 0.5 * (lie.log_between(Ri, lie.point(R[i + 1])) - lie.log_between(Ri, lie.point(R[i - 1])));
-      x.push_back(-v / (i == 1 ? 2.0 : 3.0));
+      x.push_back(three_point_coordinates<L>(lie.log_between(Ri, lie.point(R[i + 1])),
+                                             lie.log_between(Ri, lie.point(R[i - 1])), i, steps));
       continue;
     }
     Eigen::MatrixXd P(hi - lo + 1, d);
@@ -827,7 +856,11 @@ std::vector<typename L::Vec> window_coordinates(const L& lie, const std::vector<
       else if (k > i) P.row(k - lo) = right[k - i - 1].transpose();
       else P.row(k - lo).setZero();
     }
-    const Eigen::MatrixXd B = flat::c2_exact_controls(P);
+    // The window's own segments: a quadratic at each artificial end, as in
+    // the full system, with the data's durations.
+    const Eigen::MatrixXd B =
+        steps.empty() ? flat::c2_exact_controls(P)
+                      : flat::c2_exact_controls(P, std::vector<double>(steps.begin() + lo, steps.begin() + hi));
     x.push_back(Vec(B.row(i - lo - 1).transpose()));
   }
   return x;
@@ -840,7 +873,8 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
   const int N = static_cast<int>(R.size()) - 1;
   if (N < flat::kMinSegments)
     throw MethodError("sa-c2-exact: need N >= 3 (at least 4 data points), got N = " + std::to_string(N));
-  const typename SystemOf<L>::type sys(lie, R);
+  const KnotScales scales(N, opt.steps);
+  const typename SystemOf<L>::type sys(lie, R, scales);
 
   auto attempt = [&](const std::string& start_name, std::vector<Vec> x) {
     ExactC2Result r;
@@ -871,7 +905,7 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
     bool have = false;
     try {
       std::vector<Mat> z;
-      for (int i = 1; i <= N - 1; ++i) z.push_back(paper::algorithm1_control(M, R, i));
+      for (int i = 1; i <= N - 1; ++i) z.push_back(paper::algorithm1_control(M, R, i, nullptr, opt.steps));
       x = coordinates_of(lie, R, z);
       have = true;
     } catch (const CutLocusError& e) {
@@ -881,7 +915,7 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
     if (have) {
       ExactC2Result r = attempt("sa-c1", std::move(x));
       if (r.converged || opt.start == C2Start::SaC1) {
-        r.Zplus = paper::c1_plus_from_minus(M, R, r.Zminus);
+        r.Zplus = paper::c1_plus_from_minus(M, R, r.Zminus, opt.steps);
         return r;
       }
       std::ostringstream os;
@@ -898,9 +932,9 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
   ExactC2Result res;
   bool have_res = false;
   try {
-    res = opt.start == C2Start::CatmullRom ? attempt("catmull-rom", catmull_rom_coordinates(lie, R))
+    res = opt.start == C2Start::CatmullRom ? attempt("catmull-rom", catmull_rom_coordinates(lie, R, opt.steps))
           : opt.start == C2Start::Zero     ? attempt("zero", zero)
-                                           : attempt("window", window_coordinates(lie, R, opt.window));
+                                           : attempt("window", window_coordinates(lie, R, opt.window, opt.steps));
     have_res = true;
   } catch (const CutLocusError& e) {
     if (opt.start != C2Start::Auto) throw;
@@ -927,7 +961,7 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
     if (!res.converged) earlier.push_back("no start converged: returned the best attempt (start " + res.start_used + ")");
   }
   res.notes.insert(res.notes.begin(), earlier.begin(), earlier.end());
-  res.Zplus = paper::c1_plus_from_minus(M, R, res.Zminus);
+  res.Zplus = paper::c1_plus_from_minus(M, R, res.Zminus, opt.steps);
   return res;
 }
 
@@ -961,10 +995,12 @@ class SaC2Exact : public Method {
   std::vector<std::string> option_keys() const override {
     return {"start", "solver", "backend", "window", "sa_c1_max_N", "max_iterations", "tolerance"};
   }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
     ExactC2Options opt;
+    opt.steps = p.nonuniform_steps();
     const Options& o = p.options;
     opt.start = parse_start(o.get_string("start", "auto"));
     opt.solver = parse_solver(o.get_string("solver", "newton"));
@@ -1082,16 +1118,31 @@ ExactC2Result solve_paper_c2(const Manifold& M, const std::vector<Mat>& R, const
   return with_lie(M, options.backend, [&](const auto& lie) { return solve_with(M, lie, R, options); });
 }
 
-std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window) {
-  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, window_coordinates(GeoCoords(M), R, window));
+std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window,
+                              const std::vector<double>& steps) {
+  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, window_coordinates(GeoCoords(M), R, window, steps));
   return with_lie(M, LieBackend::Auto,
-                  [&](const auto& lie) { return zminus_of(lie, R, window_coordinates(lie, R, window)); });
+                  [&](const auto& lie) { return zminus_of(lie, R, window_coordinates(lie, R, window, steps)); });
 }
 
-std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R) {
-  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, catmull_rom_coordinates(GeoCoords(M), R));
+std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R, const std::vector<double>& steps) {
+  if (!M.is_lie_group()) return zminus_of(GeoCoords(M), R, catmull_rom_coordinates(GeoCoords(M), R, steps));
   return with_lie(M, LieBackend::Auto,
-                  [&](const auto& lie) { return zminus_of(lie, R, catmull_rom_coordinates(lie, R)); });
+                  [&](const auto& lie) { return zminus_of(lie, R, catmull_rom_coordinates(lie, R, steps)); });
+}
+
+KnotScales::KnotScales(int N, const std::vector<double>& h) {
+  if (h.empty()) return;
+  if (static_cast<int>(h.size()) != N)
+    throw MethodError("sa-c2-exact: " + std::to_string(h.size()) + " steps for N = " + std::to_string(N));
+  double mean = 0.0;
+  for (double v : h) mean += v / N;
+  for (double v : h) steps.push_back(v / mean);
+  for (int j = 1; j <= N - 1; ++j) {
+    tie.push_back(paper::c1_tie_coefficient(j, N, steps));
+    right.push_back(1.0 / (steps[j] * steps[j]));
+    left.push_back(1.0 / (steps[j - 1] * steps[j - 1]));
+  }
 }
 
 }  // namespace c2

@@ -50,6 +50,11 @@ using T2D = Taylor2;
 
 using Frame = TangentFrame;
 
+/// c_j: the physical-time tie when the steps are given.
+double tie_of(const KnotScales& sc, int j, int N) {
+  return sc.uniform() ? paper::c1_tie_coefficient(j, N) : sc.tie[static_cast<std::size_t>(j - 1)];
+}
+
 template <typename S>
 MatX<S> lift(const Mat& m) {
   MatX<S> out(m.rows(), m.cols());
@@ -88,7 +93,7 @@ template <typename S, typename GeoS, typename GeoT>
 Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
                                                   const std::vector<Frame>& F, int i,
                                                   const std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& xs,
-                                                  double* accR_norm, double* accL_norm) {
+                                                  const KnotScales& sc, double* accR_norm, double* accL_norm) {
   const int N = static_cast<int>(R.size()) - 1;
   auto point = [&](int k) { return lift<S>(R[static_cast<std::size_t>(k)]); };
   // x for knot j in {i-1, i, i+1}: xs[j - i + 1].
@@ -99,7 +104,7 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt,
     return v;
   };
   auto zminus = [&](int j) { return g.exp(point(j), vec(j, 1.0)); };
-  auto zplus = [&](int j) { return g.exp(point(j), vec(j, paper::c1_tie_coefficient(j, N))); };
+  auto zplus = [&](int j) { return g.exp(point(j), vec(j, tie_of(sc, j, N))); };
   const MatX<S> Ri = point(i);
   // Right: (R_i, Z_i^+, Z_{i+1}^-, R_{i+1}) or (R_{N-1}, Z_{N-1}^+, R_N).
   std::vector<MatX<S>> right = {Ri, zplus(i)};
@@ -110,8 +115,13 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt,
   if (i >= 2) left.push_back(zplus(i - 1));
   left.push_back(zminus(i));
   left.push_back(Ri);
-  const MatX<S> aR = end_acceleration(gt, right, Ri, 0.0);
-  const MatX<S> aL = end_acceleration(gt, left, Ri, 1.0);
+  // Per unit time: the right segment's u-acceleration over h_i^2, the left's over h_{i-1}^2.
+  const double wR = sc.uniform() ? 1.0 : sc.right[static_cast<std::size_t>(i - 1)];
+  const double wL = sc.uniform() ? 1.0 : sc.left[static_cast<std::size_t>(i - 1)];
+  MatX<S> aR = end_acceleration(gt, right, Ri, 0.0);
+  MatX<S> aL = end_acceleration(gt, left, Ri, 1.0);
+  if (!sc.uniform())
+    for (Eigen::Index q = 0; q < aR.size(); ++q) aR.data()[q] *= S(wR), aL.data()[q] *= S(wL);
   const Mat& C = F[static_cast<std::size_t>(i)].C;
   Eigen::Matrix<S, Eigen::Dynamic, 1> r(C.rows());
   Eigen::VectorXd cR(C.rows()), cL(C.rows());
@@ -139,7 +149,8 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt,
 template <typename S, typename GeoS, typename GeoT>
 void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
                            const std::vector<Frame>& F, int j, const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj,
-                           const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj1, MatX<S>& a0, MatX<S>& a1) {
+                           const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj1, const KnotScales& sc, MatX<S>& a0,
+                           MatX<S>& a1) {
   const int N = static_cast<int>(R.size()) - 1;
   auto point = [&](int k) { return lift<S>(R[static_cast<std::size_t>(k)]); };
   auto vec = [&](int k, const Eigen::Matrix<S, Eigen::Dynamic, 1>& xk, double c) {
@@ -149,7 +160,7 @@ void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, con
     return v;
   };
   std::vector<MatX<S>> ctrl = {point(j)};
-  if (j >= 1) ctrl.push_back(g.exp(ctrl.front(), vec(j, xj, paper::c1_tie_coefficient(j, N))));
+  if (j >= 1) ctrl.push_back(g.exp(ctrl.front(), vec(j, xj, tie_of(sc, j, N))));
   if (j + 1 <= N - 1) ctrl.push_back(g.exp(point(j + 1), vec(j + 1, xj1, 1.0)));
   ctrl.push_back(point(j + 1));
   if (j >= 1) a0 = end_acceleration(gt, ctrl, ctrl.front(), 0.0);
@@ -158,7 +169,7 @@ void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, con
 
 template <template <typename> class Geo>
 bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
-                 bool jacobian, GenericC2Eval& out) {
+                 bool jacobian, GenericC2Eval& out, const KnotScales& sc) {
   const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
   if (!model) return false;
   const std::vector<int> sizes = model->geometry().sizes();
@@ -183,7 +194,7 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
     if (values) {
       std::vector<Eigen::VectorXd> xs = {coords(i - 1), coords(i), coords(i + 1)};
       double nr = 0.0, nl = 0.0;
-      const Eigen::VectorXd r = knot_residual<double>(gd, gdt, M, R, F, i, xs, &nr, &nl);
+      const Eigen::VectorXd r = knot_residual<double>(gd, gdt, M, R, F, i, xs, sc, &nr, &nl);
       out.r[static_cast<std::size_t>(i - 1)] = r;
       out.rmax = std::max(out.rmax, r.norm());
       out.sumsq += r.squaredNorm();
@@ -215,7 +226,7 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
         for (std::size_t c = c0; c < c1; ++c)
           xs[static_cast<std::size_t>(dirs[c].first)](dirs[c].second).v(static_cast<int>(c - c0)) = 1.0;
         MatX<J> a0, a1;
-        segment_accelerations<J>(gj, gjt, M, R, F, sg, xs[0], xs[1], a0, a1);
+        segment_accelerations<J>(gj, gjt, M, R, F, sg, xs[0], xs[1], sc, a0, a1);
         for (std::size_t c = c0; c < c1; ++c) {
           const int b = dirs[c].first, k = dirs[c].second, lane = static_cast<int>(c - c0);
           for (int q = 0; q < amb; ++q) {
@@ -230,9 +241,11 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
       const Mat& C = F[static_cast<std::size_t>(i)].C;
       const auto& right = dA0[static_cast<std::size_t>(i)];
       const auto& left = dA1[static_cast<std::size_t>(i - 1)];
-      out.lower[static_cast<std::size_t>(i - 1)] = -(C * left[0]);
-      out.diag[static_cast<std::size_t>(i - 1)] = C * (right[0] - left[1]);
-      out.upper[static_cast<std::size_t>(i - 1)] = C * right[1];
+      const double wR = sc.uniform() ? 1.0 : sc.right[static_cast<std::size_t>(i - 1)];
+      const double wL = sc.uniform() ? 1.0 : sc.left[static_cast<std::size_t>(i - 1)];
+      out.lower[static_cast<std::size_t>(i - 1)] = -wL * (C * left[0]);
+      out.diag[static_cast<std::size_t>(i - 1)] = C * (wR * right[0] - wL * left[1]);
+      out.upper[static_cast<std::size_t>(i - 1)] = wR * (C * right[1]);
     }
   }
   if (values) out.acc_scale /= std::max(1, n);
@@ -241,17 +254,17 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
 
 template <template <typename> class... Geo>
 bool evaluate_list(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
-                   bool jacobian, GenericC2Eval& out, GeometryList<Geo...>) {
-  return (evaluate_on<Geo>(M, R, x, values, jacobian, out) || ...);
+                   bool jacobian, GenericC2Eval& out, const KnotScales& sc, GeometryList<Geo...>) {
+  return (evaluate_on<Geo>(M, R, x, values, jacobian, out, sc) || ...);
 }
 
 }  // namespace
 
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
-                         bool jacobian, GenericC2Eval& out, bool values) {
+                         bool jacobian, GenericC2Eval& out, bool values, const KnotScales& scales) {
   if (x.size() + 2 != R.size()) throw MethodError("generic_c2_evaluate: need N - 1 coordinate vectors");
   if (!values && !jacobian) throw MethodError("generic_c2_evaluate: nothing to evaluate");
-  if (!evaluate_list(M, R, x, values, jacobian, out, Geometries{}))
+  if (!evaluate_list(M, R, x, values, jacobian, out, scales, Geometries{}))
     throw MethodError("generic_c2_evaluate: " + M.name() + " is not a geometry of the type list");
 }
 

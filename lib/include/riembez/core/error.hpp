@@ -52,4 +52,17 @@ class MethodError : public Error {
   using Error::Error;
 };
 
+/// A curve was evaluated at a time outside its span [t_begin, t_end] (the
+/// `error` extrapolation policy, and every curve's own range check).
+class OutOfRangeError : public MethodError {
+ public:
+  OutOfRangeError(double t, double t_begin, double t_end, const std::string& who = "");
+  double t() const { return t_; }
+  double t_begin() const { return t_begin_; }
+  double t_end() const { return t_end_; }
+
+ private:
+  double t_, t_begin_, t_end_;
+};
+
 }  // namespace riembez

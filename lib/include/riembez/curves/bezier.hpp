@@ -4,9 +4,11 @@
 // beta(u; b_0..b_{k-1}) to beta(u; b_1..b_k), at u. End velocities
 // beta'(0) = k Log_{b_0}(b_1), beta'(1) = -k Log_{b_k}(b_{k-1}) (ERRATA 9).
 //
-// BezierSpline: a composite curve on uniform knots t_i = t0 + i dt,
-// i = 0..S, segment i on [t_i, t_{i+1}] with its own degree and control
-// points; segment i is evaluated at local parameter u = (t - t_i)/dt.
+// BezierSpline: a composite curve on knots t_0 < ... < t_S, uniform
+// (t_i = t0 + i dt) or given one by one, segment i on [t_i, t_{i+1}] with its
+// own degree and control points; segment i is evaluated at the local
+// parameter u = (t - t_i)/h_i, h_i = t_{i+1} - t_i, so its velocity in t is
+// its velocity in u over h_i.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -39,11 +41,16 @@ class BezierSpline : public Curve {
   using ControlPointFn = std::function<Mat(int segment, int j)>;
   BezierSpline(ManifoldPtr manifold, double t0, double dt, const std::vector<int>& degrees,
                const ControlPointFn& control);
+  /// The same on knots t_0 < ... < t_S given one by one (S + 1 finite,
+  /// strictly increasing times; MethodError otherwise).
+  BezierSpline(ManifoldPtr manifold, std::vector<double> knot_times, const std::vector<int>& degrees,
+               const ControlPointFn& control);
+  BezierSpline(ManifoldPtr manifold, std::vector<double> knot_times, std::vector<std::vector<Mat>> segments);
 
   const Manifold& manifold() const override { return *manifold_; }
   ManifoldPtr manifold_ptr() const { return manifold_; }
   double t_begin() const override { return t0_; }
-  double t_end() const override { return t0_ + dt_ * static_cast<double>(segment_count()); }
+  double t_end() const override;
   Mat evaluate(double t) const override;
   using Curve::evaluate_batch;
   /// On SO(3) the quaternion kernel (riembez/geometry/so3_kernels.hpp), four
@@ -61,20 +68,25 @@ class BezierSpline : public Curve {
   std::vector<int> piece_degrees() const override;
 
   double t0() const { return t0_; }
+  /// The step of uniform knots; the mean step (t_S - t_0) / S otherwise.
   double dt() const { return dt_; }
+  bool uniform_knots() const { return knots_.empty(); }
   int segment_count() const { return static_cast<int>(offset_.size()) - 1; }
   /// Degree of segment i (its number of control points - 1).
   int degree(int i) const { return static_cast<int>(offset_[i + 1] - offset_[i]); }
   /// The control points of segment i.
   std::vector<Mat> control_points(int i) const;
-  /// Knot time t_i = t0 + i dt.
-  double knot(int i) const { return t0_ + dt_ * i; }
+  /// Knot time t_i.
+  double knot(int i) const;
 
  private:
   /// Segment index and local parameter for t; at a knot, Side picks the
   /// segment. t outside [t_begin, t_end] is an error (no extrapolation).
   std::pair<int, double> locate(double t, Side side) const;
   Mat control_point(std::size_t index) const;
+  /// 1 / h_i: d/dt = (1 / h_i) d/du on segment i.
+  double inverse_step(int i) const;
+  static std::vector<int> segment_degrees(const std::vector<std::vector<Mat>>& segments);
   /// evaluate_batch (order 0, velocity and acceleration unused) and jet_batch.
   void batch(const double* ts, std::size_t m, int order, Side side, double* value, double* velocity,
              double* acceleration) const;
@@ -83,7 +95,9 @@ class BezierSpline : public Curve {
   void init(const std::vector<int>& degrees, const ControlPointFn& control);
 
   ManifoldPtr manifold_;
-  double t0_, dt_;
+  double t0_ = 0.0, dt_ = 1.0;
+  /// Non-uniform knots t_0..t_S; empty for uniform knots t0 + i dt.
+  std::vector<double> knots_;
   int rows_, cols_;
   /// Control point k (over all segments) at points_[k * rows_ * cols_];
   /// segment i has control points offset_[i] .. offset_[i + 1]: the end

@@ -54,5 +54,10 @@ double piece_tolerance(double a, double b);
 /// span by more than that, a MethodError "t = ... is outside [t_0, t_S]".
 std::pair<int, double> locate_piece(const std::vector<double>& knots, double t, Side side);
 
+/// Strictly increasing knots, as locate_piece, but with the local parameter
+/// u = (t - t_i) / (t_{i+1} - t_i) in [0, 1], exactly 0 or 1 at a knot (the
+/// composite Bezier curves on non-uniform knots).
+std::pair<int, double> locate_unit(const std::vector<double>& knots, double t, Side side);
+
 }  // namespace knots
 }  // namespace riembez

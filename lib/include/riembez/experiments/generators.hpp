@@ -18,6 +18,7 @@ struct GeneratedData {
   std::vector<Mat> points;
   double t0 = 0.0;
   double dt = 1.0;
+  std::vector<double> times;  ///< non-uniform knots t_0..t_N; empty: t0 + i dt
   TruthCurve truth;  ///< empty unless the data are samples of a known curve
 };
 

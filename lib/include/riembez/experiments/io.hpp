@@ -50,12 +50,15 @@
 //    and det R > 0 (no re-projection: data that are only approximately
 //    orthogonal are rejected, not silently changed; print them with 17
 //    significant digits).
-//  Times: with a time column the times must be strictly increasing and
-//    uniform (the methods use the knots t_i = t0 + i dt): t0 = t_first,
-//    dt = (t_last - t_first) / N, and every |t_i - (t0 + i dt)| must be at
-//    most 1e-9 dt + 8 eps max_i |t_i| (the second term is the rounding of
-//    the time values themselves). The span t_last - t_first must be a finite
-//    double. Without a time column t0 and dt come from the options (default
+//  Times: with a time column the times must be finite and strictly
+//    increasing. They are uniform (t0 = t_first, dt = (t_last - t_first) / N,
+//    the knots t0 + i dt every method uses) when every |t_i - (t0 + i dt)|
+//    is at most 1e-9 dt + 8 eps max_i |t_i| (the second term is the rounding
+//    of the time values themselves); otherwise they are kept as read
+//    (DataSet::uniform_times false) and the largest step may be at most
+//    max_step_ratio times the smallest (both lines named otherwise). The
+//    span t_last - t_first must be a finite double. Without a time column
+//    t0 and dt come from the options (default
 //    0 and 1), and t0 + N dt must be finite; giving --t0/--dt for a file
 //    WITH a time column is an error (two sources of truth).
 //  Consecutive points p_k, p_{k+1} on each other's cut locus (the space's
@@ -103,6 +106,7 @@ DataFormat parse_data_format(const std::string& text);
 /// Defaults of the reader's size caps (DataReadOptions).
 inline constexpr std::uint64_t kDefaultMaxInputBytes = std::uint64_t{1} << 30;  // 1 GiB
 inline constexpr int kDefaultMaxN = 64;
+inline constexpr double kDefaultMaxStepRatio = 1e6;
 
 struct DataReadOptions {
   DataFormat format = DataFormat::Matrix;
@@ -116,6 +120,8 @@ struct DataReadOptions {
   std::uint64_t max_input_bytes = kDefaultMaxInputBytes;
   /// Largest number of rows or columns of a point matrix (SO(n): n).
   int max_n = kDefaultMaxN;
+  /// Non-uniform times: the largest step over the smallest may be at most this.
+  double max_step_ratio = kDefaultMaxStepRatio;
 };
 
 /// Tolerances of the reader (documented above).
@@ -134,7 +140,10 @@ struct DataSet {
   std::vector<int> lines;       ///< 1-based line of each point
   std::vector<double> times;    ///< as read, or t0 + i dt
   double t0 = 0.0;
-  double dt = 1.0;
+  double dt = 1.0;              ///< the mean step (t_N - t_0) / N
+  /// The times are t0 + i dt to the reader's tolerance; false: non-uniform
+  /// times, the problem carries them one by one (InterpolationProblem::times).
+  bool uniform_times = true;
 
   int N() const { return static_cast<int>(points.size()) - 1; }
 };
@@ -181,6 +190,8 @@ std::string curve_csv_header(const Manifold& manifold);
 /// Header plus K rows. Throws InputError if K < 2.
 void write_curve_csv(std::ostream& out, const Curve& curve, int K);
 std::string curve_csv(const Curve& curve, int K);
+/// The same at the given times, in their order (the CLI's --at).
+std::string curve_csv_at(const Curve& curve, const std::vector<double>& times);
 /// The speed and acceleration along a curve (`riembez interpolate --jets`):
 /// header t,side,speed,acceleration; a row at each of the K sample times of
 /// curve_csv (side "+", the right limit; "-" at t_end), and at every interior
@@ -188,6 +199,7 @@ std::string curve_csv(const Curve& curve, int K);
 /// speed = |xi'(0)|_F, acceleration = |xi''(0)|_F (the covariant
 /// acceleration: CurveJet). Rows are in time order, "-" before "+".
 std::string jets_csv(const Curve& curve, int K);
+std::string jets_csv_at(const Curve& curve, const std::vector<std::pair<double, Side>>& at);
 /// Where jets_csv and derivatives_csv sample: the K sample times (side "+",
 /// "-" at t_end) and both sides of every interior breakpoint, in time order,
 /// "-" before "+".
@@ -200,6 +212,15 @@ std::vector<std::pair<double, Side>> jet_sample_points(const Curve& curve, int K
 /// the convention of scipy's RotationSpline(t, 1) and (t, 2)
 /// (so3_body_rates). Throws Error if a derivative is not finite.
 std::string derivatives_csv(const Curve& curve, int K);
+std::string derivatives_csv_at(const Curve& curve, const std::vector<std::pair<double, Side>>& at);
+/// Evaluation times for --at: one finite number per line (blank lines
+/// skipped, an optional header line), any order. InputError naming the
+/// file and line otherwise.
+struct TimesFile {
+  std::vector<double> times;
+  std::vector<int> lines;  ///< 1-based line of each time
+};
+TimesFile read_times_csv(const std::string& path);
 std::string derivatives_csv_header(const Manifold& manifold);
 
 // ---- summary JSON ----

@@ -133,7 +133,28 @@ enum class C2Solver {
   FixedPoint,  ///< Bogfjellmo, Modin & Verdier's x <- x - r / (flat diagonal), i.e. V <- V + residual/4
 };
 
+/// The physical-time factors of the C2 system for segment durations
+/// h_0..h_{N-1} (empty: uniform times, the paper's ties and unit factors).
+/// The steps are divided by their mean first: the system's solution does
+/// not change with a common time scale, and its residuals keep the size of
+/// the uniform system's (the tolerance is the same). Knot i's condition is
+///   acc_right(i) / h_i^2 = acc_left(i) / h_{i-1}^2
+/// (accelerations per unit of the local parameter), and the C1 ties are
+/// the physical-time ones (paper::c1_tie_coefficient with steps).
+struct KnotScales {
+  KnotScales() = default;
+  KnotScales(int N, const std::vector<double>& steps);
+  bool uniform() const { return steps.empty(); }
+  std::vector<double> steps;  ///< normalised h_s (empty: uniform)
+  std::vector<double> tie;    ///< c_j, index j - 1
+  /// 1 / h_i^2 and 1 / h_{i-1}^2 of knot i, index i - 1 (1 when uniform).
+  std::vector<double> right, left;
+};
+
 struct ExactC2Options {
+  /// Segment durations for non-uniform times (InterpolationProblem::
+  /// nonuniform_steps); empty: uniform.
+  std::vector<double> steps;
   C2Start start = C2Start::Auto;
   C2Solver solver = C2Solver::Newton;
   LieBackend backend = LieBackend::Auto;
@@ -182,11 +203,12 @@ struct GenericC2Eval {
   double rmax = 0.0, sumsq = 0.0, acc_scale = 0.0;
 };
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
-                         bool jacobian, GenericC2Eval& out, bool values = true);
+                         bool jacobian, GenericC2Eval& out, bool values = true, const KnotScales& scales = {});
 
 /// The two O(N) starts, as Z^- (indexed j - 1).
-std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window);
-std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R);
+std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window,
+                              const std::vector<double>& steps = {});
+std::vector<Mat> catmull_rom_start(const Manifold& M, const std::vector<Mat>& R, const std::vector<double>& steps = {});
 
 /// Largest rotation angle of exp(xi) for xi in the algebra (SO(n): the
 /// spectral norm of the skew matrix; 0 on R^m, which has no cut locus).

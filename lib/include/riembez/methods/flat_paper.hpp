@@ -34,6 +34,8 @@
 /// Bplus, knot or row index out of range, t outside [0,N]), for any
 /// non-finite input, and when the paper's forward recursion (ERRATA 6)
 /// overflows to inf instead of returning a silently meaningless curve.
+#include <vector>
+
 #include <Eigen/Dense>
 
 namespace riembez::flat {
@@ -112,11 +114,15 @@ WeightWindow msa_weights_window(int N, int i, int half_width);
 class WeightWindows {
  public:
   WeightWindows(int N, int half_width) : N_(N), h_(half_width) {}
+  /// Non-uniform steps (empty: uniform): every window is solved, with
+  /// msa_weights_window(steps, i, half_width).
+  WeightWindows(int N, int half_width, std::vector<double> steps) : N_(N), h_(half_width), steps_(std::move(steps)) {}
   /// Valid until the next call.
   const WeightWindow& operator()(int i);
 
  private:
   int N_, h_;
+  std::vector<double> steps_;
   WeightWindow interior_, edge_;
   bool have_interior_ = false;
 };
@@ -219,5 +225,72 @@ Eigen::MatrixXd c2_exact_rhs(const Eigen::MatrixXd& P);
 /// Bminus (Bplus from c1_plus_from_minus). One tridiagonal solve, O(N m).
 /// N >= 3.
 Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P);
+
+// ---------------------------------------------------------------------------
+// Non-uniform times
+// ---------------------------------------------------------------------------
+//
+// Knots t_0 < ... < t_N with steps h_s = t_{s+1} - t_s (`steps`, N values):
+// segment s lives on [t_s, t_{s+1}] at local parameter u = (t - t_s)/h_s, so
+// its velocity in t is its velocity in u over h_s and its acceleration over
+// h_s^2. Everything above is the special case h_s = 1, and a common step
+// changes nothing (the ties' ratios are 1; the energy and the C2 rows scale
+// by a constant): the uniform functions stay the ones used for uniform data.
+//
+//  - C1 ties in physical time, knot j joining degrees k_{j-1} | k_j:
+//      k_{j-1}/h_{j-1} (p_j - b_j^-) = k_j/h_j (b_j^+ - p_j), so
+//      b_j^+ = (1 + c_j) p_j - c_j b_j^-,  c_j = (k_{j-1} h_j) / (k_j h_{j-1}).
+//  - MSA energy int_{t_0}^{t_N} |gamma''(t)|^2 dt
+//      = sum_s h_s^-3 int_0^1 |beta_s''(u)|^2 du,
+//    each term the closed forms of composite_energy. With the ties
+//    substituted it is a quadratic form in x = (b_1^-, ..., b_{N-1}^-) whose
+//    normal equations A x = C p are tridiagonal in x (x_j enters only the
+//    segments j-1 and j), with C's row j on p_{j-1}, p_j, p_{j+1}. A is
+//    symmetric positive definite (a sum of squares that is zero only for
+//    x = 0 when p = 0: b_1^- sits inside the first quadratic).
+//  - C2 in physical time at knot j:
+//      beta_{j-1}''(1) / h_{j-1}^2 = beta_j''(0) / h_j^2,
+//    also tridiagonal in x. It is not diagonally dominant for every step
+//    ratio, so it is solved with partial pivoting.
+// The bands are assembled segment by segment from each segment's control
+// points written as affine maps of (x_s, x_{s+1}, p_s, p_{s+1}): one rule
+// for every row, ends and N = 3 included. Tests hold them to an independent
+// dense minimisation of the energy and to the curve's one-sided jets.
+
+/// c_j of the C1 tie at knot j (1..N-1) for steps h_0..h_{N-1} (N >= 3).
+double c1_tie_ratio(const std::vector<double>& steps, int j);
+
+/// A tridiagonal system with three right-hand-side weights per row: row
+/// r = j - 1 reads sub(r) x_{j-1} + diag(r) x_j + sup(r) x_{j+1}
+///   = rhs(r, 0) p_{j-1} + rhs(r, 1) p_j + rhs(r, 2) p_{j+1}.
+struct StepBands {
+  Eigen::VectorXd sub, diag, sup;
+  Eigen::MatrixXd rhs;  ///< (N-1) x 3
+};
+
+/// The MSA normal equations in physical time (half the energy's Hessian in x
+/// and the matching right-hand side). Throws MethodError unless there are at
+/// least 3 steps, all finite and > 0.
+StepBands msa_step_bands(const std::vector<double>& steps);
+/// The C2 conditions in physical time at knots 1..N-1.
+StepBands c2_step_bands(const std::vector<double>& steps);
+
+/// The C1 ties in physical time (Bplus from Bminus).
+Eigen::MatrixXd c1_plus_from_minus(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus,
+                                   const std::vector<double>& steps);
+/// The C1 MSA optimum in physical time.
+Eigen::MatrixXd c1_msa_controls(const Eigen::MatrixXd& P, const std::vector<double>& steps);
+/// Row i (1..N-1) of D = A^{-1} C in physical time: b_i^- = sum_k D_ik p_k.
+Eigen::VectorXd msa_weights_row(const std::vector<double>& steps, int i);
+/// The windowed row, as msa_weights_window. The decay of A^{-1} depends on
+/// the step ratios, so the window widens (doubling) until the weights at its
+/// cut ends are below 1e-17 of the largest, or it covers every row.
+WeightWindow msa_weights_window(const std::vector<double>& steps, int i, int half_width);
+/// The exact C2 interpolant in physical time (Bminus; Bplus from the ties).
+Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P, const std::vector<double>& steps);
+/// int_{t_0}^{t_N} |gamma''(t)|^2 dt of the composite curve with the given
+/// Bminus and Bplus.
+double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus,
+                        const std::vector<double>& steps);
 
 }  // namespace riembez::flat

@@ -31,15 +31,31 @@ class Options {
   std::map<std::string, std::string> values_;
 };
 
+/// The data of one interpolation: points R_0..R_N at times t_0 < ... < t_N.
+/// Times are uniform (t_i = t0 + i dt, `times` empty: the paper's setting and
+/// the only one every method accepts) or given one by one in `times` (N + 1
+/// strictly increasing values; t0 and dt are then ignored). A method that has
+/// a non-uniform form says so (Method::nonuniform_times); the others refuse
+/// such a problem in validate_problem. Segment i lives on [t_i, t_{i+1}] of
+/// duration h_i = step(i), in physical time: velocities are d/dt.
 struct InterpolationProblem {
   ManifoldPtr manifold;
   std::vector<Mat> points;  ///< R_0 .. R_N
-  double t0 = 0.0;          ///< knots t_i = t0 + i dt (uniform)
+  double t0 = 0.0;          ///< uniform knots t_i = t0 + i dt (when times is empty)
   double dt = 1.0;
   Options options;
+  std::vector<double> times;  ///< non-uniform knots t_0..t_N; empty: uniform
 
   int N() const { return static_cast<int>(points.size()) - 1; }
-  double time(int i) const { return t0 + dt * i; }
+  bool uniform_times() const { return times.empty(); }
+  double time(int i) const { return times.empty() ? t0 + dt * i : times[static_cast<std::size_t>(i)]; }
+  /// h_i = t_{i+1} - t_i (dt when uniform).
+  double step(int i) const { return times.empty() ? dt : times[i + 1] - times[i]; }
+  /// t_0 .. t_N (computed when uniform).
+  std::vector<double> knot_times() const;
+  /// h_0 .. h_{N-1} for non-uniform times; empty for uniform ones (the
+  /// argument the constructions take: empty selects the uniform formulas).
+  std::vector<double> nonuniform_steps() const;
 };
 
 /// A data point the method did not interpolate (the paper's moved end point).
@@ -135,6 +151,10 @@ class Method {
   /// Every option key the method reads. Any other key is refused (a misspelt
   /// key would otherwise be ignored silently and the default used).
   virtual std::vector<std::string> option_keys() const { return {}; }
+  /// True if the method builds its curve in physical time for any strictly
+  /// increasing times (InterpolationProblem::times); false: uniform times
+  /// only, and validate_problem refuses non-uniform ones.
+  virtual bool nonuniform_times() const { return false; }
   /// Validates the problem (sizes, N, manifold), then builds. Implementations
   /// override build(); solve() adds validation and timing.
   Solution solve(const InterpolationProblem& problem) const;
@@ -154,7 +174,8 @@ void check_option_keys(const Method& method, const Options& options);
 /// Throws InputError for an unknown option key (check_option_keys), and
 /// MethodError unless the problem is well formed for `method`: a manifold,
 /// at least min_N + 1 points, each a valid point to 1e-9, finite t0 and
-/// dt > 0.
+/// dt > 0, and non-uniform times (if any) N + 1 finite strictly increasing
+/// values on a method that has a non-uniform form.
 void validate_problem(const Method& method, const InterpolationProblem& problem);
 
 class MethodRegistry {

@@ -17,14 +17,21 @@
 
 namespace riembez::paper {
 
-/// The C1 tie coefficient c_j (Z_j^+ = Exp_{R_j}(c_j Log_{R_j} Z_j^-)).
-double c1_tie_coefficient(int j, int N);
+// `steps`: the segment durations h_0..h_{N-1} of non-uniform times
+// (InterpolationProblem::nonuniform_steps); empty for uniform times. The
+// ties and weights are then the physical-time ones of flat_paper.hpp.
+
+/// The C1 tie coefficient c_j (Z_j^+ = Exp_{R_j}(c_j Log_{R_j} Z_j^-)):
+/// -(k_{j-1} h_j) / (k_j h_{j-1}) for degrees k and steps h.
+double c1_tie_coefficient(int j, int N, const std::vector<double>& steps = {});
 
 /// Z_j^+ from Z_j^- by the C1 tie at knot j.
-Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N);
+Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N,
+            const std::vector<double>& steps = {});
 
 /// All Z^+ from all Z^-.
-std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus);
+std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                                    const std::vector<double>& steps = {});
 
 /// The segments of the composite curve. R may differ from the data (moved
 /// end point).
@@ -97,14 +104,15 @@ struct FarPairs {
 /// Algorithm 1 at one knot i (1..N-1): Z_i^- = Exp_{R_i}(sum_k D_ik Log_{R_i} R_k),
 /// D = A^{-1} C the Euclidean MSA weights (ERRATA 3, 10). With `far`, the
 /// pairs (R_i, R_k) used more than pi/2 apart are added to it.
-Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far = nullptr);
+Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far = nullptr,
+                       const std::vector<double>& steps = {});
 
 /// The same with the weights of flat::msa_weights_window: only the 2h + 3
 /// points R_k with |k - i| <= h + 1 are mapped into T_{R_i} (sa-c1-local).
 /// O(h) logs per knot instead of O(N); equal to algorithm1_control up to the
 /// neglected weights (< 1e-17 relative at h = flat::kMsaWindowHalfWidth).
 Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i, int half_width,
-                             FarPairs* far = nullptr);
+                             FarPairs* far = nullptr, const std::vector<double>& steps = {});
 
 /// algorithm1_control_local at every knot, Z_1^- .. Z_{N-1}^- in order, with
 /// the work the knots share done once: the interior windows' weights
@@ -114,6 +122,6 @@ Mat algorithm1_control_local(const Manifold& M, const std::vector<Mat>& R, int i
 /// Equal to the knot-by-knot calls to round-off; the same pair is named if
 /// one is on the cut locus, and `far` is kept the same way.
 std::vector<Mat> algorithm1_controls_local(const Manifold& M, const std::vector<Mat>& R, int half_width,
-                                           FarPairs* far = nullptr);
+                                           FarPairs* far = nullptr, const std::vector<double>& steps = {});
 
 }  // namespace riembez::paper

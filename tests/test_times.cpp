@@ -1,0 +1,498 @@
+// Non-uniform times: the physical-time forms of the paper's constructions.
+//
+// The flat (R^m) systems are held to an independent dense minimisation of
+// the energy measured on the curve itself, and to the curve's one-sided
+// jets; the manifold methods to the flat systems on R^m, to each other
+// (sa-c1-local against sa-c1), and to their own C1 property in physical
+// time. Uniform times given one by one must reproduce the uniform curves.
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "riembez/core/error.hpp"
+#include "riembez/core/random.hpp"
+#include "riembez/curves/bezier.hpp"
+#include "riembez/curves/extrapolation.hpp"
+#include "riembez/experiments/io.hpp"
+#include "riembez/methods/flat_paper.hpp"
+#include "riembez/methods/method.hpp"
+#include "riembez/methods/paper_composite.hpp"
+#include "test_support.hpp"
+
+namespace riembez {
+namespace {
+
+using ::testing::HasSubstr;
+
+Eigen::MatrixXd random_data(int N, int m, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd P(N + 1, m);
+  for (int k = 0; k <= N; ++k)
+    for (int c = 0; c < m; ++c) P(k, c) = (k > 0 ? P(k - 1, c) : 0.0) + 2.0 * rng.uniform() - 1.0;
+  return P;
+}
+
+/// Steps in [lo, hi], log-uniform.
+std::vector<double> random_steps(int N, double lo, double hi, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> h;
+  for (int s = 0; s < N; ++s) h.push_back(lo * std::pow(hi / lo, rng.uniform()));
+  return h;
+}
+
+std::vector<double> knots_of(const std::vector<double>& steps, double t0 = 0.25) {
+  std::vector<double> t{t0};
+  for (double h : steps) t.push_back(t.back() + h);
+  return t;
+}
+
+/// The composite curve (quadratic, cubics, quadratic) on R^m at the knots of
+/// `steps`, from Bminus and Bplus as given.
+BezierSpline flat_curve(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bm, const Eigen::MatrixXd& Bp,
+                        const std::vector<double>& steps) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  const auto pt = [](const Eigen::RowVectorXd& r) { return Mat(r.transpose()); };
+  std::vector<std::vector<Mat>> seg;
+  seg.push_back({pt(P.row(0)), pt(Bm.row(0)), pt(P.row(1))});
+  for (int i = 1; i <= N - 2; ++i) seg.push_back({pt(P.row(i)), pt(Bp.row(i - 1)), pt(Bm.row(i)), pt(P.row(i + 1))});
+  seg.push_back({pt(P.row(N - 1)), pt(Bp.row(N - 2)), pt(P.row(N))});
+  return BezierSpline(make_euclidean(static_cast<int>(P.cols())), knots_of(steps), std::move(seg));
+}
+
+/// The plus points that make the curve C1 in physical time, in the test's
+/// own words: the start velocity of segment j equals the end velocity of
+/// segment j - 1 (degree k over duration h times the control polygon's
+/// end leg).
+Eigen::MatrixXd tied_plus(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bm, const std::vector<double>& h) {
+  const int N = static_cast<int>(P.rows()) - 1;
+  const auto degree = [N](int s) { return (s == 0 || s == N - 1) ? 2.0 : 3.0; };
+  Eigen::MatrixXd Bp(N - 1, P.cols());
+  for (int j = 1; j <= N - 1; ++j) {
+    const Eigen::RowVectorXd v = degree(j - 1) / h[j - 1] * (P.row(j) - Bm.row(j - 1));
+    Bp.row(j - 1) = P.row(j) + v * h[j] / degree(j);
+  }
+  return Bp;
+}
+
+/// int |gamma''|^2 dt measured on the curve: 3-point Gauss-Legendre per
+/// segment (exact: |gamma''|^2 is a quadratic in t on each piece).
+double measured_energy(const BezierSpline& c) {
+  const double g = std::sqrt(0.6) / 2.0;
+  const double nodes[3] = {0.5 - g, 0.5, 0.5 + g}, weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  double e = 0.0;
+  for (int s = 0; s < c.segment_count(); ++s) {
+    const double a = c.knot(s), h = c.knot(s + 1) - a;
+    for (int q = 0; q < 3; ++q) e += weights[q] * h * c.jet(a + nodes[q] * h, Side::Right).acceleration.squaredNorm();
+  }
+  return e;
+}
+
+/// The largest one-sided velocity and acceleration jumps over the interior
+/// knots, relative to the largest velocity and acceleration seen there.
+std::pair<double, double> knot_jumps(const Curve& c) {
+  const std::vector<double> b = c.breakpoints();
+  const Manifold& M = c.manifold();
+  double dv = 0, da = 0, sv = 0, sa = 0;
+  for (std::size_t k = 1; k + 1 < b.size(); ++k) {
+    CurveJet l = c.jet(b[k], Side::Left);
+    const CurveJet r = c.jet(b[k], Side::Right);
+    if ((l.value - r.value).norm() > 1e-12) {
+      // Two representations of one point (Gr(n,k): two bases of the plane):
+      // compare the vectors at the same representative.
+      l.velocity = M.transport(l.value, r.value, l.velocity);
+      l.acceleration = M.transport(l.value, r.value, l.acceleration);
+    }
+    dv = std::max(dv, (l.velocity - r.velocity).norm());
+    da = std::max(da, (l.acceleration - r.acceleration).norm());
+    sv = std::max({sv, l.velocity.norm(), r.velocity.norm()});
+    sa = std::max({sa, l.acceleration.norm(), r.acceleration.norm()});
+  }
+  return {dv / std::max(sv, 1e-300), da / std::max(sa, 1e-300)};
+}
+
+// ------------------------------------------------------------------ flat --
+
+TEST(FlatSteps, UnitStepsGiveThePapersSystem) {
+  // Half the Hessian is twice the paper's A (whose energy is 2 y'Ay - 4 y'Cp).
+  for (int N : {3, 4, 5, 9}) {
+    const flat::StepBands b = flat::msa_step_bands(std::vector<double>(static_cast<std::size_t>(N), 1.0));
+    const Eigen::MatrixXd A = flat::msa_matrix_A(N), C = flat::msa_matrix_C(N);
+    for (int r = 0; r < N - 1; ++r) {
+      EXPECT_NEAR(b.diag(r), 2.0 * A(r, r), 1e-12) << "N " << N << " row " << r;
+      if (r > 0) {
+        EXPECT_NEAR(b.sub(r), 2.0 * A(r, r - 1), 1e-12);
+      }
+      if (r + 1 < N - 1) {
+        EXPECT_NEAR(b.sup(r), 2.0 * A(r, r + 1), 1e-12);
+      }
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.rhs(r, c), 2.0 * C(r, r + c), 1e-12) << "N " << N << " row " << r;
+    }
+  }
+}
+
+TEST(FlatSteps, ACommonStepReproducesTheUniformCurves) {
+  for (int N : {3, 4, 12}) {
+    const Eigen::MatrixXd P = random_data(N, 3, 100 + N);
+    for (double h : {1.0, 0.37, 250.0}) {
+      const std::vector<double> steps(static_cast<std::size_t>(N), h);
+      const Eigen::MatrixXd c1 = flat::c1_msa_controls(P), c1s = flat::c1_msa_controls(P, steps);
+      const Eigen::MatrixXd c2 = flat::c2_exact_controls(P), c2s = flat::c2_exact_controls(P, steps);
+      EXPECT_LE((c1 - c1s).norm(), 1e-13 * c1.norm()) << "N " << N << " h " << h;
+      EXPECT_LE((c2 - c2s).norm(), 1e-13 * c2.norm()) << "N " << N << " h " << h;
+      EXPECT_LE((flat::c1_plus_from_minus(P, c1) - flat::c1_plus_from_minus(P, c1, steps)).norm(), 1e-13 * c1.norm());
+    }
+  }
+}
+
+TEST(FlatSteps, MsaOptimumEqualsADenseMinimisationOfTheMeasuredEnergy) {
+  // E(x) over x = (b_1^-, ..., b_{N-1}^-) (one coordinate) is measured on the
+  // curve by quadrature; being quadratic, its Hessian and gradient follow
+  // from values at 0, e_a and e_a + e_b, and the dense minimiser must be the
+  // banded one.
+  for (int N : {3, 4, 6, 9}) {
+    for (const auto& [lo, hi] : {std::pair{0.5, 2.0}, std::pair{0.01, 10.0}}) {
+      const std::vector<double> h = random_steps(N, lo, hi, 7 * N);
+      const Eigen::MatrixXd P = random_data(N, 1, 11 * N);
+      const int n = N - 1;
+      const auto energy = [&](const Eigen::VectorXd& x) {
+        const Eigen::MatrixXd Bm = x;
+        return measured_energy(flat_curve(P, Bm, tied_plus(P, Bm, h), h));
+      };
+      const double e0 = energy(Eigen::VectorXd::Zero(n));
+      Eigen::VectorXd e1(n);
+      for (int a = 0; a < n; ++a) e1(a) = energy(Eigen::VectorXd::Unit(n, a));
+      Eigen::MatrixXd H(n, n);
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+          H(a, b) = energy(Eigen::VectorXd::Unit(n, a) + Eigen::VectorXd::Unit(n, b)) - e1(a) - e1(b) + e0;
+      // E(x) = x'Hx/2 + g'x + e0 with g_a = E(e_a) - e0 - H_aa/2.
+      Eigen::VectorXd g(n);
+      for (int a = 0; a < n; ++a) g(a) = e1(a) - e0 - 0.5 * H(a, a);
+      const Eigen::VectorXd dense = H.ldlt().solve(-g);
+      const Eigen::MatrixXd banded = flat::c1_msa_controls(P, h);
+      EXPECT_LE((banded.col(0) - dense).norm(), 1e-7 * (1.0 + dense.norm())) << "N " << N << " steps in [" << lo << ", "
+                                                                            << hi << "]";
+      // The closed-form energy is the measured one.
+      EXPECT_NEAR(flat::composite_energy(P, banded, flat::c1_plus_from_minus(P, banded, h), h), energy(banded.col(0)),
+                  1e-9 * energy(banded.col(0)));
+    }
+  }
+}
+
+TEST(FlatSteps, WeightsRowsAndWindowsAreRowsOfTheSolve) {
+  const int N = 40;
+  for (const std::vector<double>& h :
+       {random_steps(N, 0.1, 10.0, 3), random_steps(N, 1e-3, 1e3, 4), [] {
+          std::vector<double> g;  // geometric spacing, ratio 1e6 end to end
+          for (int s = 0; s < 40; ++s) g.push_back(std::pow(1e6, s / 39.0));
+          return g;
+        }()}) {
+    const Eigen::MatrixXd P = random_data(N, 2, 5);
+    const Eigen::MatrixXd B = flat::c1_msa_controls(P, h);
+    // A short step next to a long one throws the control points far out
+    // (the ties scale by the step ratio): rounding is relative to them.
+    const double scale = B.norm();
+    for (int i = 1; i <= N - 1; ++i) {
+      const Eigen::VectorXd w = flat::msa_weights_row(h, i);
+      EXPECT_NEAR(w.sum(), 1.0, 1e-10) << "constant data are reproduced";
+      EXPECT_LE((w.transpose() * P - B.row(i - 1)).norm(), 1e-13 * scale) << "row " << i;
+      const flat::WeightWindow win = flat::msa_weights_window(h, i, 4);
+      Eigen::RowVectorXd y = Eigen::RowVectorXd::Zero(2);
+      for (Eigen::Index j = 0; j < win.weights.size(); ++j) y += win.weights(j) * P.row(win.k_begin + j);
+      EXPECT_LE((y - B.row(i - 1)).norm(), 1e-13 * scale) << "window, row " << i;
+    }
+  }
+}
+
+TEST(FlatSteps, ExactC2IsC2InPhysicalTimeAndTheMsaOptimumIsC1) {
+  for (int N : {3, 4, 7, 20}) {
+    // Moderate steps, then neighbours up to 1e6 apart (rounding grows with the ratio).
+    for (const auto& [h, tol] : {std::pair{random_steps(N, 0.2, 5.0, 40 + N), 1e-12},
+                                 std::pair{random_steps(N, 1e-3, 1e3, 50 + N), 1e-10}}) {
+      const Eigen::MatrixXd P = random_data(N, 2, 60 + N);
+      const Eigen::MatrixXd B2 = flat::c2_exact_controls(P, h);
+      const BezierSpline c2 = flat_curve(P, B2, flat::c1_plus_from_minus(P, B2, h), h);
+      const auto [v2, a2] = knot_jumps(c2);
+      EXPECT_LE(v2, tol) << "N " << N;
+      EXPECT_LE(a2, 100 * tol) << "N " << N;
+      const Eigen::MatrixXd B1 = flat::c1_msa_controls(P, h);
+      const auto [v1, a1] = knot_jumps(flat_curve(P, B1, flat::c1_plus_from_minus(P, B1, h), h));
+      EXPECT_LE(v1, tol) << "N " << N;
+      EXPECT_GT(a1, 1e-6) << "the C1 optimum is not C2 (else this test checks nothing)";
+      for (int k = 0; k <= N; ++k)
+        EXPECT_LE((c2.evaluate(c2.knot(k)) - Mat(P.row(k).transpose())).norm(), 1e-12 * (1.0 + P.norm()));
+    }
+  }
+}
+
+TEST(FlatSteps, RefusesBadSteps) {
+  const Eigen::MatrixXd P = random_data(4, 1, 1);
+  EXPECT_THROW(flat::c1_msa_controls(P, {1.0, 1.0, 1.0}), MethodError);  // 3 steps for 5 points
+  EXPECT_THROW(flat::c1_msa_controls(P, {1.0, 0.0, 1.0, 1.0}), MethodError);
+  EXPECT_THROW(flat::c2_exact_controls(P, {1.0, NAN, 1.0, 1.0}), MethodError);
+}
+
+// ------------------------------------------------------------- BezierSpline --
+
+TEST(NonUniformBezierSpline, DerivativesAreInPhysicalTime) {
+  // Finite differences in t of the value against the jet's velocity, on a
+  // short and a long segment, on R^2 and SO(3) (the SO(3) kernel scales its
+  // derivatives per point).
+  for (const char* spec : {"R^2", "SO(3)"}) {
+    const ManifoldPtr M = make_manifold(spec);
+    const std::vector<Mat> pts = testing::random_walk(*M, 9, 0.4, 9);
+    std::vector<std::vector<Mat>> seg;
+    for (int s = 0; s < 3; ++s) seg.push_back({pts[3 * s], pts[3 * s + 1], pts[3 * s + 2], pts[3 * s + 3]});
+    const BezierSpline c(M, {0.0, 0.01, 2.0, 2.5}, seg);
+    for (double t : {0.004, 1.3, 2.2}) {
+      const double e = 1e-6 * (t < 0.01 ? 0.01 : 1.0);
+      const Mat fd = (c.evaluate(t + e) - c.evaluate(t - e)) / (2.0 * e);
+      const CurveJet j = c.jet(t, Side::Right);
+      EXPECT_LE((fd - j.velocity).norm(), 1e-6 * j.velocity.norm()) << spec << " t " << t;
+      const CurveSamples s = c.evaluate_batch({t}, 2, Side::Right);
+      EXPECT_LE((Eigen::Map<const Mat>(s.velocity.data(), M->rows(), M->cols()) - j.velocity).norm(),
+                1e-12 * j.velocity.norm())
+          << spec;
+      EXPECT_LE((Eigen::Map<const Mat>(s.acceleration.data(), M->rows(), M->cols()) - j.acceleration).norm(),
+                1e-11 * (1.0 + j.acceleration.norm()))
+          << spec;
+    }
+    EXPECT_MAT_NEAR(c.evaluate(0.01), pts[3], 0.0);
+    EXPECT_MAT_NEAR(c.evaluate(2.5), pts[9], 0.0);
+    EXPECT_THROW(c.evaluate(2.6), MethodError);
+  }
+  const ManifoldPtr R1 = make_euclidean(1);
+  const std::vector<Mat> a{Mat::Zero(1, 1), Mat::Ones(1, 1)};
+  EXPECT_THROW(BezierSpline(R1, std::vector<double>{0.0, 0.0}, std::vector<std::vector<Mat>>{a}), MethodError);
+  EXPECT_THROW(BezierSpline(R1, std::vector<double>{0.0, 1.0, 2.0}, std::vector<std::vector<Mat>>{a}), MethodError);
+}
+
+// ----------------------------------------------------------------- methods --
+
+InterpolationProblem problem_on(const std::string& spec, int N, double sigma, std::uint64_t seed,
+                                const std::vector<double>& times) {
+  InterpolationProblem p;
+  p.manifold = make_manifold(spec);
+  p.points = testing::random_walk(*p.manifold, N, sigma, seed);
+  p.times = times;
+  return p;
+}
+
+/// Jittered times with a gap: the shapes of real sensor logs.
+std::vector<double> jittered_times(int N, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> t{3.0};
+  for (int k = 0; k < N; ++k) t.push_back(t.back() + (k == N / 2 ? 6.0 : 0.6 + 0.8 * rng.uniform()));
+  return t;
+}
+
+std::vector<Mat> minus_points(const Solution& s) {
+  std::vector<Mat> z;
+  for (std::size_t j = 0; j < s.control_points.size(); j += 2) z.push_back(s.control_points.matrix(j));
+  return z;
+}
+
+TEST(NonUniformMethods, SaC1OnRmIsTheFlatPhysicalTimeOptimum) {
+  const int N = 12;
+  const std::vector<double> times = jittered_times(N, 1);
+  for (const char* method : {"sa-c1", "sa-c1-local"}) {
+    const InterpolationProblem p = problem_on("R^3", N, 0.7, 2, times);
+    const Solution s = MethodRegistry::builtin().get(method).solve(p);
+    Eigen::MatrixXd P(N + 1, 3);
+    for (int k = 0; k <= N; ++k) P.row(k) = p.points[static_cast<std::size_t>(k)].transpose();
+    const Eigen::MatrixXd B = flat::c1_msa_controls(P, p.nonuniform_steps());
+    const std::vector<Mat> z = minus_points(s);
+    ASSERT_EQ(z.size(), static_cast<std::size_t>(N - 1));
+    for (int j = 1; j <= N - 1; ++j)
+      EXPECT_LE((z[static_cast<std::size_t>(j) - 1].transpose() - B.row(j - 1)).norm(), 1e-12 * P.norm()) << method;
+    EXPECT_EQ(s.curve->t_begin(), times.front());
+    EXPECT_EQ(s.curve->t_end(), times.back());
+    EXPECT_LE(knot_jumps(*s.curve).first, 1e-12) << method;
+  }
+}
+
+TEST(NonUniformMethods, SaC1IsC1InPhysicalTimeOnCurvedSpaces) {
+  const int N = 15;
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)", "SO(5)"}) {
+    const InterpolationProblem p = problem_on(spec, N, 0.4, 3, jittered_times(N, 4));
+    const Solution a = MethodRegistry::builtin().get("sa-c1").solve(p);
+    const Solution b = MethodRegistry::builtin().get("sa-c1-local").solve(p);
+    EXPECT_LE(knot_jumps(*a.curve).first, 1e-9) << spec;
+    for (int k = 0; k <= N; ++k)
+      EXPECT_LE(p.manifold->distance(a.curve->evaluate(p.time(k)), p.points[static_cast<std::size_t>(k)]), 1e-12)
+          << spec << " knot " << k;
+    const std::vector<Mat> za = minus_points(a), zb = minus_points(b);
+    for (std::size_t j = 0; j < za.size(); ++j) EXPECT_LE((za[j] - zb[j]).norm(), 1e-12) << spec << " sa-c1-local";
+  }
+}
+
+TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
+  const int N = 10;
+  for (const char* method : {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact"}) {
+    InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
+    u.t0 = 2.0;
+    u.dt = 0.5;
+    InterpolationProblem g = u;
+    g.times = u.knot_times();
+    const Solution su = MethodRegistry::builtin().get(method).solve(u);
+    const Solution sg = MethodRegistry::builtin().get(method).solve(g);
+    for (double t = 2.0; t <= 7.0; t += 0.1237)
+      EXPECT_LE((su.curve->evaluate(t) - sg.curve->evaluate(t)).norm(), 1e-12) << method << " t " << t;
+    const CurveJet ju = su.curve->jet(3.3, Side::Right), jg = sg.curve->jet(3.3, Side::Right);
+    EXPECT_LE((ju.velocity - jg.velocity).norm(), 1e-11 * ju.velocity.norm()) << method;
+  }
+}
+
+TEST(NonUniformMethods, SaC2ExactOnRmIsTheFlatPhysicalTimeSolve) {
+  for (int N : {3, 4, 11}) {
+    std::vector<double> times = jittered_times(N, 30 + N);
+    const InterpolationProblem p = problem_on("R^2", N, 0.8, 31, times);
+    const Solution s = MethodRegistry::builtin().get("sa-c2-exact").solve(p);
+    EXPECT_EQ(s.status, "ok");
+    Eigen::MatrixXd P(N + 1, 2);
+    for (int k = 0; k <= N; ++k) P.row(k) = p.points[static_cast<std::size_t>(k)].transpose();
+    const Eigen::MatrixXd B = flat::c2_exact_controls(P, p.nonuniform_steps());
+    const std::vector<Mat> z = minus_points(s);
+    for (int j = 1; j <= N - 1; ++j)
+      EXPECT_LE((z[static_cast<std::size_t>(j) - 1].transpose() - B.row(j - 1)).norm(), 1e-11 * P.norm()) << "N " << N;
+  }
+}
+
+TEST(NonUniformMethods, SaC2ExactIsC2InPhysicalTimeFromEveryStart) {
+  const int N = 14;
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)", "SO(4)", "H^2", "Gr(4,2)"}) {
+    InterpolationProblem p = problem_on(spec, N, 0.35, 32, jittered_times(N, 33));
+    std::vector<Mat> first;
+    for (const char* start : {"auto", "sa-c1", "window", "catmull-rom", "zero"}) {
+      p.options = Options(std::map<std::string, std::string>{{"start", start}});
+      const Solution s = MethodRegistry::builtin().get("sa-c2-exact").solve(p);
+      EXPECT_EQ(s.status, "ok") << spec << " start " << start;
+      const auto [dv, da] = knot_jumps(*s.curve);
+      EXPECT_LE(dv, 1e-10) << spec << " start " << start;
+      EXPECT_LE(da, 1e-8) << spec << " start " << start;
+      const std::vector<Mat> z = minus_points(s);
+      if (first.empty()) first = z;
+      for (std::size_t j = 0; j < z.size(); ++j) EXPECT_LE((z[j] - first[j]).norm(), 1e-9) << spec << " start " << start;
+    }
+  }
+}
+
+TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHaveIt) {
+  const MethodRegistry& reg = MethodRegistry::builtin();
+  int with = 0;
+  for (const std::string& name : reg.names()) {
+    const Method& m = reg.get(name);
+    InterpolationProblem p = problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7));
+    if (m.nonuniform_times()) {
+      ++with;
+      EXPECT_NO_THROW(m.solve(p)) << name;
+      continue;
+    }
+    try {
+      m.solve(p);
+      ADD_FAILURE() << name << " accepted non-uniform times without a non-uniform form";
+    } catch (const MethodError& e) {
+      EXPECT_THAT(std::string(e.what()), HasSubstr("not uniformly spaced")) << name;
+      EXPECT_THAT(std::string(e.what()), HasSubstr("sa-c1")) << name;
+    }
+  }
+  EXPECT_GE(with, 3);
+  InterpolationProblem bad = problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7));
+  bad.times[4] = bad.times[3];
+  EXPECT_THROW(reg.get("sa-c1").solve(bad), MethodError);
+  bad.times.pop_back();
+  EXPECT_THROW(reg.get("sa-c1").solve(bad), MethodError);
+}
+
+// ------------------------------------------------------------ extrapolation --
+
+TEST(Extrapolation, ErrorClampAndGeodesic) {
+  const int N = 6;
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)", "R^2", "H^2"}) {
+    InterpolationProblem p = problem_on(spec, N, 0.4, 21, jittered_times(N, 22));
+    const Solution s = MethodRegistry::builtin().get("sa-c1").solve(p);
+    const double a = p.time(0), b = p.time(N);
+    const Manifold& M = *p.manifold;
+
+    const ExtrapolatedCurve err(s.curve, Extrapolation::Error);
+    EXPECT_THROW(err.evaluate(b + 0.5), OutOfRangeError) << spec;
+    try {
+      err.jet(a - 1.0, Side::Right);
+      ADD_FAILURE() << "no error before the span";
+    } catch (const OutOfRangeError& e) {
+      EXPECT_EQ(e.t(), a - 1.0);
+      EXPECT_EQ(e.t_begin(), a);
+      EXPECT_EQ(e.t_end(), b);
+    }
+    EXPECT_THROW(s.curve->evaluate(b + 0.5), OutOfRangeError) << "the curves' own check is typed too";
+    EXPECT_MAT_NEAR(err.evaluate(b), s.curve->evaluate(b), 0.0);
+
+    const ExtrapolatedCurve clamp(s.curve, Extrapolation::Clamp);
+    EXPECT_MAT_NEAR(clamp.evaluate(b + 3.0), p.points[N], 1e-14 * (1.0 + p.points[N].norm()));
+    EXPECT_MAT_NEAR(clamp.evaluate(a - 3.0), p.points[0], 1e-14 * (1.0 + p.points[0].norm()));
+    EXPECT_EQ(clamp.jet(b + 1.0, Side::Right).velocity.norm(), 0.0);
+
+    const ExtrapolatedCurve geo(s.curve, Extrapolation::Geodesic);
+    const CurveJet end = s.curve->jet(b, Side::Left), start = s.curve->jet(a, Side::Right);
+    for (double tau : {0.1, 0.7}) {
+      const Mat fwd = M.exp(end.value, end.velocity * tau), back = M.exp(start.value, start.velocity * -tau);
+      EXPECT_MAT_NEAR(geo.evaluate(b + tau), fwd, 1e-13 * (1.0 + fwd.norm())) << spec;
+      EXPECT_MAT_NEAR(geo.evaluate(a - tau), back, 1e-13 * (1.0 + back.norm())) << spec;
+      const CurveJet j = geo.jet(b + tau, Side::Right);
+      EXPECT_NEAR(M.norm(j.value, j.velocity), M.norm(end.value, end.velocity), 1e-10) << spec << ": constant speed";
+      EXPECT_LE(M.norm(j.value, j.acceleration), 1e-9 * (1.0 + M.norm(end.value, end.velocity))) << spec;
+    }
+    // Batches mix inside and outside times and keep their order.
+    const std::vector<double> ts{a - 0.3, a, 0.5 * (a + b), b, b + 0.2, p.time(2)};
+    const CurveSamples bs = geo.evaluate_batch(ts, 2, Side::Right);
+    for (std::size_t k = 0; k < ts.size(); ++k) {
+      const CurveJet j = geo.jet(ts[k], Side::Right);
+      EXPECT_LE((bs.value_at(k) - j.value).norm(), 1e-12) << spec << " k " << k;
+      EXPECT_LE((bs.velocity_at(k) - j.velocity).norm(), 1e-10 * (1.0 + j.velocity.norm())) << spec << " k " << k;
+    }
+  }
+  EXPECT_EQ(parse_extrapolation("geodesic"), Extrapolation::Geodesic);
+  EXPECT_THROW(parse_extrapolation("linear"), InputError);
+}
+
+// ------------------------------------------------------------------ reader --
+
+std::string r2_csv(const std::vector<double>& t) {
+  std::string s = "t,x1,x2\n";
+  for (std::size_t k = 0; k < t.size(); ++k)
+    s += io::format_double(t[k]) + "," + std::to_string(0.1 * k) + "," + std::to_string(0.05 * k * k) + "\n";
+  return s;
+}
+
+TEST(NonUniformReader, KeepsNonUniformTimesAndCapsTheStepRatio) {
+  io::DataReadOptions o;
+  o.manifold = make_euclidean(2);
+  const io::DataSet d = io::parse_data_csv(r2_csv({0.0, 1.0, 3.0, 3.5, 7.0}), "d.csv", o);
+  EXPECT_FALSE(d.uniform_times);
+  const InterpolationProblem p = io::make_problem(d);
+  EXPECT_EQ(p.times, (std::vector<double>{0.0, 1.0, 3.0, 3.5, 7.0}));
+  EXPECT_EQ(p.step(1), 2.0);
+
+  const io::DataSet u = io::parse_data_csv(r2_csv({0.0, 0.1, 0.2, 0.30000000000000004, 0.4}), "u.csv", o);
+  EXPECT_TRUE(u.uniform_times) << "uniform to rounding stays uniform";
+  EXPECT_TRUE(io::make_problem(u).uniform_times());
+
+  const std::string wide = r2_csv({0.0, 1.0, 1.0 + 1e-7, 2.0, 3.0});
+  try {
+    io::parse_data_csv(wide, "w.csv", o);
+    ADD_FAILURE() << "a step ratio of 1e7 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("w.csv:4"));  // the line ending the smallest step
+    EXPECT_THAT(e.what(), HasSubstr("lines 3-4"));
+    EXPECT_THAT(e.what(), HasSubstr("--max-step-ratio"));
+  }
+  o.max_step_ratio = 1e8;
+  EXPECT_FALSE(io::parse_data_csv(wide, "w.csv", o).uniform_times);
+}
+
+}  // namespace
+}  // namespace riembez
