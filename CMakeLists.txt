@@ -17,6 +17,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -51,13 +52,26 @@ endif()
 
 # The library: every .cpp under lib/src is part of it (one file per method or
 # manifold, so adding one needs no CMake edit).
+# Static unless BUILD_SHARED_LIBS is ON; the installed package handles both
+# (cmake/riembezConfig.cmake.in).
 file(GLOB_RECURSE RIEMBEZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/src/*.cpp)
 add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
 target_include_directories(riembez PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib/include>)
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# nlohmann_json is header-only and used in lib/src only: nothing of it is
+# linked, so it is kept out of the installed link interface (a consumer of
+# the static library would otherwise need nlohmann_json's package to define
+# a target that adds nothing).
 target_link_libraries(riembez PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads Ceres::ceres NLopt::nlopt_cxx)
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads Ceres::ceres
+          NLopt::nlopt_cxx)
+# A 0.x minor release may change the ABI (see the package version file below),
+# so the shared library's soname carries major and minor: libriembez.so.0.1.
+set_target_properties(riembez PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
 target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
 # The batch SO(3) kernels (lib/src/geometry/so3_kernels*.cpp): polynomial
@@ -80,6 +94,11 @@ set_target_properties(riembez_cli PROPERTIES OUTPUT_NAME riembez)
 target_link_libraries(riembez_cli PRIVATE riembez::riembez CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(riembez_cli PRIVATE ${RIEMBEZ_WARNINGS})
 target_compile_definitions(riembez_cli PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
+# The installed CLI finds a shared libriembez beside it, in ../lib.
+file(RELATIVE_PATH RIEMBEZ_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(riembez_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${RIEMBEZ_BIN_TO_LIB}")
+
+include(cmake/install.cmake)
 
 if(RIEMBEZ_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

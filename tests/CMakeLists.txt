@@ -33,3 +33,20 @@ add_test(NAME scripts.SmokeOnASmallResultsFolder
 # (sa-c1 and the exact C2 curve on S^2 and SPD(3)).
 add_test(NAME reference.SaC1AndExactC2OnSphereAndSpdAgreeWithIndependentPython
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_symspace.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})
+
+# The installed package: cmake --install into a scratch prefix, then a
+# separate project (tests/package_consumer/) finds, links and runs it, and
+# find_package refuses incompatible versions (tests/package_test.cmake). The
+# consumer is built with this build's compiler and launcher (ccache reuses
+# its object when nothing changed).
+add_test(NAME package.InstallFindPackageLinkAndRun
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_consumer
+    -DEXPECTED_VERSION=${PROJECT_VERSION}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    "-DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+set_tests_properties(package.InstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 300)
