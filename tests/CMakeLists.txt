@@ -34,6 +34,11 @@ add_test(NAME scripts.SmokeOnASmallResultsFolder
 add_test(NAME reference.SaC1AndExactC2OnSphereAndSpdAgreeWithIndependentPython
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_symspace.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})
 
+# scripts/compare_results.py (the check that merged shards equal the
+# unsharded run, timings aside) on edited copies of results/sweep-N.
+add_test(NAME scripts.CompareResultsIgnoresOnlyTimings
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_results.py ${CMAKE_SOURCE_DIR})
+
 # The installed package: cmake --install into a scratch prefix, then a
 # separate project (tests/package_consumer/) finds, links and runs it, and
 # find_package refuses incompatible versions (tests/package_test.cmake). The
