@@ -11,6 +11,11 @@
 # finished: cell files are written atomically, so a killed task never leaves
 # a torn row. `riembez merge` checks that the shards come from the same
 # config (hash) and together cover every cell exactly once.
+#
+# The shards go to $RIEMBEZ_SHARD_ROOT/NAME.shards/K-of-M (default root:
+# results, relative to the job's working directory); RIEMBEZ names the
+# binary (default build/bin/riembez). sbatch passes both through, as it
+# passes the whole environment by default.
 #SBATCH --job-name=riembez-sweep
 #SBATCH --cpus-per-task=4
 #SBATCH --time=01:00:00
@@ -18,11 +23,20 @@
 #SBATCH --output=slurm-%A_%a.out
 set -euo pipefail
 
-CONFIG=${1:?usage: sbatch --array=1-M scripts/slurm-array.sh CONFIG.yaml}
+usage() {
+  echo "slurm-array.sh: $1" >&2
+  echo "usage: sbatch --array=1-M scripts/slurm-array.sh CONFIG.yaml" >&2
+  exit 2
+}
+[ $# -eq 1 ] || usage "expected one argument, the config (got $#)"
+CONFIG=$1
+[ -f "$CONFIG" ] || usage "$CONFIG: no such config file"
 NAME=$(basename "$CONFIG" .yaml)
 RIEMBEZ=${RIEMBEZ:-build/bin/riembez}
-K=${SLURM_ARRAY_TASK_ID:?run me with sbatch --array=1-M}
-M=${SLURM_ARRAY_TASK_COUNT:?run me with sbatch --array=1-M}
-OUT=results/$NAME.shards/$K-of-$M
+command -v "$RIEMBEZ" >/dev/null || usage "$RIEMBEZ: no riembez binary there (build it, or set RIEMBEZ)"
+K=${SLURM_ARRAY_TASK_ID:-}
+M=${SLURM_ARRAY_TASK_COUNT:-}
+[ -n "$K" ] && [ -n "$M" ] || usage "not an array task: run it with sbatch --array=1-M"
+OUT=${RIEMBEZ_SHARD_ROOT:-results}/$NAME.shards/$K-of-$M
 
 "$RIEMBEZ" run "$CONFIG" --out "$OUT" --shard "$K/$M" --jobs "${SLURM_CPUS_PER_TASK:-1}" --resume

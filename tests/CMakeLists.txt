@@ -55,3 +55,13 @@ add_test(NAME package.InstallFindPackageLinkAndRun
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
 set_tests_properties(package.InstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 300)
+
+# Sharded sweeps on a real one-node Slurm (scripts/test-slurm.sh): an 8-task
+# array of configs/sweep-N.yaml, one task cancelled and requeued, merged and
+# compared with the unsharded run. About 70 s on 2 cores, both of them busy
+# (PROCESSORS 2). The script exits 77, a skip, when not run as root or when
+# slurm-wlm and munge cannot be installed.
+add_test(NAME slurm.ShardedSweepWithARequeuedTaskMergesToTheUnshardedTable
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/test-slurm.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(slurm.ShardedSweepWithARequeuedTaskMergesToTheUnshardedTable PROPERTIES
+  LABELS slurm SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 1200)
