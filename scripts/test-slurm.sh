@@ -105,6 +105,28 @@ stop_pid() {  # NAME PID: TERM, up to 15 s to exit, then KILL; reaps it
   wait "$pid" 2>/dev/null || true
 }
 
+# The processes this run's jobs may have left: the batch scripts slurmd
+# runs from its spool folder, and riembez runs writing into the temporary
+# folder (this binary, with the folder on its command line). Nothing else
+# is matched, so that a shell or a `tail` looking at the folder is left
+# alone. The folder must be mktemp's (an empty or short name would match
+# more), and the patterns reach grep on its standard input, so that grep
+# does not match its own command line.
+leftover_pids() {
+  [[ "$tmp" == /*/riembez-slurm.?????? && -d "$tmp" ]] || return 0
+  local f pid exe binary
+  binary=$(readlink -f "$riembez")
+  for f in $(grep -laF -f - /proc/[0-9]*/cmdline 2>/dev/null <<<"$tmp/"); do
+    pid=${f#/proc/}
+    pid=${pid%%/*}
+    [[ "$pid" =~ ^[0-9]+$ ]] && [ "$pid" -gt 1 ] && [ "$pid" != "$$" ] || continue
+    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || continue
+    if [ "$exe" = "$binary" ] || tr '\0' '\n' 2>/dev/null <"/proc/$pid/cmdline" | grep -q "^${tmp//./\\.}/spool/"; then
+      echo "$pid"
+    fi
+  done
+}
+
 cleanup() {
   local rc=$?
   set +e
@@ -121,18 +143,16 @@ cleanup() {
   stop_pid slurmd "$slurmd_pid"
   stop_pid slurmctld "$slurmctld_pid"
   stop_pid munged "$munged_pid"
-  # Anything still running from the temporary folder was started by this
-  # script's jobs (their command lines and working directories are in it).
-  local pid leftovers=()
-  for pid in $(ls /proc | grep -E '^[0-9]+$'); do
-    [ "$pid" = "$$" ] && continue
-    if tr '\0' ' ' 2>/dev/null <"/proc/$pid/cmdline" | grep -qF "$tmp" ||
-       [[ "$(readlink "/proc/$pid/cwd" 2>/dev/null)/" == "$tmp"/* ]]; then
-      leftovers+=("$pid")
-    fi
-  done
-  for pid in "${leftovers[@]}"; do
-    log "stopping a leftover job process: $(tr '\0' ' ' 2>/dev/null <"/proc/$pid/cmdline")"
+  # A job process that outlived the daemons (none should: the array is
+  # cancelled and waited for first) is stopped by its pid.
+  local pid leftovers
+  leftovers=$(leftover_pids)
+  if [ "$(wc -w <<<"$leftovers")" -gt 32 ]; then
+    log "not stopping $(wc -w <<<"$leftovers") processes that seem to be left over: too many to be this run's"
+    leftovers=""
+  fi
+  for pid in $leftovers; do
+    log "stopping a leftover job process $pid: $(tr '\0' ' ' 2>/dev/null <"/proc/$pid/cmdline")"
     kill -KILL "$pid" 2>/dev/null
   done
   if [ "$rc" -eq 0 ] && [ "${RIEMBEZ_SLURM_KEEP:-0}" != "1" ]; then
