@@ -9,6 +9,9 @@
 #     root, with their own key, slurm.conf, ports, state, spool and logs, all
 #     in one temporary folder: nothing in /etc/slurm, /etc/munge or /run is
 #     read or written (SLURM_CONF and the daemons' options name the paths).
+#     (On a machine whose init is systemd, installing Debian's munge starts
+#     the system's own munge service: the package does that, and this
+#     script neither uses nor stops it.)
 #  2. Submits configs/sweep-N.yaml with scripts/slurm-array.sh as an 8-task
 #     array (the shards go to the temporary folder: RIEMBEZ_SHARD_ROOT), and
 #     meanwhile runs the same config unsharded.
