@@ -33,3 +33,35 @@ add_test(NAME scripts.SmokeOnASmallResultsFolder
 # (sa-c1 and the exact C2 curve on S^2 and SPD(3)).
 add_test(NAME reference.SaC1AndExactC2OnSphereAndSpdAgreeWithIndependentPython
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_symspace.py $<TARGET_FILE:riembez_cli> ${CMAKE_SOURCE_DIR})
+
+# scripts/compare_results.py (the check that merged shards equal the
+# unsharded run, timings aside) on edited copies of results/sweep-N.
+add_test(NAME scripts.CompareResultsIgnoresOnlyTimings
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_results.py ${CMAKE_SOURCE_DIR})
+
+# The installed package: cmake --install into a scratch prefix, then a
+# separate project (tests/package_consumer/) finds, links and runs it, and
+# find_package refuses incompatible versions (tests/package_test.cmake). The
+# consumer is built with this build's compiler and launcher (ccache reuses
+# its object when nothing changed).
+add_test(NAME package.InstallFindPackageLinkAndRun
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_consumer
+    -DEXPECTED_VERSION=${PROJECT_VERSION}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    "-DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+set_tests_properties(package.InstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 300)
+
+# Sharded sweeps on a real one-node Slurm (scripts/test-slurm.sh): an 8-task
+# array of configs/sweep-N.yaml, one task cancelled and requeued, merged and
+# compared with the unsharded run. About 70 s on 2 cores, both of them busy
+# (PROCESSORS 2). The script exits 77, a skip, when not run as root or when
+# slurm-wlm and munge cannot be installed.
+add_test(NAME slurm.ShardedSweepWithARequeuedTaskMergesToTheUnshardedTable
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/test-slurm.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(slurm.ShardedSweepWithARequeuedTaskMergesToTheUnshardedTable PROPERTIES
+  LABELS slurm SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 1200)
