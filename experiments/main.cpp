@@ -112,7 +112,7 @@ Command add_methods(CLI::App& app) {
 
 struct InterpolateArgs {
   std::string method, input, output, json, jets, derivatives, format = "matrix", manifold, at,
-      extrapolate = "error";
+      extrapolate = "error", ends, end_velocities;
   std::vector<std::string> options;  // KEY=VALUE, the method's options
   double t0 = 0.0, dt = 1.0;
   bool t0_given = false, dt_given = false, manifold_given = false;
@@ -167,6 +167,14 @@ int interpolate(const InterpolateArgs& a) {
   io::check_data_for_method(data, method);
   riembez::InterpolationProblem problem = io::make_problem(data);
   problem.options = method_options;
+  if (!a.ends.empty()) problem.ends.kind = riembez::parse_end_kind(a.ends, "--ends");
+  if (!a.end_velocities.empty()) {
+    if (problem.ends.kind != riembez::EndKind::Clamped)
+      throw riembez::InputError("--end-velocities", "needs --ends clamped");
+    io::parse_end_velocities(a.end_velocities, *data.manifold, problem.ends);
+  } else if (problem.ends.kind == riembez::EndKind::Clamped) {
+    throw riembez::InputError("--ends", "clamped ends need --end-velocities (2D numbers: the start velocity, then the end's)");
+  }
   try {
     riembez::validate_problem(method, problem);
   } catch (const riembez::MethodError& e) {
@@ -298,6 +306,13 @@ Command add_interpolate(CLI::App& app) {
       ->each([args](const std::string&) { args->dt_given = true; });
   cmd->add_option("--format", args->format, "Data format: matrix (default) or quat")
       ->check(CLI::IsMember({"matrix", "quat"}));
+  cmd->add_option("--ends", args->ends,
+                  "End conditions of the C2 methods: paper (the paper's quadratic ends), natural, clamped "
+                  "(with --end-velocities) or periodic (the last point repeats the first); default: the method's own")
+      ->check(CLI::IsMember({"paper", "natural", "clamped", "periodic"}));
+  cmd->add_option("--end-velocities", args->end_velocities,
+                  "Clamped ends: 2D comma-separated numbers, the ambient velocity at t_0 then at t_N (row-major for "
+                  "matrix spaces)");
   cmd->add_option("--at", args->at,
                   "CSV of evaluation times (one per line, any order): the curve, --jets and --derivatives rows are at "
                   "these times (right limits at knots) instead of the K samples");

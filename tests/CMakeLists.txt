@@ -36,6 +36,12 @@ add_test(NAME reference.SaC1AndExactC2OnSphereAndSpdAgreeWithIndependentPython
 
 # scripts/compare_results.py (the check that merged shards equal the
 # unsharded run, timings aside) on edited copies of results/sweep-N.
+# Natural, clamped and periodic ends on R^m against scipy's CubicSpline
+# (skips with 77 without scipy; test.sh sets RIEMBEZ_REQUIRE_SCIPY=1).
+add_test(NAME ends.NaturalClampedPeriodicEqualScipyCubicSpline
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ends_scipy.py $<TARGET_FILE:riembez_cli>)
+set_tests_properties(ends.NaturalClampedPeriodicEqualScipyCubicSpline PROPERTIES SKIP_RETURN_CODE 77)
+
 add_test(NAME scripts.CompareResultsIgnoresOnlyTimings
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_results.py ${CMAKE_SOURCE_DIR})
 

@@ -617,6 +617,34 @@ TEST_F(Cli, NonUniformTimesAndEvaluationTimesWithAnExtrapolationPolicy) {
               HasSubstr("either --at or --samples"));
 }
 
+TEST_F(Cli, EndConditionsAreCheckedBeforeAnyOutput) {
+  std::string text;
+  for (int k = 0; k < 6; ++k) text += numbers_line({std::cos(0.6 * k), std::sin(0.9 * k)});
+  write_file(input, text);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"-m sa-c1 --ends natural", "cannot honour ends 'natural'"},
+      {"-m sa-c2-exact --ends clamped", "need --end-velocities"},
+      {"-m sa-c2-exact --ends clamped --end-velocities 1,2,3", "expected 2 x 2 = 4 numbers"},
+      {"-m sa-c2-exact --ends clamped --end-velocities 1,2,x,4", "field 3 is not a finite number"},
+      {"-m sa-c2-exact --end-velocities 1,2,3,4", "needs --ends clamped"},
+      {"-m sa-c2-exact --ends periodic", "repeat the first"},
+      {"-m sa-c2-exact --ends free", "--ends"},
+  };
+  for (const auto& [args, message] : bad) {
+    const RunResult r = run("interpolate " + args + " --manifold 'R^2' --input " + quote(input) + " --output " +
+                            quote(curve));
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+    EXPECT_TRUE(outputs().empty()) << args;
+  }
+  const RunResult ok = run("interpolate -m sa-c2-exact --ends clamped --end-velocities 1,0,0,1 --manifold 'R^2' --input " +
+                           quote(input) + " --output " + quote(curve) + " --json " + quote(summary));
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(j["control_points"][0]["label"], "Z0+");
+  EXPECT_LT(j["metrics"]["c2_defect_max"].get<double>(), 1e-10);
+}
+
 TEST_F(Cli, So3NamedEqualsTheDefault) {
   const auto R = smooth_data(5);
   std::string text = header();

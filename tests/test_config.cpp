@@ -99,6 +99,31 @@ generator: paper-fig1
   EXPECT_EQ(c.methods[1].options.get_int("max_iterations", 0), 50);
 }
 
+TEST(Config, MethodEndsAndEndVelocities) {
+  const SweepConfig c = parse_config(R"(name: t
+methods:
+  - name: sa-c2-exact
+    label: natural
+    ends: natural
+  - name: sa-c2-exact
+    label: clamped
+    ends: clamped
+    end_velocities: [0, 1, 0, -1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0]
+generator: paper-fig1
+)",
+                                     "cfg.yaml");
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].ends, EndKind::Natural);
+  EXPECT_EQ(c.methods[1].ends, EndKind::Clamped);
+  EXPECT_EQ(c.methods[1].end_velocities, "0,1,0,-1,0,0,0,0,0,0,0,1,0,0,0,0,-1,0");
+  expect_error("name: t\nmethods:\n  - name: sa-c1\n    ends: natural\ngenerator: paper-fig1\n", 4,
+               {"cannot honour ends 'natural'"});
+  expect_error("name: t\nmethods:\n  - name: sa-c2-exact\n    ends: loose\ngenerator: paper-fig1\n", 4,
+               {"expected paper, natural, clamped or periodic"});
+  expect_error("name: t\nmethods:\n  - name: sa-c2-exact\n    ends: clamped\ngenerator: paper-fig1\n", 3,
+               {"needs end_velocities"});
+}
+
 TEST(Config, MetricsSubsetKeepsTheFixedOrderAndTurnsOffTiming) {
   const SweepConfig c =
       parse_config("name: t\nmethods: sa-c1\ngenerator: paper-fig1\nmetrics: [msa, interp_err_max]\n", "cfg.yaml");

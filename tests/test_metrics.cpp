@@ -164,7 +164,7 @@ TEST(Metrics, EuclideanC1OptimumIsC2DefectiveAtKnots1AndNminus1Only) {
 TEST(Metrics, ComputeMetricsHasEveryName) {
   auto M = make_special_orthogonal(3);
   const GeneratedData g = generate_smooth(*M, 8, 0.25, 7);
-  InterpolationProblem p{make_special_orthogonal(3), g.points, g.t0, g.dt, {}, {}};
+  InterpolationProblem p{make_special_orthogonal(3), g.points, g.t0, g.dt, {}, {}, {}};
   const Solution s = run("sa-c1", p);
   const auto m = compute_metrics(*s.curve, p, {}, &g.truth);
   for (const char* k : {"interp_err_max", "interp_err_last", "c1_defect_max", "c2_defect_max", "c2_defect_rel",
@@ -213,7 +213,7 @@ TEST(Metrics, TheSplitIsLeftOutWhereItDoesNotApply) {
   // N = 3: knots 1 and 2 both touch a quadratic end piece, no cubic-cubic knot.
   auto M = make_special_orthogonal(3);
   const GeneratedData g = generate_smooth(*M, 3, 0.25, 7);
-  InterpolationProblem p{M, g.points, g.t0, g.dt, {}, {}};
+  InterpolationProblem p{M, g.points, g.t0, g.dt, {}, {}, {}};
   const auto three = compute_metrics(*run("sa-c1", p).curve, p);
   EXPECT_EQ(three.count("c2_defect_cubic_max"), 0u);
   EXPECT_EQ(three.count("c2_defect_cubic_rel"), 0u);
@@ -235,7 +235,7 @@ TEST(Metrics, TheSplitIsLeftOutWhereItDoesNotApply) {
   const JumpCurve jump(q, V, Mat(0.5 * V), Mat(-0.5 * V));
   EXPECT_EQ(knot_defects(jump)[0].degree_left, 0);
   EXPECT_FALSE(knot_defects(jump)[0].cubic_cubic());
-  InterpolationProblem pj{M, {jump.evaluate(-1.0), jump.evaluate(0.0), jump.evaluate(1.0)}, -1.0, 1.0, {}, {}};
+  InterpolationProblem pj{M, {jump.evaluate(-1.0), jump.evaluate(0.0), jump.evaluate(1.0)}, -1.0, 1.0, {}, {}, {}};
   const auto mj = compute_metrics(jump, pj);
   EXPECT_EQ(mj.count("c2_defect_cubic_max") + mj.count("c2_defect_end_max"), 0u);
   EXPECT_GT(mj.at("c2_defect_max"), 0.5);

@@ -408,6 +408,112 @@ TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHav
   EXPECT_THROW(reg.get("sa-c1").solve(bad), MethodError);
 }
 
+// ------------------------------------------------------------------- ends --
+
+/// Jets at t from both sides compared at one representative (Gr: bases).
+std::pair<double, double> jet_gap(const Manifold& M, const CurveJet& a, const CurveJet& b) {
+  Mat va = a.velocity, aa = a.acceleration;
+  if ((a.value - b.value).norm() > 1e-12) {
+    va = M.transport(a.value, b.value, va);
+    aa = M.transport(a.value, b.value, aa);
+  }
+  return {(va - b.velocity).norm() / std::max(1.0, b.velocity.norm()),
+          (aa - b.acceleration).norm() / std::max(1.0, b.acceleration.norm())};
+}
+
+Solution solve_with_ends(InterpolationProblem p, EndKind kind) {
+  p.ends.kind = kind;
+  return MethodRegistry::builtin().get("sa-c2-exact").solve(p);
+}
+
+TEST(Ends, NaturalEndsHaveNoAccelerationAndTheCurveIsC2) {
+  const int N = 10;
+  for (const char* spec : {"R^2", "SO(3)", "S^2", "SPD(3)", "H^2", "Gr(4,2)", "SO(4)"}) {
+    for (bool uniform : {true, false}) {
+      const InterpolationProblem p = problem_on(spec, N, 0.4, 41, uniform ? std::vector<double>{} : jittered_times(N, 42));
+      const Solution s = solve_with_ends(p, EndKind::Natural);
+      EXPECT_EQ(s.status, "ok") << spec;
+      const auto [dv, da] = knot_jumps(*s.curve);
+      EXPECT_LE(dv, 1e-10) << spec;
+      EXPECT_LE(da, 1e-8) << spec;
+      const CurveJet a = s.curve->jet(p.time(0), Side::Right), b = s.curve->jet(p.time(N), Side::Left);
+      const double scale = std::max(1.0, s.curve->jet(p.time(N / 2), Side::Right).acceleration.norm());
+      EXPECT_LE(a.acceleration.norm(), 1e-9 * scale) << spec << (uniform ? " uniform" : " non-uniform");
+      EXPECT_LE(b.acceleration.norm(), 1e-9 * scale) << spec;
+      for (int k = 0; k <= N; ++k)
+        EXPECT_LE(p.manifold->distance(s.curve->evaluate(p.time(k)), p.points[static_cast<std::size_t>(k)]), 1e-12)
+            << spec;
+      EXPECT_EQ(s.curve->piece_degrees(), std::vector<int>(N, 3));
+    }
+  }
+}
+
+TEST(Ends, ClampedEndsHaveTheGivenVelocities) {
+  const int N = 9;
+  for (const char* spec : {"R^3", "SO(3)", "S^2", "SPD(3)", "H^2"}) {
+    InterpolationProblem p = problem_on(spec, N, 0.4, 43, jittered_times(N, 44));
+    Rng rng(45);
+    p.ends.start_velocity = p.manifold->random_unit_tangent(p.points.front(), rng) * 0.3;
+    p.ends.end_velocity = p.manifold->random_unit_tangent(p.points.back(), rng) * 0.2;
+    const Solution s = solve_with_ends(p, EndKind::Clamped);
+    EXPECT_EQ(s.status, "ok") << spec;
+    EXPECT_MAT_NEAR(s.curve->jet(p.time(0), Side::Right).velocity, p.ends.start_velocity, 1e-11);
+    EXPECT_MAT_NEAR(s.curve->jet(p.time(N), Side::Left).velocity, p.ends.end_velocity, 1e-11);
+    EXPECT_LE(knot_jumps(*s.curve).second, 1e-8) << spec;
+  }
+}
+
+TEST(Ends, PeriodicCurvesAreC2AcrossTheSeam) {
+  const int N = 11;
+  for (const char* spec : {"SO(3)", "S^2", "R^2", "SPD(3)", "Gr(4,2)"}) {
+    for (bool uniform : {true, false}) {
+      InterpolationProblem p = problem_on(spec, N, 0.5, 46, uniform ? std::vector<double>{} : jittered_times(N, 47));
+      p.points.back() = p.points.front();  // close the loop
+      const Solution s = solve_with_ends(p, EndKind::Periodic);
+      EXPECT_EQ(s.status, "ok") << spec;
+      const CurveJet a = s.curve->jet(p.time(0), Side::Right), b = s.curve->jet(p.time(N), Side::Left);
+      const auto [dv, da] = jet_gap(*p.manifold, b, a);
+      EXPECT_LE(dv, 1e-10) << spec << (uniform ? " uniform" : " non-uniform") << ": C1 across the seam";
+      EXPECT_LE(da, 1e-8) << spec << (uniform ? " uniform" : " non-uniform") << ": C2 across the seam";
+      EXPECT_GT(a.acceleration.norm(), 1e-3) << "a seam with zero acceleration would test nothing";
+      EXPECT_LE(knot_jumps(*s.curve).second, 1e-8) << spec;
+    }
+  }
+}
+
+TEST(Ends, RefusalsNameTheProblem) {
+  const MethodRegistry& reg = MethodRegistry::builtin();
+  InterpolationProblem p = problem_on("SO(3)", 6, 0.3, 48, {});
+  p.ends.kind = EndKind::Natural;
+  try {
+    reg.get("sa-c1").solve(p);
+    ADD_FAILURE() << "sa-c1 accepted natural ends";
+  } catch (const MethodError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot honour ends 'natural'"));
+  }
+  p.ends.kind = EndKind::Clamped;
+  EXPECT_THROW(reg.get("sa-c2-exact").solve(p), MethodError) << "no velocities given";
+  p.ends.start_velocity = Mat::Identity(3, 3);  // not tangent at R_0 (not skew after R_0^T)
+  p.ends.end_velocity = Mat::Zero(3, 3);
+  try {
+    reg.get("sa-c2-exact").solve(p);
+    ADD_FAILURE() << "a non-tangent velocity was accepted";
+  } catch (const MethodError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not tangent at data point 0"));
+  }
+  p.ends.kind = EndKind::Periodic;
+  try {
+    reg.get("sa-c2-exact").solve(p);
+    ADD_FAILURE() << "open data were accepted as periodic";
+  } catch (const MethodError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("repeat the first"));
+  }
+  p.ends.kind = EndKind::Paper;
+  EXPECT_NO_THROW(reg.get("sa-c2-exact").solve(p));
+  EXPECT_EQ(parse_end_kind("periodic"), EndKind::Periodic);
+  EXPECT_THROW(parse_end_kind("free"), InputError);
+}
+
 // ------------------------------------------------------------ extrapolation --
 
 TEST(Extrapolation, ErrorClampAndGeodesic) {

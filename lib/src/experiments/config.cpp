@@ -494,7 +494,7 @@ MethodSpec parse_method(const CNode& n, const std::string& path) {
   MethodSpec m;
   const CNode* name_node = &n;
   if (n.kind == CNode::Kind::Map) {
-    check_keys(n, path, {"name", "label", "options"});
+    check_keys(n, path, {"name", "label", "options", "ends", "end_velocities"});
     name_node = n.find("name");
     if (!name_node) fail(n.loc, path, "missing key 'name' (the method)");
     m.name = as_string(*name_node, sub(path, "name"));
@@ -514,6 +514,27 @@ MethodSpec parse_method(const CNode& n, const std::string& path) {
   const MethodRegistry& registry = MethodRegistry::builtin();
   if (!registry.contains(m.name))
     fail(name_node->loc, path, "unknown method '" + m.name + "' (known: " + join(registry.names()) + ")");
+  if (const CNode* e = n.kind == CNode::Kind::Map ? n.find("ends") : nullptr) {
+    try {
+      m.ends = parse_end_kind(as_string(*e, sub(path, "ends")), sub(path, "ends"));
+    } catch (const InputError& err) {
+      fail(e->loc, sub(path, "ends"), err.problem());
+    }
+    const std::vector<EndKind> ok = registry.get(m.name).end_conditions();
+    if (m.ends != EndKind::Default && std::find(ok.begin(), ok.end(), m.ends) == ok.end())
+      fail(e->loc, sub(path, "ends"), "method '" + m.name + "' cannot honour ends '" + to_string(m.ends) + "'");
+  }
+  if (const CNode* v = n.kind == CNode::Kind::Map ? n.find("end_velocities") : nullptr) {
+    if (m.ends != EndKind::Clamped) fail(v->loc, sub(path, "end_velocities"), "needs ends: clamped");
+    if (v->kind == CNode::Kind::Sequence) {
+      for (std::size_t i = 0; i < v->items.size(); ++i)
+        m.end_velocities += (i ? "," : "") + as_string(v->items[i], item(sub(path, "end_velocities"), i));
+    } else {
+      m.end_velocities = as_string(*v, sub(path, "end_velocities"));
+    }
+  } else if (m.ends == EndKind::Clamped) {
+    fail(n.loc, path, "ends: clamped needs end_velocities (the start velocity, then the end's)");
+  }
   // Refused here rather than in the cell, so that a misspelt key stops the
   // run before any cell, with the line it was written on.
   if (const CNode* o = n.kind == CNode::Kind::Map ? n.find("options") : nullptr) {

@@ -776,6 +776,34 @@ void append_double(std::string& s, double x) {
 }
 }  // namespace
 
+void parse_end_velocities(const std::string& text, const Manifold& manifold, EndConditions& ends) {
+  const int r = manifold.rows(), c = manifold.cols(), D = r * c;
+  std::vector<double> v;
+  std::size_t start = 0;
+  for (int field = 1;; ++field) {
+    const std::size_t comma = text.find(',', start);
+    const std::string f = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::optional<double> x = parse_number(f);
+    if (!x || !std::isfinite(*x))
+      throw InputError("--end-velocities", "field " + std::to_string(field) + " is not a finite number: " + quote_field(f));
+    v.push_back(*x);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (static_cast<int>(v.size()) != 2 * D)
+    throw InputError("--end-velocities", "expected 2 x " + std::to_string(D) + " = " + std::to_string(2 * D) +
+                                             " numbers for " + manifold.name() + " (the start velocity, then the end's), got " +
+                                             std::to_string(v.size()));
+  const auto matrix = [&](int off) {
+    Mat m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = v[static_cast<std::size_t>(off + i * c + j)];
+    return m;
+  };
+  ends.start_velocity = matrix(0);
+  ends.end_velocity = matrix(D);
+}
+
 TimesFile read_times_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open the times file");

@@ -166,6 +166,9 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
     }
     try {
       problem.options = spec.options;
+      problem.ends = EndConditions{};
+      problem.ends.kind = spec.ends;
+      if (spec.ends == EndKind::Clamped) io::parse_end_velocities(spec.end_velocities, *problem.manifold, problem.ends);
       Solution sol = method.solve(problem);
       if (!sol.curve) throw Error(spec.name + " returned no curve");
       r.values = compute_metrics(*sol.curve, problem, config.metric_options, data.truth ? &data.truth : nullptr);

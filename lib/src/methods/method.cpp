@@ -90,6 +90,66 @@ void check_option_keys(const Method& method, const Options& options) {
   }
 }
 
+EndKind parse_end_kind(const std::string& text, const std::string& where) {
+  if (text == "default") return EndKind::Default;
+  if (text == "paper") return EndKind::Paper;
+  if (text == "natural") return EndKind::Natural;
+  if (text == "clamped") return EndKind::Clamped;
+  if (text == "periodic") return EndKind::Periodic;
+  throw InputError(where, "expected paper, natural, clamped or periodic, got '" + text + "'");
+}
+
+std::string to_string(EndKind kind) {
+  switch (kind) {
+    case EndKind::Default: return "default";
+    case EndKind::Paper: return "paper";
+    case EndKind::Natural: return "natural";
+    case EndKind::Clamped: return "clamped";
+    case EndKind::Periodic: return "periodic";
+  }
+  return "?";
+}
+
+namespace {
+void check_ends(const Method& method, const InterpolationProblem& p) {
+  const EndConditions& e = p.ends;
+  if (e.kind == EndKind::Default) return;
+  const std::vector<EndKind> ok = method.end_conditions();
+  if (std::find(ok.begin(), ok.end(), e.kind) == ok.end()) {
+    std::string have;
+    for (EndKind k : ok) have += (have.empty() ? "" : ", ") + to_string(k);
+    throw MethodError(method.name() + ": cannot honour ends '" + to_string(e.kind) + "' (" +
+                      (have.empty() ? "it has only its own ends" : "it takes: " + have) + ")");
+  }
+  const Manifold& M = *p.manifold;
+  if (e.kind == EndKind::Clamped) {
+    const std::pair<const Mat*, std::size_t> ends[2] = {{&e.start_velocity, 0}, {&e.end_velocity, p.points.size() - 1}};
+    for (const auto& [v, k] : ends) {
+      const std::string which = k == 0 ? "start" : "end";
+      if (v->rows() != M.rows() || v->cols() != M.cols() || !v->allFinite())
+        throw MethodError(method.name() + ": clamped ends need finite " + which + " velocity of shape " +
+                          std::to_string(M.rows()) + " x " + std::to_string(M.cols()));
+      const Mat tangent = M.project_tangent(p.points[k], *v);
+      if (!((tangent - *v).norm() <= 1e-9 * (1.0 + v->norm()))) {
+        std::ostringstream os;
+        os << method.name() << ": the " << which << " velocity is not tangent at data point " << k << " (off by "
+           << (tangent - *v).norm() << ")";
+        throw MethodError(os.str());
+      }
+    }
+  }
+  if (e.kind == EndKind::Periodic) {
+    const double d = M.distance(p.points.front(), p.points.back());
+    if (!(d <= 1e-9)) {
+      std::ostringstream os;
+      os << method.name() << ": periodic ends need the last data point to repeat the first (they are " << d
+         << " apart)";
+      throw MethodError(os.str());
+    }
+  }
+}
+}  // namespace
+
 void validate_problem(const Method& method, const InterpolationProblem& p) {
   check_option_keys(method, p.options);
   if (!p.manifold) throw MethodError(method.name() + ": no manifold given");
@@ -126,6 +186,7 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
                         "form yet (methods that take any increasing times: " + (have.empty() ? "none" : have) + ")");
     }
   }
+  check_ends(method, p);
   for (std::size_t k = 0; k < p.points.size(); ++k) {
     const std::string why = p.manifold->check_point(p.points[k], 1e-9);
     if (!why.empty()) {

@@ -566,6 +566,24 @@ struct SystemOf<GeoCoords> {
 /// exceeds kThomasResidualTol. Returns false if both fail.
 constexpr double kThomasResidualTol = 1e-9;
 
+/// The periodic system's two corner blocks (none elsewhere): a cyclic
+/// system goes straight to the sparse LU.
+template <class E>
+bool is_cyclic(const E& e) {
+  if constexpr (std::is_base_of_v<CubicEndsEval, E>) return e.corner_upper.size() > 0;
+  (void)e;
+  return false;
+}
+template <class E, class Put>
+void put_corners(const E& e, int n, Put&& put) {
+  if constexpr (std::is_base_of_v<CubicEndsEval, E>) {
+    if (e.corner_upper.size() == 0) return;
+    put(0, n - 1, e.corner_upper);
+    put(n - 1, 0, e.corner_lower);
+  }
+  (void)e, (void)n, (void)put;
+}
+
 template <class L, class E>
 bool block_tridiagonal_solve(const L& lie, const E& e,
                              const std::vector<typename L::Vec>& rhs, std::vector<typename L::Vec>& delta) {
@@ -574,7 +592,7 @@ bool block_tridiagonal_solve(const L& lie, const E& e,
   const int n = static_cast<int>(rhs.size());
   std::vector<Blk> upper_scaled(n);  // D'_i^{-1} U_i
   std::vector<Vec> g(n);
-  bool ok = true;
+  bool ok = !is_cyclic(e);
   for (int i = 0; i < n && ok; ++i) {
     Blk Dp = e.diag[i];
     Vec gi = rhs[i];
@@ -620,6 +638,7 @@ bool block_tridiagonal_solve(const L& lie, const E& e,
     if (i > 0) put(i, i - 1, e.lower[i]);
     if (i + 1 < n) put(i, i + 1, e.upper[i]);
   }
+  put_corners(e, n, put);
   Eigen::SparseMatrix<double> J(n * d, n * d);
   J.setFromTriplets(trip.begin(), trip.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
@@ -965,6 +984,134 @@ ExactC2Result solve_with(const Manifold& M, const L& lie, const std::vector<Mat>
   return res;
 }
 
+// ---------------------------------------------------------------------------
+// Natural, clamped and periodic ends: every segment cubic (CubicEnds)
+// ---------------------------------------------------------------------------
+
+/// The all-cubic system for run_solver, on any manifold (coordinates of
+/// tangent_frame at each knot, exact Jacobians: cubic_ends_evaluate).
+class CubicEndsSystem {
+ public:
+  struct Eval : CubicEndsEval {
+    void swap_values(Eval& o) {
+      r.swap(o.r);
+      std::swap(rmax, o.rmax);
+      std::swap(sumsq, o.sumsq);
+      std::swap(acc_scale, o.acc_scale);
+    }
+  };
+  CubicEndsSystem(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& e) : M_(M), R_(R), e_(e) {}
+  int N() const { return static_cast<int>(R_.size()) - 1; }
+  int unknowns() const { return e_.unknowns(N()); }
+  double flat_diagonal(int) const { return 1.0; }  // the fixed point is refused for these ends
+  bool evaluate(const std::vector<Eigen::VectorXd>& x, bool jacobian, Eval& out) const {
+    const std::vector<double>& h = e_.scales.steps;
+    for (int u = 0; u < unknowns(); ++u) {
+      const int j = e_.knot_of(u);
+      // The largest multiple of this unknown's vector that a control point uses.
+      double c = 1.0;
+      if (j >= 1 && j <= N() - 1) c = std::max(1.0, h[j] / h[j - 1]);
+      if (j == N() && e_.kind == EndKind::Periodic) c = std::max(1.0, h[0] / h[N() - 1]);
+      const Mat v = M_.from_coordinates(R_[static_cast<std::size_t>(j)], x[static_cast<std::size_t>(u)]);
+      if (!(M_.injectivity_fraction(R_[static_cast<std::size_t>(j)], v) * c < 1.0 - kAngleMargin / so::kPi))
+        return false;
+    }
+    cubic_ends_evaluate(M_, R_, e_, x, jacobian, out);
+    for (const Eigen::VectorXd& r : out.r)
+      if (!r.allFinite()) return false;
+    return true;
+  }
+
+ private:
+  const Manifold& M_;
+  const std::vector<Mat>& R_;
+  const CubicEnds& e_;
+};
+
+/// Start: the three-point velocity at every knot (one-sided at natural
+/// ends, across the seam for periodic ones), as the unknowns' vectors.
+std::vector<Eigen::VectorXd> cubic_ends_start(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& e) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const std::vector<double>& h = e.scales.steps;
+  const auto lg = [&](int i, int k) { return M.to_coordinates(R[static_cast<std::size_t>(i)], M.log(R[i], R[k])); };
+  const auto three_point = [&](const Eigen::VectorXd& next, const Eigen::VectorXd& prev, double hl, double hr) {
+    return Eigen::VectorXd((hl / hr * next - hr / hl * prev) / (hl + hr));
+  };
+  std::vector<Eigen::VectorXd> x;
+  for (int u = 0; u < e.unknowns(N); ++u) {
+    const int j = e.knot_of(u);
+    if (j == 0) {
+      x.push_back(lg(0, 1) / 3.0);  // Log Z_0^+ = h_0 v_0 / 3 with the chord velocity
+    } else if (j == N && e.kind == EndKind::Natural) {
+      x.push_back(lg(N, N - 1) / 3.0);  // Log Z_N^- = -h_{N-1} v_N / 3
+    } else if (j == N) {  // periodic: R_N = R_0, neighbours R_{N-1} and R_1
+      const Eigen::VectorXd v = three_point(lg(0, 1), lg(0, N - 1), h[N - 1], h[0]);
+      x.push_back(-h[N - 1] * v / 3.0);
+    } else {
+      const Eigen::VectorXd v = three_point(lg(j, j + 1), lg(j, j - 1), h[j - 1], h[j]);
+      x.push_back(-h[j - 1] * v / 3.0);
+    }
+  }
+  return x;
+}
+
+}  // namespace
+
+CubicEndsResult solve_cubic_ends(const Manifold& M, const std::vector<Mat>& data, const EndConditions& ends,
+                                 const std::vector<double>& raw_steps, const ExactC2Options& opt) {
+  const auto t_start = Clock::now();
+  const int N = static_cast<int>(data.size()) - 1;
+  if (N < flat::kMinSegments)
+    throw MethodError("sa-c2-exact: need N >= 3 (at least 4 data points), got N = " + std::to_string(N));
+  if (static_cast<int>(raw_steps.size()) != N) throw MethodError("sa-c2-exact: one step per segment needed");
+  if (opt.solver != C2Solver::Newton)
+    throw InputError("option 'solver'", "natural, clamped and periodic ends are solved by Newton only");
+  std::vector<Mat> R = data;
+  if (ends.kind == EndKind::Periodic) R.back() = R.front();  // the seam is one point
+  CubicEnds e;
+  e.kind = ends.kind;
+  e.scales = KnotScales(N, raw_steps);
+  if (ends.kind == EndKind::Clamped) {
+    // Log_{R_0} Z_0^+ = h_0 v_0 / 3, Log_{R_N} Z_N^- = -h_{N-1} v_N / 3 in
+    // physical time (the velocities are per unit time).
+    e.start_vector = ends.start_velocity * (raw_steps.front() / 3.0);
+    e.end_vector = ends.end_velocity * (-raw_steps.back() / 3.0);
+    for (const auto& [p, v] : {std::pair{&R.front(), &e.start_vector}, std::pair{&R.back(), &e.end_vector}})
+      if (!(M.injectivity_fraction(*p, *v) < 1.0))
+        throw MethodError("sa-c2-exact: a clamped end velocity puts its control point beyond the injectivity radius");
+  } else if (ends.kind != EndKind::Natural && ends.kind != EndKind::Periodic) {
+    throw MethodError("solve_cubic_ends: ends must be natural, clamped or periodic");
+  }
+  const CubicEndsSystem sys(M, R, e);
+  std::vector<Eigen::VectorXd> x = cubic_ends_start(M, R, e);
+  CubicEndsResult res;
+  const GeoCoords coords(M);
+  const SolverOutcome o = run_solver(coords, sys, x, opt, res.trace, t_start);
+  res.converged = o.converged;
+  res.evaluated = o.evaluated;
+  res.iterations = o.iterations;
+  res.residual_max = o.rmax;
+  res.start_residual_max = o.start_rmax;
+  res.tolerance_abs = o.tol;
+  if (!o.message.empty()) res.notes.push_back(o.message);
+  // Every segment's control points.
+  const std::vector<double>& h = e.scales.steps;
+  const auto vec = [&](int u, int j) { return M.from_coordinates(R[static_cast<std::size_t>(j)], x[static_cast<std::size_t>(u)]); };
+  for (int s = 0; s < N; ++s) {
+    Mat plus, minus;
+    if (s >= 1) plus = vec(e.unknown_of(s, N), s) * (-h[s] / h[s - 1]);
+    else if (e.kind == EndKind::Natural) plus = vec(0, 0);
+    else if (e.kind == EndKind::Clamped) plus = e.start_vector;
+    else plus = vec(e.unknown_of(N, N), N) * (-h[0] / h[N - 1]);
+    if (s + 1 <= N - 1 || e.kind != EndKind::Clamped) minus = vec(e.unknown_of(s + 1, N), s + 1);
+    else minus = e.end_vector;
+    res.segments.push_back({R[s], M.exp(R[s], plus), M.exp(R[s + 1], minus), R[s + 1]});
+  }
+  return res;
+}
+
+namespace {
+
 C2Start parse_start(const std::string& s) {
   if (s == "auto") return C2Start::Auto;
   if (s == "sa-c1") return C2Start::SaC1;
@@ -996,6 +1143,9 @@ class SaC2Exact : public Method {
     return {"start", "solver", "backend", "window", "sa_c1_max_N", "max_iterations", "tolerance"};
   }
   bool nonuniform_times() const override { return true; }
+  std::vector<EndKind> end_conditions() const override {
+    return {EndKind::Paper, EndKind::Natural, EndKind::Clamped, EndKind::Periodic};
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -1012,6 +1162,7 @@ class SaC2Exact : public Method {
     if (opt.window < 2) throw InputError("option 'window'", "must be >= 2, got " + std::to_string(opt.window));
     if (opt.max_iterations < 0) throw InputError("option 'max_iterations'", "must be >= 0");
     if (!(opt.tolerance > 0.0)) throw InputError("option 'tolerance'", "must be > 0");
+    if (p.ends.kind != EndKind::Default && p.ends.kind != EndKind::Paper) return build_cubic_ends(p, opt);
 
     ExactC2Result r = solve_paper_c2(*p.manifold, p.points, opt);
     Solution s;
@@ -1034,6 +1185,40 @@ class SaC2Exact : public Method {
     s.extra["iterations"] = r.iterations;
     s.extra["residual_evaluations"] = r.residual_evaluations;
     if (r.evaluated) {  // no residual to report otherwise (no NaN, no inf in the tables)
+      s.extra["c2_residual_max"] = r.residual_max;
+      s.extra["start_residual_max"] = r.start_residual_max;
+    }
+    return s;
+  }
+
+ private:
+  /// Natural, clamped or periodic ends: all cubic segments (solve_cubic_ends).
+  Solution build_cubic_ends(const InterpolationProblem& p, const ExactC2Options& opt) const {
+    std::vector<double> steps = p.nonuniform_steps();
+    if (steps.empty()) steps.assign(static_cast<std::size_t>(p.N()), p.dt);
+    CubicEndsResult r = solve_cubic_ends(*p.manifold, p.points, p.ends, steps, opt);
+    Solution s;
+    for (std::size_t i = 0; i < r.segments.size(); ++i) {
+      s.control_points.emplace_back("Z" + std::to_string(i) + "+", r.segments[i][1]);
+      s.control_points.emplace_back("Z" + std::to_string(i + 1) + "-", r.segments[i][2]);
+    }
+    if (p.uniform_times())
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.t0, p.dt, std::move(r.segments));
+    else
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.times, std::move(r.segments));
+    s.status = r.converged ? "ok" : "not_converged";
+    s.notes = r.notes;
+    std::ostringstream os;
+    os << to_string(p.ends.kind) << " ends (every segment cubic), Newton: ";
+    if (r.evaluated)
+      os << r.iterations << " iterations, max |r_i|_F " << r.start_residual_max << " -> " << r.residual_max
+         << " (tolerance " << r.tolerance_abs << ")";
+    else
+      os << "the start could not be evaluated (outside the injectivity radius)";
+    s.notes.push_back(os.str());
+    s.trace = r.trace;
+    s.extra["iterations"] = r.iterations;
+    if (r.evaluated) {
       s.extra["c2_residual_max"] = r.residual_max;
       s.extra["start_residual_max"] = r.start_residual_max;
     }

@@ -252,6 +252,156 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
   return true;
 }
 
+// ---- all-cubic segments with natural, clamped or periodic ends ----
+
+/// Segment s's inner vectors over S: plus = Log_{R_s} Z_s^+, minus =
+/// Log_{R_{s+1}} Z_{s+1}^- (ambient), from the unknowns xa (of plus's knot)
+/// and xb (of minus's knot); fixed vectors where the ends fix them.
+template <typename S, typename GeoS, typename GeoT>
+void cubic_segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
+                                 const std::vector<Frame>& F, const CubicEnds& e, int s,
+                                 const Eigen::Matrix<S, Eigen::Dynamic, 1>& xa,
+                                 const Eigen::Matrix<S, Eigen::Dynamic, 1>& xb, MatX<S>& a0, MatX<S>& a1) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const auto amb = [&](int j, const Eigen::Matrix<S, Eigen::Dynamic, 1>& x, double c) {
+    const Eigen::Matrix<S, Eigen::Dynamic, 1> v = lift<S>(F[static_cast<std::size_t>(j)].B) * x;
+    MatX<S> m(M.rows(), M.cols());
+    for (Eigen::Index q = 0; q < m.size(); ++q) m.data()[q] = v(q) * S(c);
+    return m;
+  };
+  const auto fixed = [&](const Mat& v) { return lift<S>(v); };
+  const std::vector<double>& h = e.scales.steps;
+  MatX<S> plus, minus;
+  if (s >= 1) plus = amb(s, xa, -h[s] / h[s - 1]);
+  else if (e.kind == EndKind::Natural) plus = amb(0, xa, 1.0);
+  else if (e.kind == EndKind::Clamped) plus = fixed(e.start_vector);
+  else plus = amb(N, xa, -h[0] / h[N - 1]);  // periodic: tied to Z_N^- across the seam (R_N = R_0)
+  if (s + 1 <= N - 1 || e.kind != EndKind::Clamped) minus = amb(s + 1, xb, 1.0);
+  else minus = fixed(e.end_vector);
+  const MatX<S> Rs = lift<S>(R[static_cast<std::size_t>(s)]), Rs1 = lift<S>(R[static_cast<std::size_t>(s) + 1]);
+  const std::vector<MatX<S>> ctrl = {Rs, g.exp(Rs, plus), g.exp(Rs1, minus), Rs1};
+  a0 = end_acceleration(gt, ctrl, ctrl.front(), 0.0);
+  a1 = end_acceleration(gt, ctrl, ctrl.back(), 1.0);
+}
+
+template <template <typename> class Geo>
+bool cubic_evaluate_on(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& e,
+                       const std::vector<Eigen::VectorXd>& x, bool jacobian, CubicEndsEval& out) {
+  const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
+  if (!model) return false;
+  const std::vector<int> sizes = model->geometry().sizes();
+  const Geo<double> gd(sizes);
+  const Geo<Taylor2> gdt(sizes);
+  const Geo<J> gj(sizes);
+  const Geo<Taylor2T<J>> gjt(sizes);
+  const int N = static_cast<int>(R.size()) - 1, n = e.unknowns(N), d = M.dim();
+  const std::vector<double>& h = e.scales.steps;
+  std::vector<Frame> F(R.size());
+  for (int j = 0; j <= N; ++j) F[static_cast<std::size_t>(j)] = tangent_frame(M, R[static_cast<std::size_t>(j)]);
+  // The unknown whose vector segment s's plus (b = 0) and minus (b = 1) use.
+  const auto owner = [&](int s, int b) {
+    if (b == 1) return e.unknown_of(s + 1, N);
+    return s == 0 && e.kind == EndKind::Periodic ? e.unknown_of(N, N) : e.unknown_of(s, N);
+  };
+  const auto coords = [&](int u) { return u >= 0 ? x[static_cast<std::size_t>(u)] : Eigen::VectorXd::Zero(d); };
+  // Rows: (knot, right segment or -1, left segment or -1).
+  struct Row {
+    int knot, right, left;
+  };
+  std::vector<Row> rows;
+  if (e.kind == EndKind::Natural) rows.push_back({0, 0, -1});
+  for (int j = 1; j <= N - 1; ++j) rows.push_back({j, j, j - 1});
+  if (e.kind == EndKind::Natural) rows.push_back({N, -1, N - 1});
+  if (e.kind == EndKind::Periodic) rows.push_back({N, 0, N - 1});
+  const auto w = [&](int s) { return 1.0 / (h[static_cast<std::size_t>(s)] * h[static_cast<std::size_t>(s)]); };
+
+  std::vector<Mat> A0(static_cast<std::size_t>(N)), A1(static_cast<std::size_t>(N));
+  for (int s = 0; s < N; ++s) {
+    MatX<double> a0, a1;
+    cubic_segment_accelerations<double>(gd, gdt, M, R, F, e, s, coords(owner(s, 0)), coords(owner(s, 1)), a0, a1);
+    A0[static_cast<std::size_t>(s)] = a0 * w(s);
+    A1[static_cast<std::size_t>(s)] = a1 * w(s);
+  }
+  out.r.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(d));
+  out.rmax = out.sumsq = out.acc_scale = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Row& rw = rows[k];
+    const Mat& C = F[static_cast<std::size_t>(rw.knot)].C;
+    Eigen::VectorXd ar = Eigen::VectorXd::Zero(d), al = Eigen::VectorXd::Zero(d);
+    if (rw.right >= 0) ar = C * Eigen::Map<const Eigen::VectorXd>(A0[static_cast<std::size_t>(rw.right)].data(), C.cols());
+    if (rw.left >= 0) al = C * Eigen::Map<const Eigen::VectorXd>(A1[static_cast<std::size_t>(rw.left)].data(), C.cols());
+    out.r[k] = ar - al;
+    out.rmax = std::max(out.rmax, out.r[k].norm());
+    out.sumsq += out.r[k].squaredNorm();
+    out.acc_scale += 0.5 * (ar.norm() + al.norm());
+  }
+  out.acc_scale /= std::max<std::size_t>(1, rows.size());
+  if (!jacobian) return true;
+
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(d, d);
+  out.lower.assign(static_cast<std::size_t>(n), zero);
+  out.diag = out.upper = out.lower;
+  // Corner blocks only where the seam couples the first and last rows.
+  if (e.kind == EndKind::Periodic) out.corner_upper = out.corner_lower = zero;
+  else out.corner_upper.resize(0, 0), out.corner_lower.resize(0, 0);
+  const auto add = [&](int row, int col, const Eigen::MatrixXd& B) {
+    if (col < 0) return;
+    if (col == row) out.diag[static_cast<std::size_t>(row)] += B;
+    else if (col == row - 1) out.lower[static_cast<std::size_t>(row)] += B;
+    else if (col == row + 1) out.upper[static_cast<std::size_t>(row)] += B;
+    else if (row == 0 && col == n - 1 && e.kind == EndKind::Periodic) out.corner_upper += B;
+    else if (row == n - 1 && col == 0 && e.kind == EndKind::Periodic) out.corner_lower += B;
+    else throw Error("cubic_ends_evaluate: a Jacobian block outside the band");
+  };
+  const int amb = M.rows() * M.cols();
+  // dA[s][b]: d(segment s's end acceleration, ambient) / d(its b-th unknown).
+  std::vector<std::array<Eigen::MatrixXd, 2>> dA0(static_cast<std::size_t>(N)), dA1 = dA0;
+  for (int s = 0; s < N; ++s) {
+    std::vector<std::pair<int, int>> dirs;
+    for (int b = 0; b < 2; ++b)
+      if (owner(s, b) >= 0)
+        for (int k = 0; k < d; ++k) dirs.emplace_back(b, k);
+    for (int b = 0; b < 2; ++b) dA0[s][b] = dA1[s][b] = Eigen::MatrixXd::Zero(amb, d);
+    for (std::size_t c0 = 0; c0 < dirs.size(); c0 += kChunk) {
+      std::array<Eigen::Matrix<J, Eigen::Dynamic, 1>, 2> xs;
+      for (int b = 0; b < 2; ++b) {
+        const Eigen::VectorXd v = coords(owner(s, b));
+        xs[static_cast<std::size_t>(b)].resize(d);
+        for (int k = 0; k < d; ++k) xs[static_cast<std::size_t>(b)](k) = J(v(k));
+      }
+      const std::size_t c1 = std::min(dirs.size(), c0 + kChunk);
+      for (std::size_t c = c0; c < c1; ++c)
+        xs[static_cast<std::size_t>(dirs[c].first)](dirs[c].second).v(static_cast<int>(c - c0)) = 1.0;
+      MatX<J> a0, a1;
+      cubic_segment_accelerations<J>(gj, gjt, M, R, F, e, s, xs[0], xs[1], a0, a1);
+      for (std::size_t c = c0; c < c1; ++c) {
+        const int b = dirs[c].first, k = dirs[c].second, lane = static_cast<int>(c - c0);
+        for (int q = 0; q < amb; ++q) {
+          dA0[s][b](q, k) = a0.data()[q].v(lane) * w(s);
+          dA1[s][b](q, k) = a1.data()[q].v(lane) * w(s);
+        }
+      }
+    }
+  }
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Row& rw = rows[k];
+    const Mat& C = F[static_cast<std::size_t>(rw.knot)].C;
+    const int row = static_cast<int>(k);
+    for (int b = 0; b < 2; ++b) {
+      if (rw.right >= 0) add(row, owner(rw.right, b), C * dA0[rw.right][b]);
+      if (rw.left >= 0) add(row, owner(rw.left, b), -(C * dA1[rw.left][b]));
+    }
+  }
+  return true;
+}
+
+template <template <typename> class... Geo>
+bool cubic_evaluate_list(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& e,
+                         const std::vector<Eigen::VectorXd>& x, bool jacobian, CubicEndsEval& out,
+                         GeometryList<Geo...>) {
+  return (cubic_evaluate_on<Geo>(M, R, e, x, jacobian, out) || ...);
+}
+
 template <template <typename> class... Geo>
 bool evaluate_list(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x, bool values,
                    bool jacobian, GenericC2Eval& out, const KnotScales& sc, GeometryList<Geo...>) {
@@ -266,6 +416,23 @@ void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std
   if (!values && !jacobian) throw MethodError("generic_c2_evaluate: nothing to evaluate");
   if (!evaluate_list(M, R, x, values, jacobian, out, scales, Geometries{}))
     throw MethodError("generic_c2_evaluate: " + M.name() + " is not a geometry of the type list");
+}
+
+int CubicEnds::unknown_of(int j, int N) const {
+  switch (kind) {
+    case EndKind::Natural: return j;
+    case EndKind::Clamped: return j >= 1 && j <= N - 1 ? j - 1 : -1;
+    default: return j >= 1 ? j - 1 : -1;  // periodic: knots 1..N
+  }
+}
+
+void cubic_ends_evaluate(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& ends,
+                         const std::vector<Eigen::VectorXd>& x, bool jacobian, CubicEndsEval& out) {
+  const int N = static_cast<int>(R.size()) - 1;
+  if (static_cast<int>(x.size()) != ends.unknowns(N) || static_cast<int>(ends.scales.steps.size()) != N)
+    throw MethodError("cubic_ends_evaluate: wrong number of unknowns or steps");
+  if (!cubic_evaluate_list(M, R, ends, x, jacobian, out, Geometries{}))
+    throw MethodError("cubic_ends_evaluate: " + M.name() + " is not a geometry of the type list");
 }
 
 }  // namespace c2

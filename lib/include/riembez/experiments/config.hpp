@@ -86,6 +86,11 @@ struct MethodSpec {
   std::string label;
   std::string name;
   Options options;
+  /// `ends:` (Default when absent) and, for clamped ends, `end_velocities:`
+  /// as --end-velocities takes them (a list of numbers or one comma text;
+  /// their count is checked against each cell's space).
+  EndKind ends = EndKind::Default;
+  std::string end_velocities;
 };
 
 /// The metric columns of table.csv, in their fixed order (DESIGN.md "Metrics").

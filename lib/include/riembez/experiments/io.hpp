@@ -216,6 +216,12 @@ std::string derivatives_csv_at(const Curve& curve, const std::vector<std::pair<d
 /// Evaluation times for --at: one finite number per line (blank lines
 /// skipped, an optional header line), any order. InputError naming the
 /// file and line otherwise.
+/// --end-velocities: 2D comma-separated numbers (D = rows * cols of the
+/// space's point matrix), the velocity at t_0 then at t_N, each row-major;
+/// stored in ends.start_velocity and ends.end_velocity. InputError naming
+/// the field that is not a finite number, or the count.
+void parse_end_velocities(const std::string& text, const Manifold& manifold, EndConditions& ends);
+
 struct TimesFile {
   std::vector<double> times;
   std::vector<int> lines;  ///< 1-based line of each time

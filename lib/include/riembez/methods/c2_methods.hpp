@@ -205,6 +205,58 @@ struct GenericC2Eval {
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
                          bool jacobian, GenericC2Eval& out, bool values = true, const KnotScales& scales = {});
 
+/// End conditions other than the paper's: every segment a cubic,
+/// (R_s, Z_s^+, Z_{s+1}^-, R_{s+1}), with the physical-time C1 ties
+/// Log_{R_j} Z_j^+ = -(h_j / h_{j-1}) Log_{R_j} Z_j^- at the interior knots.
+///  - Natural: unknowns at knots 0..N (Z_0^+ = Exp_{R_0}(B_0 x_0), Z_N^- =
+///    Exp_{R_N}(B_N x_N)); rows: zero acceleration at t_0, C2 at knots
+///    1..N-1, zero acceleration at t_N.
+///  - Clamped: Z_0^+ = Exp_{R_0}(h_0 v_0 / 3), Z_N^- = Exp_{R_N}(-h_{N-1} v_N / 3)
+///    from the given end velocities; unknowns and rows at knots 1..N-1.
+///  - Periodic: R_N is R_0; unknowns at knots 1..N (knot N's Z_N^- sits at
+///    R_0), Z_0^+ tied to it across the seam with -h_0 / h_{N-1}; rows: C2
+///    at knots 1..N, knot N the seam. The Jacobian is block tridiagonal
+///    with two corner blocks.
+/// Rows are accelerations per unit of the normalised time (KnotScales).
+struct CubicEnds {
+  EndKind kind = EndKind::Natural;
+  KnotScales scales;           ///< normalised steps (never empty here: uniform times give ones)
+  Mat start_vector, end_vector;  ///< Clamped: Log_{R_0} Z_0^+ and Log_{R_N} Z_N^- (ambient)
+  int unknowns(int N) const { return kind == EndKind::Natural ? N + 1 : kind == EndKind::Clamped ? N - 1 : N; }
+  /// The knot of unknown u, and the unknown of knot j (-1: none).
+  int knot_of(int u) const { return kind == EndKind::Natural ? u : u + 1; }
+  int unknown_of(int j, int N) const;
+};
+struct CubicEndsEval {
+  std::vector<Eigen::VectorXd> r;
+  std::vector<Eigen::MatrixXd> lower, diag, upper;
+  Eigen::MatrixXd corner_upper, corner_lower;  ///< periodic: d r_0 / d x_{n-1}, d r_{n-1} / d x_0
+  double rmax = 0.0, sumsq = 0.0, acc_scale = 0.0;
+};
+/// Residuals (and with `jacobian` the blocks) of the all-cubic system, on
+/// any geometry of the type list, Lie groups included (coordinates of
+/// tangent_frame at each knot). CutLocusError if a log is not unique.
+void cubic_ends_evaluate(const Manifold& M, const std::vector<Mat>& R, const CubicEnds& ends,
+                         const std::vector<Eigen::VectorXd>& x, bool jacobian, CubicEndsEval& out);
+
+/// The all-cubic C2 interpolant with natural, clamped or periodic ends
+/// (CubicEnds), by Newton from three-point velocities. raw_steps: the
+/// segment durations in physical time (dt each for uniform times), which
+/// clamped velocities are measured in. Periodic data: the last point is
+/// replaced by the first (they agree to validate_problem's 1e-9).
+struct CubicEndsResult {
+  std::vector<std::vector<Mat>> segments;  ///< (R_s, Z_s^+, Z_{s+1}^-, R_{s+1})
+  bool converged = false, evaluated = false;
+  int iterations = 0;
+  double residual_max = std::numeric_limits<double>::infinity();
+  double start_residual_max = std::numeric_limits<double>::infinity();
+  double tolerance_abs = 0.0;
+  std::vector<IterationRecord> trace;
+  std::vector<std::string> notes;
+};
+CubicEndsResult solve_cubic_ends(const Manifold& M, const std::vector<Mat>& R, const EndConditions& ends,
+                                 const std::vector<double>& raw_steps, const ExactC2Options& options = {});
+
 /// The two O(N) starts, as Z^- (indexed j - 1).
 std::vector<Mat> window_start(const Manifold& M, const std::vector<Mat>& R, int window,
                               const std::vector<double>& steps = {});

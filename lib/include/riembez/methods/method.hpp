@@ -31,6 +31,27 @@ class Options {
   std::map<std::string, std::string> values_;
 };
 
+/// How a curve ends. Default: the method's own ends (its description says
+/// which: the paper's quadratic end segments for the paper's methods,
+/// scipy's chord rates for rotation-spline, natural for riemannian-cubic).
+///  - Paper: the paper's quadratic first and last segments.
+///  - Natural: cubic ends with zero covariant acceleration at t_0 and t_N.
+///  - Clamped: cubic ends with the given velocities at t_0 and t_N.
+///  - Periodic: a closed curve, C2 across the seam; the last data point
+///    repeats the first (as scipy's CubicSpline requires).
+enum class EndKind { Default, Paper, Natural, Clamped, Periodic };
+/// "paper", "natural", "clamped", "periodic" (and "default"); InputError
+/// naming `where` otherwise.
+EndKind parse_end_kind(const std::string& text, const std::string& where = "ends");
+std::string to_string(EndKind kind);
+
+struct EndConditions {
+  EndKind kind = EndKind::Default;
+  /// Clamped: the ambient velocities at t_0 and t_N, per unit time, in the
+  /// points' matrix shape (tangent at R_0 and R_N).
+  Mat start_velocity, end_velocity;
+};
+
 /// The data of one interpolation: points R_0..R_N at times t_0 < ... < t_N.
 /// Times are uniform (t_i = t0 + i dt, `times` empty: the paper's setting and
 /// the only one every method accepts) or given one by one in `times` (N + 1
@@ -45,6 +66,7 @@ struct InterpolationProblem {
   double dt = 1.0;
   Options options;
   std::vector<double> times;  ///< non-uniform knots t_0..t_N; empty: uniform
+  EndConditions ends;
 
   int N() const { return static_cast<int>(points.size()) - 1; }
   bool uniform_times() const { return times.empty(); }
@@ -155,6 +177,9 @@ class Method {
   /// increasing times (InterpolationProblem::times); false: uniform times
   /// only, and validate_problem refuses non-uniform ones.
   virtual bool nonuniform_times() const { return false; }
+  /// The end conditions the method can be asked for besides Default; any
+  /// other is refused in validate_problem (naming these).
+  virtual std::vector<EndKind> end_conditions() const { return {}; }
   /// Validates the problem (sizes, N, manifold), then builds. Implementations
   /// override build(); solve() adds validation and timing.
   Solution solve(const InterpolationProblem& problem) const;
@@ -174,8 +199,10 @@ void check_option_keys(const Method& method, const Options& options);
 /// Throws InputError for an unknown option key (check_option_keys), and
 /// MethodError unless the problem is well formed for `method`: a manifold,
 /// at least min_N + 1 points, each a valid point to 1e-9, finite t0 and
-/// dt > 0, and non-uniform times (if any) N + 1 finite strictly increasing
-/// values on a method that has a non-uniform form.
+/// dt > 0, non-uniform times (if any) N + 1 finite strictly increasing
+/// values on a method that has a non-uniform form, and end conditions the
+/// method honours (clamped: two finite tangent velocities; periodic: the
+/// last point equal to the first to 1e-9).
 void validate_problem(const Method& method, const InterpolationProblem& problem);
 
 class MethodRegistry {
