@@ -636,6 +636,41 @@ def section_beyond(res):
     return L + cubic
 
 
+def section_ends(res):
+    """End conditions: configs/sweep-ends.yaml, the exact C2 curve with the paper's quadratic ends and with natural
+    ends, each against the riemannian-cubic yardstick (natural ends too)."""
+    rows = supported(res.tables.get("sweep-ends", []))
+    if not rows:
+        return []
+    by = defaultdict(list)
+    for r in rows:
+        by[(r["manifold"], r["method"])].append(r)
+    body = []
+    for (sp, m) in sorted(by, key=lambda k: (k[0], ps.method_sort_key(k[1]))):
+        rs = by[(sp, m)]
+        ratios = values(rs, "msa_ratio")
+        body.append([sp, f"`{m}`", f"{failed(rs)}/{len(rs)}", f"{min(ratios):.6f}" if ratios else "-",
+                     f"{ps.median(ratios):.6f}" if ratios else "-", f"{max(ratios):.6f}" if ratios else "-",
+                     fmt(mx(rs, "c2_defect_rel"))])
+    nat = [v for (sp, m), rs in by.items() if m == "sa-c2-exact-natural" for v in values(rs, "msa_ratio")]
+    pap = [v for (sp, m), rs in by.items() if m == "sa-c2-exact-paper" for v in values(rs, "msa_ratio")]
+    L = ["## End conditions (configs/sweep-ends.yaml)", "",
+         "`sa-c2-exact` with the paper's quadratic end segments and with natural ends (every segment cubic, zero "
+         "covariant acceleration at t_0 and t_N), on random walks, N = 8, 16, 32. `msa_ratio` is the mean square "
+         "acceleration over that of `riemannian-cubic` on the same data, a discretised minimiser of the same energy "
+         "with natural ends.", "",
+         md_table(["space", "method", "failed", "min msa_ratio", "median msa_ratio", "max msa_ratio",
+                   "max c2_defect_rel"], body), ""]
+    if nat and pap:
+        L += [f"The natural C2 curve's energy is within {fmt(max(abs(v - 1.0) for v in nat))} of the yardstick's "
+              f"(ratios {min(nat):.6f} to {max(nat):.6f}). Ratios below 1 mean the yardstick, a discretised "
+              f"minimiser, sits above the minimum by at least that much: at this resolution the natural C2 Bezier "
+              f"curve and the Riemannian cubic cannot be told apart by their energy. The paper's quadratic ends cost "
+              f"{fmt(min(pap) - 1.0)} to {fmt(max(pap) - 1.0)} more energy, most at small N, where the end "
+              f"segments are a larger part of the curve.", ""]
+    return L
+
+
 def section_rerun():
     return ["## How to rerun everything", "",
             "```", "./scripts/run.sh                   # the paper config, Fig. 1, plots and this report, into out/",
@@ -651,7 +686,7 @@ def make_report(results_dir, out_path, tests_dir):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
-    lines += section_beyond(res) + section_limits(res, tests)
+    lines += section_beyond(res) + section_ends(res) + section_limits(res, tests)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
     lines += section_rerun()
