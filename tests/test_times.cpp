@@ -332,7 +332,7 @@ TEST(NonUniformMethods, SaC1IsC1InPhysicalTimeOnCurvedSpaces) {
 
 TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
   const int N = 10;
-  for (const char* method : {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact"}) {
+  for (const char* method : {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres"}) {
     InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
     u.t0 = 2.0;
     u.dt = 0.5;
@@ -378,6 +378,26 @@ TEST(NonUniformMethods, SaC2ExactIsC2InPhysicalTimeFromEveryStart) {
       if (first.empty()) first = z;
       for (std::size_t j = 0; j < z.size(); ++j) EXPECT_LE((z[j] - first[j]).norm(), 1e-9) << spec << " start " << start;
     }
+  }
+}
+
+TEST(NonUniformMethods, MsaCeresOnRmIsTheFlatOptimumAndNeverEndsAboveItsStart) {
+  const int N = 9;
+  const InterpolationProblem p = problem_on("R^2", N, 0.8, 34, jittered_times(N, 35));
+  const Solution s = MethodRegistry::builtin().get("msa-ceres").solve(p);
+  EXPECT_EQ(s.status, "ok");
+  Eigen::MatrixXd P(N + 1, 2);
+  for (int k = 0; k <= N; ++k) P.row(k) = p.points[static_cast<std::size_t>(k)].transpose();
+  const Eigen::MatrixXd B = flat::c1_msa_controls(P, p.nonuniform_steps());
+  const std::vector<Mat> z = minus_points(s);
+  for (int j = 1; j <= N - 1; ++j)
+    EXPECT_LE((z[static_cast<std::size_t>(j) - 1].transpose() - B.row(j - 1)).norm(), 1e-8 * B.norm()) << j;
+  for (const char* spec : {"SO(3)", "S^2"}) {
+    const InterpolationProblem q = problem_on(spec, N, 0.6, 36, jittered_times(N, 37));
+    const Solution c = MethodRegistry::builtin().get("msa-ceres").solve(q);
+    EXPECT_EQ(c.status, "ok") << spec;
+    EXPECT_LE(c.extra.at("msa_final"), c.extra.at("msa_start")) << spec;
+    EXPECT_LE(knot_jumps(*c.curve).first, 1e-9) << spec << ": C1 in physical time";
   }
 }
 

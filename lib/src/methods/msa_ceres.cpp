@@ -239,7 +239,7 @@ struct SegmentSpec {
   Mat Ra, Rb;          ///< R_s, R_{s+1}
   double tie = -1.0;   ///< tie coefficient of the Z^+ at knot s (kCubic, kLast)
   int K = 8;           ///< Gauss nodes, or finite-difference intervals, per segment
-  double dt = 1.0;     ///< knot spacing
+  double dt = 1.0;     ///< the segment's duration
   std::vector<double> nodes, weights;  ///< Gauss-Legendre on [0, 1] (mode Gauss)
   int samples() const { return mode == ceres_detail::MsaDiscretisation::Gauss ? K : K - 1; }
   int num_residuals(const BlockShape& g) const { return samples() * g.dim; }
@@ -572,7 +572,8 @@ class GridAccelerationCost final : public LoggedCost {
   double scale_;
 };
 
-SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, double dt, ceres_detail::MsaDiscretisation mode) {
+SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, const ceres_detail::SegmentSteps& steps,
+                         ceres_detail::MsaDiscretisation mode) {
   const int N = static_cast<int>(R.size()) - 1;
   if (N < 3) throw MethodError("msa-ceres: the composite needs N >= 3");
   if (s < 0 || s > N - 1) throw MethodError("msa-ceres: segment index out of range");
@@ -582,9 +583,11 @@ SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, double dt, cer
   spec.mode = mode;
   spec.Ra = R[s];
   spec.Rb = R[s + 1];
-  spec.tie = s == 0 ? 0.0 : paper::c1_tie_coefficient(s, N);
+  if (!steps.h.empty() && static_cast<int>(steps.h.size()) != N)
+    throw MethodError("msa-ceres: " + std::to_string(steps.h.size()) + " steps for N = " + std::to_string(N));
+  spec.tie = s == 0 ? 0.0 : paper::c1_tie_coefficient(s, N, steps.h);
   spec.K = K;
-  spec.dt = dt;
+  spec.dt = steps.of(s);
   if (mode == ceres_detail::MsaDiscretisation::Gauss) gauss_legendre(K, spec.nodes, spec.weights);
   return spec;
 }
@@ -620,7 +623,8 @@ std::vector<int> segment_blocks(int s, int N) {
   return {s - 1, s};
 }
 
-ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K, double dt,
+ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K,
+                                       const SegmentSteps& dt,
                                        MsaDiscretisation mode) {
   const BlockShape g = block_shape(M);
   const SegmentSpec spec = segment_spec(R, s, K, dt, mode);
@@ -643,7 +647,7 @@ ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, do
 }
 
 double composite_discrete_energy(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
-                                 int K, double dt, MsaDiscretisation mode) {
+                                 int K, const SegmentSteps& dt, MsaDiscretisation mode) {
   const BlockShape g = block_shape(M);
   const int N = static_cast<int>(R.size()) - 1;
   if (static_cast<int>(Zminus.size()) != N - 1) throw MethodError("composite_discrete_energy: need N-1 controls");
@@ -662,7 +666,8 @@ double composite_discrete_energy(const Manifold& M, const std::vector<Mat>& R, c
 }
 
 double composite_discrete_energy_gradient(const Manifold& M, const std::vector<Mat>& R,
-                                          const std::vector<Mat>& Zminus, int K, double dt, MsaDiscretisation mode,
+                                          const std::vector<Mat>& Zminus, int K, const SegmentSteps& dt,
+                                          MsaDiscretisation mode,
                                           Eigen::VectorXd* gradient) {
   const int N = static_cast<int>(R.size()) - 1;
   require_finite(Zminus, "composite_discrete_energy_gradient: control point");
@@ -693,7 +698,8 @@ double composite_discrete_energy_gradient(const Manifold& M, const std::vector<M
 }
 
 std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zstart,
-                                    int K, double dt, MsaDiscretisation mode, const SolverSettings& settings,
+                                    int K, const SegmentSteps& dt, MsaDiscretisation mode,
+                                    const SolverSettings& settings,
                                     std::vector<IterationRecord>* trace, SolveReport* report) {
   const int N = static_cast<int>(R.size()) - 1;
   if (static_cast<int>(Zstart.size()) != N - 1) throw MethodError("optimise_composite: need N-1 controls");
@@ -756,17 +762,20 @@ namespace {
 
 /// Local C1 start (used only when sa-c1 fails on the cut locus): the
 /// Catmull-Rom velocity v_i = (Log_{R_i} R_{i+1} - Log_{R_i} R_{i-1}) / 2 per
-/// knot spacing, and Z_i^- on the segment ending at R_i (quadratic for i = 1,
-/// cubic otherwise) with that end velocity.
-std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R) {
+/// knot spacing (for steps h: the three-point derivative
+/// (h_{i-1}/h_i Log R_{i+1} - h_i/h_{i-1} Log R_{i-1}) / (h_{i-1} + h_i)), and
+/// Z_i^- on the segment ending at R_i (quadratic for i = 1, cubic otherwise)
+/// with that end velocity.
+std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R, const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
   std::vector<Mat> Z;
   for (int i = 1; i <= N - 1; ++i) {
-    const Mat v = (paper::data_log(M, R, i, i + 1, "msa-ceres local start") -
-                   paper::data_log(M, R, i, i - 1, "msa-ceres local start")) *
-                  0.5;
+    const Mat next = paper::data_log(M, R, i, i + 1, "msa-ceres local start");
+    const Mat prev = paper::data_log(M, R, i, i - 1, "msa-ceres local start");
+    const double hl = steps.empty() ? 1.0 : steps[i - 1], hr = steps.empty() ? 1.0 : steps[i];
+    const Mat v = steps.empty() ? Mat((next - prev) * 0.5) : Mat((hl / hr * next - hr / hl * prev) / (hl + hr));
     const double degree = i == 1 ? 2.0 : 3.0;
-    Z.push_back(M.exp(R[i], paper::from_frame(M, R[i], Mat(-v / degree))));
+    Z.push_back(M.exp(R[i], paper::from_frame(M, R[i], Mat(-v * hl / degree))));
   }
   return Z;
 }
@@ -785,11 +794,15 @@ class MsaCeres : public Method {
             "gradient_tolerance", "parameter_tolerance", "num_threads"};
   }
   void check_manifold(const Manifold& M) const override { (void)block_shape(M); }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
     const Manifold& M = *p.manifold;
     const int N = p.N();
+    // Each segment's energy and tie in physical time.
+    const std::vector<double> h = p.nonuniform_steps();
+    const ceres_detail::SegmentSteps steps = h.empty() ? ceres_detail::SegmentSteps(p.dt) : ceres_detail::SegmentSteps(h);
     const std::string disc = p.options.get_string("discretisation", "gauss");
     if (disc != "gauss" && disc != "fd")
       throw InputError("option 'discretisation'", "expected 'gauss' or 'fd', got '" + disc + "'");
@@ -811,7 +824,7 @@ class MsaCeres : public Method {
       try {
         // sa-c1-local's windowed Algorithm 1: sa-c1 to 1e-12, O(N) (issue 6).
         for (int i = 1; i <= N - 1; ++i)
-          Z0.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth));
+          Z0.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth, nullptr, h));
       } catch (const CutLocusError& e) {
         from_sa_c1 = false;
         Z0.clear();
@@ -819,12 +832,12 @@ class MsaCeres : public Method {
                             "); started from the local Catmull-Rom controls");
       }
     }
-    if (!from_sa_c1) Z0 = local_start(M, p.points);
+    if (!from_sa_c1) Z0 = local_start(M, p.points, h);
     Solution start;
-    paper::fill_solution(start, p, p.points, Z0, paper::c1_plus_from_minus(M, p.points, Z0));
+    paper::fill_solution(start, p, p.points, Z0, paper::c1_plus_from_minus(M, p.points, Z0, h));
 
     ceres_detail::SolveReport rep;
-    std::vector<Mat> Z = ceres_detail::optimise_composite(M, p.points, Z0, K, p.dt, mode, settings, &sol.trace, &rep);
+    std::vector<Mat> Z = ceres_detail::optimise_composite(M, p.points, Z0, K, steps, mode, settings, &sol.trace, &rep);
 
     // Statuses: "ok" when Ceres converged and the method returns the better
     // of its optimum and its start (the start only when the optimum's true
@@ -836,7 +849,7 @@ class MsaCeres : public Method {
     bool use_result = rep.usable;
     if (use_result) {
       try {
-        paper::fill_solution(sol, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z));
+        paper::fill_solution(sol, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z, h));
         msa_final = mean_square_acceleration(*sol.curve).value;
         sol.extra["msa_optimised"] = msa_final;
       } catch (const CutLocusError& e) {
@@ -875,7 +888,7 @@ class MsaCeres : public Method {
     }
     sol.notes.push_back("linear solver: " + rep.linear_solver);
 
-    const double E = ceres_detail::composite_discrete_energy(M, p.points, Z, K, p.dt, mode);
+    const double E = ceres_detail::composite_discrete_energy(M, p.points, Z, K, steps, mode);
     if (!std::isfinite(E)) throw MethodError(name() + ": the discrete energy of the returned controls is not finite");
     sol.extra["msa_discrete"] = E;
     ceres_detail::record_start_energy(rep, sol);

@@ -231,6 +231,17 @@ void record_start_energy(const SolveReport& rep, Solution& sol);
 /// The two discretisations of the msa-ceres energy (msa_ceres.cpp).
 enum class MsaDiscretisation { Gauss, FiniteDifference };
 
+/// Segment durations: one knot spacing dt (uniform times; a double converts
+/// to this) or h_0..h_{N-1} (non-uniform times: each segment's energy and
+/// tie in physical time).
+struct SegmentSteps {
+  SegmentSteps(double spacing = 1.0) : dt(spacing) {}  // NOLINT: implicit, uniform
+  explicit SegmentSteps(std::vector<double> steps) : h(std::move(steps)) {}
+  double dt = 1.0;
+  std::vector<double> h;
+  double of(int s) const { return h.empty() ? dt : h[static_cast<std::size_t>(s)]; }
+};
+
 /// Residual of msa-ceres for segment s (0..N-1) of the composite built on
 /// the data R (N+1 points, N >= 3), knot spacing dt: K * tangent_dim
 /// residuals (Gauss) or (K-1) * tangent_dim (finite differences); its
@@ -238,8 +249,8 @@ enum class MsaDiscretisation { Gauss, FiniteDifference };
 /// segment depends on, in order: s = 0: Z_1^-; 1 <= s <= N-2: Z_s^-, Z_{s+1}^-;
 /// s = N-1: Z_{N-1}^-. Each block is a point in the ambient layout above.
 /// Exact Jacobians by ceres::Jet.
-ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K, double dt,
-                                       MsaDiscretisation mode = MsaDiscretisation::Gauss);
+ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>& R, int s, int K,
+                                       const SegmentSteps& steps, MsaDiscretisation mode = MsaDiscretisation::Gauss);
 
 /// Indices (into Zminus, 0-based: Z_j^- is index j-1) of segment s's blocks.
 std::vector<int> segment_blocks(int s, int N);
@@ -252,21 +263,22 @@ ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, do
 /// The msa-ceres discrete energy sum_s |r_s|^2 (double evaluation of the
 /// same functors as make_segment_cost).
 double composite_discrete_energy(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
-                                 int K, double dt, MsaDiscretisation mode = MsaDiscretisation::Gauss);
+                                 int K, const SegmentSteps& steps, MsaDiscretisation mode = MsaDiscretisation::Gauss);
 
 /// The same energy and, if `gradient` is given, its gradient in the tangent
 /// coordinates of Zminus (block after block, tangent_dim each) as Ceres
 /// computes it (autodiff + manifold), for comparison with finite differences.
 double composite_discrete_energy_gradient(const Manifold& M, const std::vector<Mat>& R,
-                                          const std::vector<Mat>& Zminus, int K, double dt, MsaDiscretisation mode,
-                                          Eigen::VectorXd* gradient);
+                                          const std::vector<Mat>& Zminus, int K, const SegmentSteps& steps,
+                                          MsaDiscretisation mode, Eigen::VectorXd* gradient);
 
 /// The core of msa-ceres: minimises the discrete energy over Zminus from
 /// Zstart (Levenberg-Marquardt, solve_least_squares) and returns the
 /// optimised controls (re-projected onto the manifold). No fallback here:
 /// the method compares the result's msa with its start's.
 std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zstart,
-                                    int K, double dt, MsaDiscretisation mode, const SolverSettings& settings,
+                                    int K, const SegmentSteps& steps, MsaDiscretisation mode,
+                                    const SolverSettings& settings,
                                     std::vector<IterationRecord>* trace = nullptr, SolveReport* report = nullptr);
 
 /// The riemannian-cubic discrete energy of a grid g_0..g_M, step h:
