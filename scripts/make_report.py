@@ -671,6 +671,48 @@ def section_ends(res):
     return L
 
 
+def section_times(res):
+    """Irregular times: configs/sweep-times.yaml, each physical-time construction against the same method on unit
+    knots mapped onto the data's times (parametrisation: unit)."""
+    rows = supported(res.tables.get("sweep-times", []))
+    if not rows:
+        return []
+    ref = {(r["cell"], r["manifold"]): float(r["msa"]) for r in rows
+           if r["method"] == "sa-c2-exact" and r["status"] == "ok" and r.get("msa")}
+    studies = []
+    for r in rows:
+        if r["study"] not in studies:
+            studies.append(r["study"])
+    by = defaultdict(list)
+    for r in rows:
+        by[(r["study"], r["manifold"], r["method"])].append(r)
+    body = []
+    for st in studies:
+        for sp in sorted({k[1] for k in by if k[0] == st}):
+            for m in sorted({k[2] for k in by if k[0] == st and k[1] == sp}, key=ps.method_sort_key):
+                rs = by[(st, sp, m)]
+                rel = [float(r["msa"]) / ref[(r["cell"], r["manifold"])] for r in rs
+                       if r["status"] == "ok" and r.get("msa") and ref.get((r["cell"], r["manifold"]))]
+                body.append([st, sp, f"`{m}`", f"{failed(rs)}/{len(rs)}", fmt(med(rs, "c1_defect_max")),
+                             fmt(med(rs, "c2_defect_rel")), fmt(ps.median(rel)) if rel else "-"])
+    L = ["## Irregular times (configs/sweep-times.yaml)", "",
+         "Random walks (sigma 0.3, N = 16 and 32) sampled at jittered times (steps 1 +- a), with gaps (every fifth "
+         "step a) or geometric steps (a^s). Each physical-time construction is compared with the same method built "
+         "on unit knots and mapped segment by segment onto the data's times (`-unit`, option `parametrisation: "
+         "unit`: how uniform-knot interpolators are used on irregular data). Defects and msa are measured in "
+         "physical time; `msa / sa-c2-exact` divides by the physical-time exact C2 curve's msa on the same cell.", "",
+         md_table(["times", "space", "method", "failed", "median c1_defect_max", "median c2_defect_rel",
+                   "median msa / sa-c2-exact"], body), ""]
+    unit = [r for r in rows if r["method"].endswith("-unit") and r["status"] == "ok"]
+    phys = [r for r in rows if r["method"] in ("sa-c1", "sa-c2-exact") and r["status"] == "ok"]
+    if unit and phys:
+        L += [f"In physical time the unit-knot curves are not even C1: their velocity jumps by the step ratio at "
+              f"every knot (median c1_defect_max {fmt(med(unit, 'c1_defect_max'))} against "
+              f"{fmt(med(phys, 'c1_defect_max'))} for the physical-time sa-c1 and sa-c2-exact), and the jumps and "
+              f"the energy grow with the spread of the steps.", ""]
+    return L
+
+
 def section_rerun():
     return ["## How to rerun everything", "",
             "```", "./scripts/run.sh                   # the paper config, Fig. 1, plots and this report, into out/",
@@ -686,7 +728,7 @@ def make_report(results_dir, out_path, tests_dir):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
-    lines += section_beyond(res) + section_ends(res) + section_limits(res, tests)
+    lines += section_beyond(res) + section_ends(res) + section_times(res) + section_limits(res, tests)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
     lines += section_rerun()

@@ -251,7 +251,7 @@ TEST_F(Cli, MethodOptionsArePassedAndUnknownKeysRefused) {
   EXPECT_TRUE(outputs().empty());
   r = interpolate("sa-c1", "--option window=2");
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("sa-c1 (it has no options)"));
+  EXPECT_THAT(r.err, HasSubstr("sa-c1 (it has no options but parametrisation)"));
   r = interpolate("sa-c1-local", "--option window");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("expected KEY=VALUE"));

@@ -428,6 +428,35 @@ TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHav
   EXPECT_THROW(reg.get("sa-c1").solve(bad), MethodError);
 }
 
+TEST(NonUniformMethods, UnitParametrisationJumpsByTheStepRatio) {
+  // Any method, built on unit knots and shown on the data's times: its
+  // velocity at knot j jumps by h_j / h_{j-1} against the physical-time curve's.
+  const int N = 8;
+  const InterpolationProblem p = problem_on("SO(3)", N, 0.4, 38, jittered_times(N, 39));
+  for (const char* method : {"sa-c1", "sa-c2", "shoemake", "squad"}) {
+    InterpolationProblem q = p;
+    q.options = Options(std::map<std::string, std::string>{{kParametrisationKey, "unit"}});
+    const Solution s = MethodRegistry::builtin().get(method).solve(q);
+    EXPECT_EQ(s.curve->t_begin(), p.time(0)) << method;
+    EXPECT_EQ(s.curve->t_end(), p.time(N)) << method;
+    InterpolationProblem u = p;
+    u.times.clear();
+    const Solution base = MethodRegistry::builtin().get(method).solve(u);
+    for (int j = 1; j < N; ++j) {
+      const double t = p.time(j), hl = p.step(j - 1), hr = p.step(j);
+      EXPECT_LE(p.manifold->distance(s.curve->evaluate(t), base.curve->evaluate(j)), 1e-12) << method;
+      const CurveJet l = s.curve->jet(t, Side::Left), r = s.curve->jet(t, Side::Right);
+      const CurveJet bl = base.curve->jet(j, Side::Left), br = base.curve->jet(j, Side::Right);
+      EXPECT_LE((l.velocity * hl - bl.velocity).norm(), 1e-10 * (1.0 + bl.velocity.norm())) << method;
+      EXPECT_LE((r.velocity * hr - br.velocity).norm(), 1e-10 * (1.0 + br.velocity.norm())) << method;
+      EXPECT_LE((r.acceleration * hr * hr - br.acceleration).norm(), 1e-9 * (1.0 + br.acceleration.norm())) << method;
+    }
+  }
+  InterpolationProblem bad = p;
+  bad.options = Options(std::map<std::string, std::string>{{kParametrisationKey, "arc"}});
+  EXPECT_THROW(MethodRegistry::builtin().get("sa-c1").solve(bad), InputError);
+}
+
 // ------------------------------------------------------------------- ends --
 
 /// Jets at t from both sides compared at one representative (Gr: bases).

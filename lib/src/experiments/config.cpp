@@ -250,8 +250,34 @@ GeneratorSpec parse_generator(const CNode& n, const std::string& path, const std
     g.kind = generator_from(*kind, sub(path, "kind"), as_string(*kind, sub(path, "kind")));
     switch (g.kind) {
       case GeneratorKind::RandomWalk:
-        check_keys(n, path, {"kind", "random_start"});
+        check_keys(n, path, {"kind", "random_start", "times"});
         if (const CNode* v = n.find("random_start")) g.random_start = as_bool(*v, sub(path, "random_start"));
+        if (const CNode* t = n.find("times")) {
+          const std::string tp = sub(path, "times");
+          expect_map(*t, tp);
+          check_keys(*t, tp, {"spacing", "amount"});
+          const CNode* sp = t->find("spacing");
+          if (!sp) fail(t->loc, tp, "missing key 'spacing' (uniform, jitter, gaps or geometric)");
+          const std::string k = as_string(*sp, sub(tp, "spacing"));
+          if (k == "uniform") g.spacing = TimeSpacing::Uniform;
+          else if (k == "jitter") g.spacing = TimeSpacing::Jitter;
+          else if (k == "gaps") g.spacing = TimeSpacing::Gaps;
+          else if (k == "geometric") g.spacing = TimeSpacing::Geometric;
+          else fail(sp->loc, sub(tp, "spacing"), "expected uniform, jitter, gaps or geometric, got '" + k + "'");
+          const CNode* a = t->find("amount");
+          if (g.spacing != TimeSpacing::Uniform && !a) fail(t->loc, tp, "missing key 'amount'");
+          if (a) {
+            g.spacing_amount = as_double(*a, sub(tp, "amount"));
+            const double x = g.spacing_amount;
+            const bool ok = g.spacing == TimeSpacing::Jitter ? (x >= 0.0 && x < 1.0)
+                            : g.spacing == TimeSpacing::Gaps ? (x >= 1.0 && std::isfinite(x))
+                            : g.spacing == TimeSpacing::Geometric ? (x > 0.0 && std::isfinite(x))
+                                                                  : true;
+            if (!ok)
+              fail(a->loc, sub(tp, "amount"),
+                   "out of range (jitter: 0 <= a < 1; gaps: a >= 1; geometric: a > 0)");
+          }
+        }
         break;
       case GeneratorKind::Smooth:
         check_keys(n, path, {"kind", "speed", "bend", "span"});

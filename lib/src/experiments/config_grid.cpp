@@ -31,7 +31,14 @@ Json generator_json(const GeneratorSpec& g) {
   Json j = Json::object();
   j["kind"] = to_string(g.kind);
   switch (g.kind) {
-    case GeneratorKind::RandomWalk: j["random_start"] = g.random_start; break;
+    case GeneratorKind::RandomWalk:
+      j["random_start"] = g.random_start;
+      // Only when given: the ids and hashes of every existing config stay.
+      if (g.spacing != TimeSpacing::Uniform) {
+        static const char* names[] = {"uniform", "jitter", "gaps", "geometric"};
+        j["times"] = {{"spacing", names[static_cast<int>(g.spacing)]}, {"amount", g.spacing_amount}};
+      }
+      break;
     case GeneratorKind::Smooth:
       j["speed"] = g.speed;
       j["bend"] = g.bend;

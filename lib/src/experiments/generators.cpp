@@ -26,6 +26,23 @@ Mat random_base_tangent(const Manifold& M, Rng& rng, double norm) {
 
 }  // namespace
 
+std::vector<double> spaced_times(TimeSpacing kind, double amount, int N, std::uint64_t seed) {
+  require(N >= 1, "times need N >= 1");
+  Rng rng(seed ^ 0x7469'6d65'7300'0000ULL);  // "times": a stream of its own
+  std::vector<double> t{0.0};
+  for (int s = 0; s < N; ++s) {
+    double h = 1.0;
+    switch (kind) {
+      case TimeSpacing::Uniform: break;
+      case TimeSpacing::Jitter: h = 1.0 + amount * (2.0 * rng.uniform() - 1.0); break;
+      case TimeSpacing::Gaps: h = s % 5 == 4 ? amount : 1.0; break;
+      case TimeSpacing::Geometric: h = std::pow(amount, s); break;
+    }
+    t.push_back(t.back() + h);
+  }
+  return t;
+}
+
 GeneratedData generate_random_walk(const Manifold& M, int N, double sigma, std::uint64_t seed, bool random_start) {
   require(N >= 1, "random-walk needs N >= 1");
   require(std::isfinite(sigma) && sigma >= 0.0, "random-walk needs a finite sigma >= 0");

@@ -57,7 +57,11 @@ ManifoldPtr manifold_of(const SweepConfig&, const Cell& cell) { return make_mani
 GeneratedData generate(const SweepConfig& config, const Cell& cell, const Manifold& M) {
   const GeneratorSpec& g = config.studies[static_cast<std::size_t>(cell.study)].generator;
   switch (g.kind) {
-    case GeneratorKind::RandomWalk: return generate_random_walk(M, cell.N, *cell.sigma, *cell.seed, g.random_start);
+    case GeneratorKind::RandomWalk: {
+      GeneratedData d = generate_random_walk(M, cell.N, *cell.sigma, *cell.seed, g.random_start);
+      if (g.spacing != TimeSpacing::Uniform) d.times = spaced_times(g.spacing, g.spacing_amount, cell.N, *cell.seed);
+      return d;
+    }
     case GeneratorKind::Smooth: return generate_smooth(M, cell.N, *cell.h, *cell.seed, g.speed, g.bend);
     case GeneratorKind::PaperFig1: return generate_paper_fig1();
     case GeneratorKind::File: {

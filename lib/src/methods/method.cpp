@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/curves/reparametrised.hpp"
 
 namespace riembez {
 
@@ -76,11 +77,11 @@ std::string Options::get_string(const std::string& key, const std::string& fallb
 
 std::string unknown_option_problem(const Method& method, const std::string& key) {
   const std::vector<std::string> keys = method.option_keys();
-  if (std::find(keys.begin(), keys.end(), key) != keys.end()) return {};
+  if (key == kParametrisationKey || std::find(keys.begin(), keys.end(), key) != keys.end()) return {};
   std::string known;
   for (const std::string& k : keys) known += (known.empty() ? "" : ", ") + k;
   return "unknown option '" + key + "' of " + method.name() +
-         (keys.empty() ? " (it has no options)" : " (known: " + known + ")");
+         (keys.empty() ? " (it has no options but parametrisation)" : " (known: " + known + ", parametrisation)");
 }
 
 void check_option_keys(const Method& method, const Options& options) {
@@ -213,6 +214,24 @@ std::vector<double> InterpolationProblem::nonuniform_steps() const {
 }
 
 Solution Method::solve(const InterpolationProblem& problem) const {
+  const std::string param = problem.options.get_string(kParametrisationKey, "physical");
+  if (param != "physical" && param != "unit")
+    throw InputError("option '" + std::string(kParametrisationKey) + "'", "expected physical or unit, got '" + param + "'");
+  if (param == "unit" && !problem.uniform_times()) {
+    // Built on unit knots, shown on the data's times (UnitKnotCurve).
+    InterpolationProblem unit = problem;
+    unit.times.clear();
+    unit.t0 = 0.0;
+    unit.dt = 1.0;
+    std::map<std::string, std::string> rest = problem.options.values();
+    rest.erase(kParametrisationKey);
+    unit.options = Options(rest);
+    Solution s = solve(unit);
+    s.curve = std::make_shared<UnitKnotCurve>(s.curve, problem.times);
+    s.notes.push_back("parametrisation unit: each segment built on a unit interval and mapped affinely onto its "
+                      "[t_i, t_{i+1}] (velocities jump by h_i / h_{i-1} at the knots)");
+    return s;
+  }
   validate_problem(*this, problem);
   const auto start = std::chrono::steady_clock::now();
   Solution s = build(problem);

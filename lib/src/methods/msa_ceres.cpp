@@ -867,6 +867,15 @@ class MsaCeres : public Method {
       sol.status = "not_converged";
       sol.notes.push_back("Ceres failed: " + rep.message + "; returned the start");
     }
+    if (use_result) {
+      if (const int j = paper::wrapped_tie(M, p.points, Z, h); j >= 0) {
+        use_result = false;
+        sol.status = "not_converged";
+        sol.notes.push_back("the optimised controls put Z_" + std::to_string(j) +
+                            "^+ past the cut locus of R_" + std::to_string(j) +
+                            " (the C1 tie wraps: the curve would not be C1): returned the start");
+      }
+    }
     if (use_result && !(msa_final <= msa_start)) {
       use_result = false;
       std::ostringstream os;
@@ -881,6 +890,11 @@ class MsaCeres : public Method {
       sol.curve = start.curve;
       sol.control_points = start.control_points;
       msa_final = msa_start;
+      if (const int j = paper::wrapped_tie(M, p.points, Z, h); j >= 0) {
+        sol.status = "not_converged";
+        sol.notes.push_back("the start's Z_" + std::to_string(j) + "^+ is past the cut locus of R_" +
+                            std::to_string(j) + " too: the returned curve is not C1 there");
+      }
     }
     if (!rep.converged && rep.usable) {
       sol.status = "not_converged";

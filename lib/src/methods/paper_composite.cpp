@@ -38,6 +38,27 @@ std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R
   return Zplus;
 }
 
+int wrapped_tie(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                const std::vector<double>& steps) {
+  const int N = static_cast<int>(R.size()) - 1;
+  for (int j = 1; j <= N - 1; ++j) {
+    const double c = std::abs(c1_tie_coefficient(j, N, steps));
+    const Mat& Rj = R[static_cast<std::size_t>(j)];
+    try {
+      if (!(c * M.injectivity_fraction(Rj, M.log(Rj, Zminus[static_cast<std::size_t>(j) - 1])) < 1.0)) return j;
+    } catch (const CutLocusError&) {
+      return j;  // Z_j^- itself on the cut locus of R_j
+    }
+  }
+  return -1;
+}
+
+std::string wrapped_tie_note(int j) {
+  if (j < 0) return {};
+  return "the C1 tie at knot " + std::to_string(j) + " puts Z_" + std::to_string(j) + "^+ past the cut locus of R_" +
+         std::to_string(j) + ": the exponential wraps and the curve is not C1 there";
+}
+
 std::vector<std::vector<Mat>> composite_segments(const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
                                                  const std::vector<Mat>& Zplus) {
   const int N = static_cast<int>(R.size()) - 1;

@@ -59,7 +59,9 @@ class SaC1 : public Method {
       for (int i = 1; i <= N - 1; ++i) Zminus.push_back(paper::algorithm1_control(M, p.points, i, &far, steps));
     }
     std::vector<Mat> Zplus = paper::c1_plus_from_minus(M, p.points, Zminus, steps);
+    const std::string wrapped = paper::wrapped_tie_note(paper::wrapped_tie(M, p.points, Zminus, steps));
     Solution s;
+    if (!wrapped.empty()) s.notes.push_back(wrapped);
     paper::fill_solution(s, p, p.points, std::move(Zminus), std::move(Zplus));
     // The curve is still returned and measured: the broken hypothesis is
     // what the row shows, next to what it did to the metrics.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/methods/method.hpp"
 #include "riembez/metrics/metrics.hpp"
@@ -33,6 +34,10 @@ std::string to_string(GeneratorKind kind);
 struct GeneratorSpec {
   GeneratorKind kind = GeneratorKind::RandomWalk;
   bool random_start = false;   ///< random-walk: R_0 Haar-random instead of I
+  /// random-walk: `times: {spacing: uniform | jitter | gaps | geometric,
+  /// amount: a}` (spaced_times); uniform (knots 0, 1, ..., N) by default.
+  TimeSpacing spacing = TimeSpacing::Uniform;
+  double spacing_amount = 0.0;
   double speed = 1.0;          ///< smooth: |A|_F
   double bend = 1.0;           ///< smooth: |B|_F
   /// smooth: the sampled interval [0, span]; then N = span / h is derived

@@ -22,6 +22,19 @@ struct GeneratedData {
   TruthCurve truth;  ///< empty unless the data are samples of a known curve
 };
 
+/// Irregular sampling times for generated data (the times of the sweep's
+/// data; the points are generated as before): t_0 = 0 and steps
+///  - Uniform: 1 each;
+///  - Jitter(a), 0 <= a < 1: 1 + a (2u - 1), u uniform in [0, 1): ratios up
+///    to (1 + a) / (1 - a);
+///  - Gaps(a), a >= 1: every fifth step (s = 4, 9, ...) a, the others 1
+///    (dropped frames);
+///  - Geometric(a), a > 0: a^s (a spread of a^(N-1) end to end).
+/// Seeded by the cell's seed through its own stream (the points do not
+/// change with the spacing).
+enum class TimeSpacing { Uniform, Jitter, Gaps, Geometric };
+std::vector<double> spaced_times(TimeSpacing kind, double amount, int N, std::uint64_t seed);
+
 /// R_0 = I (or a Haar-random point), R_{k+1} = Exp_{R_k}(sigma U_k), U_k a
 /// random unit tangent vector (|U_k|_F = 1, uniform direction): consecutive
 /// points exactly sigma apart. Knots t_k = k.

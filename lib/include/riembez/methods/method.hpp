@@ -188,6 +188,13 @@ class Method {
   virtual Solution build(const InterpolationProblem& problem) const = 0;
 };
 
+/// The option every method takes: `physical` (default: the method's own
+/// construction on the data's times, refused by methods without a
+/// non-uniform form when the times are not uniform) or `unit` (on
+/// non-uniform times: the method built on unit knots, each segment mapped
+/// affinely onto [t_i, t_{i+1}], UnitKnotCurve; any method).
+inline constexpr const char* kParametrisationKey = "parametrisation";
+
 /// Empty if `key` is one of method.option_keys(), else the problem
 /// ("unknown option 'K' of METHOD (known: a, b)"; "(it has no options)").
 std::string unknown_option_problem(const Method& method, const std::string& key);

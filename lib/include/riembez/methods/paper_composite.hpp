@@ -33,6 +33,15 @@ Mat c1_plus(const Manifold& M, const Mat& Rj, const Mat& Zminus_j, int j, int N,
 std::vector<Mat> c1_plus_from_minus(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
                                     const std::vector<double>& steps = {});
 
+/// The first knot j whose tied control point Z_j^+ = Exp_{R_j}(c_j Log_{R_j} Z_j^-)
+/// reaches the cut locus of R_j (-1: none). Past it the exponential wraps:
+/// the segment leaves along another geodesic and the curve is not C1 there.
+/// Long steps next to short ones (ties scaled by the step ratio) cause it.
+int wrapped_tie(const Manifold& M, const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
+                const std::vector<double>& steps = {});
+/// "" or the note a method records for wrapped_tie's knot j.
+std::string wrapped_tie_note(int j);
+
 /// The segments of the composite curve. R may differ from the data (moved
 /// end point).
 std::vector<std::vector<Mat>> composite_segments(const std::vector<Mat>& R, const std::vector<Mat>& Zminus,
