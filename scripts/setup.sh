@@ -9,6 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   python3-matplotlib python3-numpy python3-scipy
+  pybind11-dev python3-pybind11 python3-dev
 )
 
 missing=()
