@@ -82,24 +82,10 @@ Command add_methods(CLI::App& app) {
     const riembez::MethodRegistry& registry = riembez::MethodRegistry::builtin();
     std::size_t width = 0;
     for (const std::string& name : registry.names()) width = std::max(width, name.size());
-    const auto probes = riembez::manifold_probe_specs();
     for (const std::string& name : registry.names()) {
       const riembez::Method& method = registry.get(name);
-      // A family is listed by its form when the method claims every probed
-      // size (check_manifold), else by the sizes it claims.
       std::string spaces;
-      for (const auto& [form, specs] : probes) {
-        std::vector<std::string> claimed;
-        for (const std::string& spec : specs) {
-          try {
-            method.check_manifold(*riembez::make_manifold(spec));
-            claimed.push_back(spec);
-          } catch (const riembez::MethodError&) {
-          }
-        }
-        if (claimed.size() == specs.size()) claimed = {form};
-        for (const std::string& c : claimed) spaces += (spaces.empty() ? "" : ", ") + c;
-      }
+      for (const std::string& c : riembez::supported_spaces(method)) spaces += (spaces.empty() ? "" : ", ") + c;
       std::cout << std::left << std::setw(static_cast<int>(width + 2)) << name << method.description()
                 << " [spaces: " << (spaces.empty() ? "none" : spaces) << "]"
                 << (method.nonuniform_times() ? " [times: any increasing]" : " [times: uniform]") << "\n";

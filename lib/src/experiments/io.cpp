@@ -414,21 +414,16 @@ class DataParser {
       if (options_.t0 || options_.dt)
         throw InputError(at_line(source, data.lines.front()),
                          "the file has a time column, so --t0/--dt must not be given (two sources for the times)");
-      data.t0 = data.times.front();
       const double span = data.times.back() - data.times.front();
       if (!std::isfinite(span))
         throw InputError(at_line(source, data.lines.back()),
                          "the times span from " + fmt_time(data.times.front()) + " (line " +
                              std::to_string(data.lines.front()) + ") to " + fmt_time(data.times.back()) +
                              ", which overflows a double (t_last - t_first is not finite)");
-      data.dt = N > 0 ? span / N : 1.0;
-      double tmax = 0.0;
-      for (double t : data.times) tmax = std::max(tmax, std::abs(t));
-      const double tol = kUniformTimeRelTol * data.dt + 8.0 * std::numeric_limits<double>::epsilon() * tmax;
-      for (int i = 1; i < N && data.uniform_times; ++i) {
-        const double off = data.times[static_cast<std::size_t>(i)] - (data.t0 + data.dt * i);
-        if (!(std::abs(off) <= tol)) data.uniform_times = false;
-      }
+      const TimeGrid grid = time_grid(data.times);
+      data.t0 = grid.t0;
+      data.dt = grid.dt;
+      data.uniform_times = grid.uniform;
       if (!data.uniform_times) check_steps(data);
     } else {
       data.t0 = options_.t0.value_or(0.0);
@@ -701,6 +696,22 @@ DataSet parse_data_csv(const std::string& text, const std::string& source, const
   lines.feed(text);
   lines.finish();
   return parser.finish();
+}
+
+TimeGrid time_grid(const std::vector<double>& times) {
+  TimeGrid g;
+  if (times.empty()) return g;
+  const int N = static_cast<int>(times.size()) - 1;
+  g.t0 = times.front();
+  g.dt = N > 0 ? (times.back() - times.front()) / N : 1.0;
+  double tmax = 0.0;
+  for (double t : times) tmax = std::max(tmax, std::abs(t));
+  const double tol = kUniformTimeRelTol * g.dt + 8.0 * std::numeric_limits<double>::epsilon() * tmax;
+  for (int i = 1; i < N && g.uniform; ++i) {
+    const double off = times[static_cast<std::size_t>(i)] - (g.t0 + g.dt * i);
+    if (!(std::abs(off) <= tol)) g.uniform = false;
+  }
+  return g;
 }
 
 void check_data_for_method(const DataSet& data, const Method& method) {

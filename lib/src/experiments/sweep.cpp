@@ -640,7 +640,7 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
   return report;
 }
 
-int run_sweep_command(const SweepArgs& a) {
+SweepReport run_sweep_from_args(const SweepArgs& a) {
   SweepConfig config = load_config(a.config);
   if (a.smoke) config = smoke_variant(config);
   RunOptions o;
@@ -656,7 +656,11 @@ int run_sweep_command(const SweepArgs& a) {
   if (a.out.empty() && !a.smoke) check_output_path(config);
   check_cell_count(config, o.cell_cap);  // before a --smoke temp folder is made
   o.out_dir = !a.out.empty() ? a.out : a.smoke ? make_temp_dir(config.name) : config.default_output();
-  const SweepReport r = run_sweep(config, o);
+  return run_sweep(config, o);
+}
+
+int run_sweep_command(const SweepArgs& a) {
+  const SweepReport r = run_sweep_from_args(a);
   if (!a.quiet)
     std::cerr << "[run] wrote " << join_path(r.out_dir, "table.csv") << " (" << r.rows << " rows, " << r.rows_failed
               << " failed: status not ok or unsupported) in " << duration_text(r.wall_s) << "\n";

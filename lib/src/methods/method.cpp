@@ -159,6 +159,23 @@ Solution Method::solve(const InterpolationProblem& problem) const {
   return s;
 }
 
+std::vector<std::string> supported_spaces(const Method& method) {
+  std::vector<std::string> spaces;
+  for (const auto& [form, specs] : manifold_probe_specs()) {
+    std::vector<std::string> claimed;
+    for (const std::string& spec : specs) {
+      try {
+        method.check_manifold(*make_manifold(spec));
+        claimed.push_back(spec);
+      } catch (const MethodError&) {
+      }
+    }
+    if (claimed.size() == specs.size()) claimed = {form};
+    spaces.insert(spaces.end(), claimed.begin(), claimed.end());
+  }
+  return spaces;
+}
+
 void MethodRegistry::add(std::unique_ptr<Method> method) {
   if (contains(method->name())) throw Error("method registered twice: " + method->name());
   methods_.push_back(std::move(method));

@@ -148,6 +148,19 @@ struct DataSet {
   int N() const { return static_cast<int>(points.size()) - 1; }
 };
 
+/// The reader's rule for the times of a time column, t_0 < ... < t_N: t0 =
+/// t_0, dt = (t_N - t_0) / N (1 for a single time), and uniform when every
+/// |t_i - (t0 + i dt)| is at most kUniformTimeRelTol dt + 8 eps max_i |t_i|.
+/// Uniform times are then the knots t0 + i dt (every method accepts them);
+/// other times are kept one by one. The Python bindings apply the same rule
+/// to a times array, so that both front ends build the same problem.
+struct TimeGrid {
+  double t0 = 0.0;
+  double dt = 1.0;
+  bool uniform = true;
+};
+TimeGrid time_grid(const std::vector<double>& times);
+
 /// Reads and validates a data CSV (rules above); "-" is standard input.
 /// Throws InputError.
 DataSet read_data_csv(const std::string& path, const DataReadOptions& options = {});

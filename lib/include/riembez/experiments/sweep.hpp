@@ -57,8 +57,16 @@ struct SweepArgs {
   double max_cells = kDefaultMaxCells;  ///< refuse a grid of more cells (before expanding it)
 };
 
-/// Runs the sweep; returns the exit code (0: the sweep finished, even if some
-/// methods failed on some cells -- those rows say why). Throws InputError for
+struct SweepReport;
+
+/// Runs the sweep as `riembez run` does (the config, --smoke, --shard,
+/// --out and its default, the checks before any folder is made) and
+/// returns its report (out_dir: where it wrote). Throws as run_sweep_command.
+SweepReport run_sweep_from_args(const SweepArgs& args);
+
+/// Runs the sweep and prints its one-line summary (unless quiet); returns
+/// the exit code (0: the sweep finished, even if some methods failed on
+/// some cells -- those rows say why). Throws InputError for
 /// bad input (the CLI maps it to 2) and other exceptions for internal failures.
 int run_sweep_command(const SweepArgs& args);
 

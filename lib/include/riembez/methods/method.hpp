@@ -178,6 +178,12 @@ void check_option_keys(const Method& method, const Options& options);
 /// values on a method that has a non-uniform form.
 void validate_problem(const Method& method, const InterpolationProblem& problem);
 
+/// The spaces `method` runs on, as `riembez methods` lists them: for each
+/// form of manifold_probe_specs(), the form itself ("S^d") when
+/// check_manifold accepts every probed size, else the sizes it accepts
+/// ("SO(3)"), in the probes' order.
+std::vector<std::string> supported_spaces(const Method& method);
+
 class MethodRegistry {
  public:
   /// The registry with every built-in method.
