@@ -9,6 +9,31 @@ option(RIEMBEZ_BUILD_BENCHMARKS "Build Google Benchmark binaries" OFF)
 option(RIEMBEZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RIEMBEZ_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; implies the sanitizers)" OFF)
 
+# The Python bindings (python/, `import riembez`): on by default when
+# pybind11 (Debian's pybind11-dev) and the interpreter's headers are found.
+# Python is looked up first so that pybind11 uses this interpreter
+# (-DPython3_EXECUTABLE=/usr/bin/python3, as scripts/build.sh passes).
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_Development.Module_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(pybind11_FOUND AND (RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ))
+  # An instrumented module cannot be imported by a plain python3 (the ASan
+  # runtime must be loaded first), so the sanitizer builds leave it out.
+  set(RIEMBEZ_PYTHON_DEFAULT OFF)
+  message(STATUS "riembez: RIEMBEZ_PYTHON defaults to OFF in a sanitizer or fuzz build")
+elseif(pybind11_FOUND)
+  set(RIEMBEZ_PYTHON_DEFAULT ON)
+else()
+  set(RIEMBEZ_PYTHON_DEFAULT OFF)
+  message(STATUS "riembez: pybind11 or the Python headers not found: RIEMBEZ_PYTHON defaults to OFF "
+                 "(scripts/setup.sh installs pybind11-dev, python3-pybind11 and python3-dev)")
+endif()
+option(RIEMBEZ_PYTHON "Build the Python module (python/, needs pybind11)" ${RIEMBEZ_PYTHON_DEFAULT})
+if(RIEMBEZ_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "RIEMBEZ_PYTHON is ON but pybind11 (CONFIG) or the Python headers were not found")
+endif()
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -73,6 +98,18 @@ set_target_properties(riembez PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
+if(RIEMBEZ_PYTHON AND NOT BUILD_SHARED_LIBS)
+  # The Python module is a shared object that links this static library, so
+  # its objects must be position-independent. One build of the library
+  # serves the CLI, the tests and the module (a second, PIC-only copy would
+  # double the ~10 min compile). -fno-semantic-interposition keeps the code
+  # as the non-PIC build had it: calls between the library's own functions
+  # may be inlined, since nothing interposes riembez's symbols.
+  set_target_properties(riembez PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(riembez PRIVATE -fno-semantic-interposition)
+  endif()
+endif()
 target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
 # The batch SO(3) kernels (lib/src/geometry/so3_kernels*.cpp): polynomial
 # arithmetic only (-fno-math-errno lets sqrt vectorise); on x86-64 a second
@@ -107,6 +144,11 @@ endif()
 if(RIEMBEZ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# After tests/: python/ adds its unittest suites to ctest when tests are on.
+if(RIEMBEZ_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(RIEMBEZ_FUZZ)
