@@ -71,6 +71,49 @@ class Evaluation(unittest.TestCase):
         self.assertEqual(curve.angular_rate([1.0, 2.0]).shape, (2, 3))
 
 
+class OutArrays(unittest.TestCase):
+    def setUp(self):
+        self.curve = riembez.interpolate(random_walk("SO(3)", 5, 0.5, 11))
+        self.t = np.linspace(0, 5, 23)
+
+    def test_out_is_written_and_returned(self):
+        x = np.empty((23, 3, 3))
+        self.assertIs(self.curve(self.t, out=x), x)
+        self.assertTrue(np.array_equal(x, self.curve(self.t)))
+        bufs = (np.empty((23, 3, 3)), np.empty((23, 3, 3)), np.empty((23, 3, 3)))
+        got = self.curve(self.t, order=2, out=bufs)
+        self.assertTrue(all(a is b for a, b in zip(got, bufs)))
+        for a, b in zip(bufs, self.curve(self.t, order=2)):
+            self.assertTrue(np.array_equal(a, b))
+        scalar = np.empty((3, 3))
+        self.assertIs(self.curve(2.5, out=scalar), scalar)
+
+    def test_unusable_out_arrays_are_refused(self):
+        c, t = self.curve, self.t
+        with self.assertRaisesRegex(ValueError, r"out: expected shape \(23, 3, 3\), got \(23, 9\)"):
+            c(t, out=np.empty((23, 9)))
+        with self.assertRaisesRegex(ValueError, "float64"):
+            c(t, out=np.empty((23, 3, 3), dtype=np.float32))
+        with self.assertRaisesRegex(ValueError, "C-contiguous"):
+            c(t, out=np.empty((23, 3, 3)).transpose(0, 2, 1))
+        read_only = np.empty((23, 3, 3))
+        read_only.flags.writeable = False
+        with self.assertRaisesRegex(ValueError, "writeable"):
+            c(t, out=read_only)
+        with self.assertRaisesRegex(ValueError, "a tuple of 2 arrays for order 1"):
+            c(t, order=1, out=np.empty((23, 3, 3)))
+        same = np.empty((23, 3, 3))
+        with self.assertRaisesRegex(ValueError, "must not overlap"):
+            c(t, order=1, out=(same, same))
+
+
+class Options(unittest.TestCase):
+    def test_values_become_the_text_the_library_parses(self):
+        text = riembez._option_text
+        self.assertEqual([text("k", v) for v in (True, False, np.bool_(True), 3, np.int64(4), 1e-10, 0.1, "x")],
+                         ["true", "false", "true", "3", "4", "1e-10", "0.1", "x"])
+
+
 class Extrapolation(unittest.TestCase):
     def setUp(self):
         self.M = riembez.Manifold("S^2")
