@@ -31,6 +31,9 @@ CASES = [
     ("msa-ceres", "SO(3)", 4, 0.5, 11, False),
     ("sa-c2-exact", "SO(4)", 3, 0.5, 12, False),
     ("sa-c1", "SO(3)", 6, 0.5, 13, True),
+    ("sa-c2-printed", "SO(3)", 4, 0.5, 14, False),
+    ("sa-c2-shoot", "SO(3)", 4, 0.4, 15, False),
+    ("riemannian-cubic", "S^2", 4, 0.5, 16, False),
 ]
 
 TIMINGS = {"construct_s", "eval_ns"}
@@ -48,6 +51,9 @@ def max_diff(a, b):
 
 
 class CurvesEqualTheCli(unittest.TestCase):
+    def test_the_cases_cover_every_method(self):
+        self.assertEqual({c[0] for c in CASES}, set(riembez.methods()))
+
     def run_case(self, method, spec, N, sigma, seed, nonuniform):
         points = random_walk(spec or "SO(3)", N, sigma, seed)
         times = nonuniform_times(N, seed, t0=0.25) if nonuniform else None
