@@ -11,16 +11,23 @@
 # scaling.png,scaling.jsonl} (the fitted exponents and sa-c2-exact's S^2 /
 # SO(3) ratio), copied into the README between its scaling markers. It takes
 # about 25 minutes (the Ceres methods on SPD(3) and Gr(4,2) at 10^4 most).
-# RIEMBEZ_BENCH_PARTS=so3 or =scaling runs one of the two parts (default
-# both); RIEMBEZ_BENCH_SCALING_ARGS passes flags to bench_scaling (e.g.
-# "--N 100,1000 --methods sa-c2-exact").
+# Python bindings: scripts/bench_python.py times curve(t) against the C++
+# batch it calls (one call on a small curve, and 1e5 times), in one process,
+# and writes results/bench/{python.json,python.md}, copied into the README
+# between its python-bench markers (under a minute).
+# RIEMBEZ_BENCH_PARTS=so3, =scaling or =python runs some of the parts
+# (default all three: "so3 scaling python"); RIEMBEZ_BENCH_SCALING_ARGS
+# passes flags to bench_scaling (e.g. "--N 100,1000 --methods sa-c2-exact").
 #   scripts/bench.sh [extra Google Benchmark flags, e.g. --benchmark_filter=Evaluate]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-parts="${RIEMBEZ_BENCH_PARTS:-so3 scaling}"
+parts="${RIEMBEZ_BENCH_PARTS:-so3 scaling python}"
 "$here/scripts/setup.sh"
-RIEMBEZ_TARGETS="bench_riembez bench_memory bench_scaling" "$here/scripts/build.sh" -DRIEMBEZ_BUILD_BENCHMARKS=ON
-bin="${RIEMBEZ_BUILD_DIR:-$here/build}/bin/bench_riembez"
+targets="bench_riembez bench_memory bench_scaling"
+if [[ " $parts " == *" python "* ]]; then targets="$targets _riembez"; fi
+RIEMBEZ_TARGETS="$targets" "$here/scripts/build.sh" -DRIEMBEZ_BUILD_BENCHMARKS=ON
+build="${RIEMBEZ_BUILD_DIR:-$here/build}"
+bin="$build/bin/bench_riembez"
 out="$here/results/bench"
 mkdir -p "$out"
 tmp="$(mktemp -d)"
@@ -40,6 +47,12 @@ if a is not None and b in text:
     open(readme, "w").write(text)
 PY
 }
+if [[ " $parts " == *" python "* ]]; then
+  PYTHONPATH="$build/python" /usr/bin/python3 "$here/scripts/bench_python.py" --json "$tmp/python.json" \
+    --md "$tmp/python.md"
+  mv "$tmp/python.json" "$tmp/python.md" "$out/"
+  readme_insert "$out/python.md" python-bench
+fi
 if [[ " $parts " == *" scaling "* ]]; then
   # shellcheck disable=SC2086
   "${RIEMBEZ_BUILD_DIR:-$here/build}/bin/bench_scaling" ${RIEMBEZ_BENCH_SCALING_ARGS:-} > "$tmp/scaling.jsonl"
