@@ -61,8 +61,8 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 
 // ------------------------------------------------------------ exceptions --
 
-/// The Python exception types (owned by the module; kept alive for the
-/// interpreter's lifetime, so plain handles are enough here).
+/// The Python exception types. Module init keeps one reference to each that
+/// is never dropped, so plain handles stay valid as long as the interpreter.
 py::handle g_cut_locus_error;
 py::handle g_out_of_range_error;
 
@@ -804,8 +804,6 @@ PYBIND11_MODULE(_riembez, m) {
         return out;
       },
       "Every method: {name: {description, spaces, nonuniform_times, min_N, options}}, as `riembez methods`");
-
-  m.def("manifold_spec_forms", &riembez::manifold_spec_forms);
 
   m.def(
       "_run_config",
