@@ -380,13 +380,25 @@ std::vector<Mat> points_from_numpy(const py::array& any, const riembez::Manifold
 }
 
 PyCurve interpolate(const py::array& points, const py::object& manifold, const py::object& times, double t0, double dt,
-                    const std::string& method_name, const std::map<std::string, std::string>& options) {
+                    const std::string& method_name, const std::map<std::string, std::string>& options,
+                    const std::string& ends, const std::vector<double>& end_velocities) {
   const riembez::Method& method = riembez::MethodRegistry::builtin().get(method_name);
   riembez::InterpolationProblem problem;
   problem.options = riembez::Options(options);
   riembez::check_option_keys(method, problem.options);
   problem.manifold = resolve_manifold(manifold, points);
   problem.points = points_from_numpy(points, *problem.manifold);
+  problem.ends.kind = riembez::parse_end_kind(ends, "ends");
+  if (!end_velocities.empty()) {
+    // The 2D numbers of --end-velocities: the start velocity, then the end's, each row-major.
+    if (problem.ends.kind != riembez::EndKind::Clamped)
+      throw riembez::InputError("end_velocities", "needs ends='clamped'");
+    std::string text;
+    for (double v : end_velocities) text += (text.empty() ? "" : ",") + riembez::io::format_double(v);
+    riembez::io::parse_end_velocities(text, *problem.manifold, problem.ends);
+  } else if (problem.ends.kind == riembez::EndKind::Clamped) {
+    throw riembez::InputError("ends", "'clamped' needs end_velocities (the start velocity, then the end's)");
+  }
   problem.t0 = t0;
   problem.dt = dt;
   if (!times.is_none()) {
@@ -793,7 +805,7 @@ PYBIND11_MODULE(_riembez, m) {
       });
 
   m.def("_interpolate", &interpolate, py::arg("points"), py::arg("manifold"), py::arg("times"), py::arg("t0"),
-        py::arg("dt"), py::arg("method"), py::arg("options"));
+        py::arg("dt"), py::arg("method"), py::arg("options"), py::arg("ends"), py::arg("end_velocities"));
 
   m.def(
       "methods",

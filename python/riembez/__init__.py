@@ -50,10 +50,8 @@ __all__ = [
     "__version__",
 ]
 
-# End conditions that exist: each method's own ends, as the paper defines
-# them (None and "paper" are the same). The parameter is in the signature
-# now so that code written against it stays valid when more arrive.
-_ENDS = (None, "paper")
+# End conditions (None: each method's own; the others as the CLI's --ends).
+_ENDS = (None, "paper", "natural", "clamped", "periodic")
 
 
 def _is_scipy_rotation(obj):
@@ -74,8 +72,8 @@ def _option_text(key, value):
     raise TypeError(f"option {key!r}: expected a string, number or bool, got {type(value).__name__}")
 
 
-def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=None, *, t0=None, dt=None,
-                **options):
+def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=None, *, end_velocities=None,
+                t0=None, dt=None, **options):
     """Interpolate the points with a method; returns a riembez.Curve.
 
     points: (N+1, n, n) or (N+1, n, k) matrices, (N+1, D) vectors, or
@@ -88,14 +86,22 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
     method: a name from riembez.methods() (default "sa-c2-exact").
     manifold: a spec ("S^2", "SPD(3)", "Gr(4,2)", ...) or a riembez.Manifold;
         None: SO(n), inferred from square matrices as the CLI does.
-    ends: None or "paper" (each method's own end conditions); no other end
-        conditions exist yet.
+    ends: None (each method's own end conditions), "paper", "natural",
+        "clamped" or "periodic", as the CLI's --ends (a method that cannot
+        honour them raises ValueError; periodic data repeat the first point
+        last).
+    end_velocities: with ends="clamped", (v0, vN): the velocities at t_0 and
+        t_N in the points' shape (or their 2D numbers flat, row-major).
     **options: the method's options (methods()[name]["options"]); values
         may be strings, numbers or bools. An unknown key raises ValueError.
     """
     if ends not in _ENDS:
-        raise ValueError(f"ends={ends!r} is not implemented yet: the end conditions that exist are "
-                         "None and 'paper' (each method's own ends)")
+        raise ValueError(f"ends={ends!r}: expected one of None, 'paper', 'natural', 'clamped', 'periodic'")
+    velocities = []
+    if end_velocities is not None:
+        parts = end_velocities if isinstance(end_velocities, (tuple, list)) and len(end_velocities) == 2 and \
+            np.ndim(end_velocities[0]) > 0 else [end_velocities]
+        velocities = np.concatenate([np.asarray(v, dtype=float).reshape(-1) for v in parts]).tolist()
     if _is_scipy_rotation(points):
         if manifold is not None:
             space = manifold if isinstance(manifold, Manifold) else Manifold(manifold)
@@ -112,7 +118,7 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
     return _riembez._interpolate(np.asarray(points, dtype=float), manifold,
                                  None if times is None else np.asarray(times, dtype=float),
                                  0.0 if t0 is None else float(t0), 1.0 if dt is None else float(dt),
-                                 method, text)
+                                 method, text, "default" if ends is None else ends, velocities)
 
 
 def methods():

@@ -20,9 +20,9 @@ class BadInputIsValueError(unittest.TestCase):
             riembez.interpolate(self.R, method="no-such")
 
     def test_unknown_option_names_the_method_and_its_keys(self):
-        with self.assertRaisesRegex(ValueError, r"unknown option 'windw' of sa-c1-local \(known: window\)"):
+        with self.assertRaisesRegex(ValueError, r"unknown option 'windw' of sa-c1-local \(known: window, parametrisation\)"):
             riembez.interpolate(self.R, method="sa-c1-local", windw=8)
-        with self.assertRaisesRegex(ValueError, r"unknown option 'window' of sa-c1 \(it has no options\)"):
+        with self.assertRaisesRegex(ValueError, r"unknown option 'window' of sa-c1 \(it has no options but parametrisation\)"):
             riembez.interpolate(self.R, method="sa-c1", window=8)
 
     def test_a_malformed_option_value(self):
@@ -43,7 +43,7 @@ class BadInputIsValueError(unittest.TestCase):
         times = np.array([0.0, 1.0, 2.5, 3.0, 4.5, 5.0, 7.0])
         with self.assertRaisesRegex(ValueError, "sa-c2: the times are not uniformly spaced and this method has no "
                                                 "non-uniform form yet \\(methods that take any increasing times: "
-                                                "sa-c1, sa-c1-local, sa-c2-exact, rotation-spline\\)"):
+                                                "sa-c1, sa-c1-local, sa-c2-exact, msa-ceres, rotation-spline\\)"):
             riembez.interpolate(self.R, times=times, method="sa-c2")
         # Uniform to round-off is uniform, as the CLI reads a time column.
         curve = riembez.interpolate(self.R, times=0.1 * np.arange(7) + 3.0, method="sa-c2")
@@ -73,11 +73,17 @@ class BadInputIsValueError(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "needs at least"):
             riembez.interpolate(self.R[:1], method="sa-c1")
 
-    def test_ends_other_than_paper_are_not_implemented_yet(self):
+    def test_end_conditions_are_checked(self):
         riembez.interpolate(self.R, ends="paper")
         riembez.interpolate(self.R, ends=None)
-        with self.assertRaisesRegex(ValueError, "ends='natural' is not implemented yet.*None and 'paper'"):
-            riembez.interpolate(self.R, ends="natural")
+        with self.assertRaisesRegex(ValueError, "ends='loose': expected one of"):
+            riembez.interpolate(self.R, ends="loose")
+        with self.assertRaisesRegex(ValueError, "cannot honour ends 'natural'"):
+            riembez.interpolate(self.R, method="sa-c1", ends="natural")
+        with self.assertRaisesRegex(ValueError, "needs end_velocities"):
+            riembez.interpolate(self.R, ends="clamped")
+        with self.assertRaisesRegex(ValueError, "repeat the first"):
+            riembez.interpolate(self.R, ends="periodic")
 
     def test_an_unsupported_space(self):
         with self.assertRaisesRegex(ValueError, "shoemake"):

@@ -78,6 +78,30 @@ class RotationSplineEqualsScipy(unittest.TestCase):
             riembez.interpolate(r, manifold="S^2")
 
 
+@unittest.skipIf(Rotation is None, "scipy is not importable by " + sys.executable)
+class EndConditionsEqualScipyCubicSpline(unittest.TestCase):
+    """On R^m the C2 curve with natural, clamped and periodic ends is scipy's CubicSpline with that bc_type."""
+
+    def test_natural_clamped_periodic(self):
+        from scipy.interpolate import CubicSpline
+        rng = np.random.default_rng(5)
+        t = np.cumsum(np.concatenate([[0.5], rng.uniform(0.3, 1.4, 10)]))
+        y = np.cumsum(rng.normal(size=(11, 2)), axis=0)
+        ts = np.linspace(t[0], t[-1], 77)
+        v0, vN = rng.normal(size=2), rng.normal(size=2)
+        yp = y.copy()
+        yp[-1] = yp[0]
+        for ends, data, bc, extra in [("natural", y, "natural", {}),
+                                      ("clamped", y, ((1, v0), (1, vN)), {"end_velocities": (v0, vN)}),
+                                      ("periodic", yp, "periodic", {})]:
+            c = riembez.interpolate(data, times=t, manifold="R^2", ends=ends, **extra)
+            s = CubicSpline(t, data, bc_type=bc)
+            values, velocities, accelerations = c(ts, order=2)
+            for ours, ref in [(values, s(ts)), (velocities, s(ts, 1)), (accelerations, s(ts, 2))]:
+                self.assertLess(np.max(np.abs(np.reshape(ours, ref.shape) - ref)), 1e-10 * max(1.0, np.max(np.abs(ref))),
+                                ends)
+
+
 class ScipyIsNotImportedUnlessUsed(unittest.TestCase):
     def test_import_and_interpolate_leave_scipy_unloaded(self):
         import subprocess
