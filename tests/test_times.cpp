@@ -455,6 +455,9 @@ TEST(NonUniformMethods, UnitParametrisationJumpsByTheStepRatio) {
   InterpolationProblem bad = p;
   bad.options = Options(std::map<std::string, std::string>{{kParametrisationKey, "arc"}});
   EXPECT_THROW(MethodRegistry::builtin().get("sa-c1").solve(bad), InputError);
+  bad.options = Options(std::map<std::string, std::string>{{kParametrisationKey, "unit"}});
+  bad.times[3] = bad.times[2];
+  EXPECT_THROW(MethodRegistry::builtin().get("sa-c2").solve(bad), MethodError) << "times are checked before the build";
 }
 
 // ------------------------------------------------------------------- ends --

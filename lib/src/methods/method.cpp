@@ -112,6 +112,24 @@ std::string to_string(EndKind kind) {
 }
 
 namespace {
+/// Non-uniform times: N + 1 finite, strictly increasing values.
+void check_times(const Method& method, const InterpolationProblem& p) {
+  if (p.times.size() != p.points.size()) {
+    std::ostringstream os;
+    os << method.name() << ": " << p.times.size() << " times for " << p.points.size() << " data points";
+    throw MethodError(os.str());
+  }
+  for (std::size_t k = 0; k < p.times.size(); ++k) {
+    if (!std::isfinite(p.times[k]) || (k > 0 && !(p.times[k] > p.times[k - 1]))) {
+      std::ostringstream os;
+      os.precision(17);
+      os << method.name() << ": the times must be finite and strictly increasing: time " << k << " is " << p.times[k];
+      if (k > 0) os << " after " << p.times[k - 1];
+      throw MethodError(os.str());
+    }
+  }
+}
+
 void check_ends(const Method& method, const InterpolationProblem& p) {
   const EndConditions& e = p.ends;
   if (e.kind == EndKind::Default) return;
@@ -164,21 +182,7 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
   if (!std::isfinite(p.t0) || !std::isfinite(p.dt) || !(p.dt > 0.0))
     throw MethodError(method.name() + ": need finite t0 and dt > 0");
   if (!p.uniform_times()) {
-    if (p.times.size() != p.points.size()) {
-      std::ostringstream os;
-      os << method.name() << ": " << p.times.size() << " times for " << p.points.size() << " data points";
-      throw MethodError(os.str());
-    }
-    for (std::size_t k = 0; k < p.times.size(); ++k) {
-      if (!std::isfinite(p.times[k]) || (k > 0 && !(p.times[k] > p.times[k - 1]))) {
-        std::ostringstream os;
-        os.precision(17);
-        os << method.name() << ": the times must be finite and strictly increasing: time " << k << " is "
-           << p.times[k];
-        if (k > 0) os << " after " << p.times[k - 1];
-        throw MethodError(os.str());
-      }
-    }
+    check_times(method, p);
     if (!method.nonuniform_times()) {
       std::string have;
       for (const std::string& name : MethodRegistry::builtin().names())
@@ -219,6 +223,7 @@ Solution Method::solve(const InterpolationProblem& problem) const {
     throw InputError("option '" + std::string(kParametrisationKey) + "'", "expected physical or unit, got '" + param + "'");
   if (param == "unit" && !problem.uniform_times()) {
     // Built on unit knots, shown on the data's times (UnitKnotCurve).
+    check_times(*this, problem);
     InterpolationProblem unit = problem;
     unit.times.clear();
     unit.t0 = 0.0;
