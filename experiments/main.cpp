@@ -199,6 +199,7 @@ int interpolate(const InterpolateArgs& a) {
   summary.method = method.name();
   summary.input = a.input;
   summary.data = &data;
+  summary.ends = problem.ends.kind;
 
   riembez::Solution solution;
   std::string curve_text, jets_text, derivatives_text;

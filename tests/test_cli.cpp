@@ -642,6 +642,7 @@ TEST_F(Cli, EndConditionsAreCheckedBeforeAnyOutput) {
   ASSERT_EQ(ok.code, 0) << ok.err;
   const nlohmann::json j = nlohmann::json::parse(read_file(summary));
   EXPECT_EQ(j["control_points"][0]["label"], "Z0+");
+  EXPECT_EQ(j["ends"], "clamped");
   EXPECT_LT(j["metrics"]["c2_defect_max"].get<double>(), 1e-10);
 }
 

@@ -1017,6 +1017,7 @@ std::string summary_json(const RunSummary& s) {
     j["t0"] = nullptr;
     j["dt"] = nullptr;
   }
+  j["ends"] = to_string(s.ends);
   j["input"] = s.input;
   j["status"] = s.status;
   j["error"] = s.error.empty() ? Json(nullptr) : Json(s.error);

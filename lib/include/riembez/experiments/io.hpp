@@ -253,11 +253,13 @@ struct RunSummary {
   const Solution* solution = nullptr;  ///< null when the method failed
   std::map<std::string, double> metrics;
   int samples = 0;            ///< K of the curve CSV, 0 if none written
+  EndKind ends = EndKind::Default;  ///< the end conditions asked for
 };
 
 /// Pretty-printed JSON (2-space indent, trailing newline) with keys:
 /// version, method, manifold (its name(): "SO(3)", "R^2"), n (SO(n)'s n,
-/// null for other spaces), N, t0, dt, input, status, error
+/// null for other spaces), N, t0, dt (null for non-uniform times),
+/// uniform_times, ends ("default" or the kind asked for), input, status, error
 /// (null when ok), control_points [{label, matrix}], moved_points [{index,
 /// original, moved}], notes, construct_s (null if the method failed),
 /// samples, metrics {name: value}. Matrices are row-major nested lists.
