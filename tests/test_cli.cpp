@@ -615,6 +615,10 @@ TEST_F(Cli, NonUniformTimesAndEvaluationTimesWithAnExtrapolationPolicy) {
   }
   EXPECT_THAT(interpolate("sa-c1", "--manifold 'R^2' --at " + quote(at) + " --samples 5").err,
               HasSubstr("either --at or --samples"));
+  // A method without a non-uniform form runs on unit knots when asked.
+  r = interpolate("sa-c2", "--manifold 'R^2' --option parametrisation=unit");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(read_file(summary), HasSubstr("parametrisation unit"));
 }
 
 TEST_F(Cli, EndConditionsAreCheckedBeforeAnyOutput) {

@@ -1,6 +1,7 @@
 #include "riembez/curves/reparametrised.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "riembez/core/error.hpp"
 
@@ -10,7 +11,8 @@ UnitKnotCurve::UnitKnotCurve(std::shared_ptr<const Curve> base, std::vector<doub
     : base_(std::move(base)), times_(std::move(times)) {
   if (!base_) throw Error("UnitKnotCurve: no curve");
   const double N = static_cast<double>(times_.size()) - 1.0;
-  if (times_.size() < 2 || base_->t_begin() != 0.0 || base_->t_end() != N)
+  // To rounding: a grid curve's end is h M with h = 1 / K, M = N K.
+  if (times_.size() < 2 || std::abs(base_->t_begin()) > 1e-12 * N || std::abs(base_->t_end() - N) > 1e-12 * N)
     throw MethodError("UnitKnotCurve: the curve must live on [0, N] for N + 1 times");
   for (std::size_t i = 1; i < times_.size(); ++i)
     if (!(times_[i] > times_[i - 1])) throw MethodError("UnitKnotCurve: the times must be strictly increasing");

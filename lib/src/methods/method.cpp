@@ -183,7 +183,9 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
     throw MethodError(method.name() + ": need finite t0 and dt > 0");
   if (!p.uniform_times()) {
     check_times(method, p);
-    if (!method.nonuniform_times()) {
+    // parametrisation: unit builds any method on unit knots (Method::solve).
+    const bool unit = p.options.get_string(kParametrisationKey, "physical") == "unit";
+    if (!method.nonuniform_times() && !unit) {
       std::string have;
       for (const std::string& name : MethodRegistry::builtin().names())
         if (MethodRegistry::builtin().get(name).nonuniform_times()) have += (have.empty() ? "" : ", ") + name;
