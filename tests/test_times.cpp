@@ -17,6 +17,7 @@
 #include "riembez/core/random.hpp"
 #include "riembez/curves/bezier.hpp"
 #include "riembez/curves/extrapolation.hpp"
+#include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/method.hpp"
@@ -399,6 +400,27 @@ TEST(NonUniformMethods, MsaCeresOnRmIsTheFlatOptimumAndNeverEndsAboveItsStart) {
     EXPECT_LE(c.extra.at("msa_final"), c.extra.at("msa_start")) << spec;
     EXPECT_LE(knot_jumps(*c.curve).first, 1e-9) << spec << ": C1 in physical time";
   }
+}
+
+TEST(NonUniformMethods, AWrappedTieIsNotedOrRefused) {
+  // Every fifth step 20 times the others (sweep-times' gaps-20, seed 1): the
+  // physical-time tie throws Z_j^+ past the cut locus of R_j on S^2.
+  InterpolationProblem p;
+  p.manifold = make_manifold("S^2");
+  p.points = generate_random_walk(*p.manifold, 16, 0.3, 1).points;
+  p.times = spaced_times(TimeSpacing::Gaps, 20.0, 16, 1);
+  const Solution a = MethodRegistry::builtin().get("sa-c1").solve(p);
+  std::vector<Mat> z;
+  for (std::size_t j = 0; j < a.control_points.size(); j += 2) z.push_back(a.control_points.matrix(j));
+  const int j = paper::wrapped_tie(*p.manifold, p.points, z, p.nonuniform_steps());
+  ASSERT_GE(j, 1) << "the data no longer wrap a tie: this test checks nothing";
+  EXPECT_GT(knot_jumps(*a.curve).first, 0.1) << "the wrapped tie breaks C1";
+  bool noted = false;
+  for (const std::string& n : a.notes) noted = noted || n.find("past the cut locus of R_" + std::to_string(j)) != std::string::npos;
+  EXPECT_TRUE(noted) << "sa-c1 says where its curve is not C1";
+  const Solution m = MethodRegistry::builtin().get("msa-ceres").solve(p);
+  EXPECT_EQ(m.status, "not_converged");
+  EXPECT_EQ(paper::wrapped_tie(*p.manifold, p.points, z, {}), -1) << "the uniform ties do not wrap";
 }
 
 TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHaveIt) {

@@ -1167,10 +1167,10 @@ class SaC2Exact : public Method {
     ExactC2Result r = solve_paper_c2(*p.manifold, p.points, opt);
     const std::string wrapped = paper::wrapped_tie_note(paper::wrapped_tie(*p.manifold, p.points, r.Zminus, opt.steps));
     Solution s;
-    if (!wrapped.empty()) s.notes.push_back(wrapped);
     paper::fill_solution(s, p, p.points, std::move(r.Zminus), std::move(r.Zplus));
     s.status = r.converged ? "ok" : "not_converged";
     s.notes = r.notes;
+    if (!wrapped.empty()) s.notes.push_back(wrapped);
     {
       std::ostringstream os;
       os << "start " << r.start_used << ", " << (opt.solver == C2Solver::Newton ? "Newton" : "fixed point (BMV)")
