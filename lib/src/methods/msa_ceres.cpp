@@ -773,7 +773,7 @@ std::vector<Mat> local_start(const Manifold& M, const std::vector<Mat>& R, const
     const Mat next = paper::data_log(M, R, i, i + 1, "msa-ceres local start");
     const Mat prev = paper::data_log(M, R, i, i - 1, "msa-ceres local start");
     const double hl = steps.empty() ? 1.0 : steps[i - 1], hr = steps.empty() ? 1.0 : steps[i];
-    const Mat v = steps.empty() ? Mat((next - prev) * 0.5) : Mat((hl / hr * next - hr / hl * prev) / (hl + hr));
+    const Mat v = steps.empty() ? Mat((next - prev) * 0.5) : flat::three_point_velocity<Mat>(next, prev, hl, hr);
     const double degree = i == 1 ? 2.0 : 3.0;
     Z.push_back(M.exp(R[i], paper::from_frame(M, R[i], Mat(-v * hl / degree))));
   }

@@ -823,7 +823,7 @@ typename L::Vec three_point_coordinates(const typename L::Vec& to_next, const ty
   const double kL = i == 1 ? 2.0 : 3.0;
   if (steps.empty()) return -(0.5 * (to_next - to_prev)) / kL;
   const double hl = steps[i - 1], hr = steps[i];
-  const typename L::Vec v = (hl / hr * to_next - hr / hl * to_prev) / (hl + hr);
+  const typename L::Vec v = flat::three_point_velocity<typename L::Vec>(to_next, to_prev, hl, hr);
   return -(v * hl) / kL;
 }
 
@@ -1034,9 +1034,6 @@ std::vector<Eigen::VectorXd> cubic_ends_start(const Manifold& M, const std::vect
   const int N = static_cast<int>(R.size()) - 1;
   const std::vector<double>& h = e.scales.steps;
   const auto lg = [&](int i, int k) { return M.to_coordinates(R[static_cast<std::size_t>(i)], M.log(R[i], R[k])); };
-  const auto three_point = [&](const Eigen::VectorXd& next, const Eigen::VectorXd& prev, double hl, double hr) {
-    return Eigen::VectorXd((hl / hr * next - hr / hl * prev) / (hl + hr));
-  };
   std::vector<Eigen::VectorXd> x;
   for (int u = 0; u < e.unknowns(N); ++u) {
     const int j = e.knot_of(u);
@@ -1045,10 +1042,10 @@ std::vector<Eigen::VectorXd> cubic_ends_start(const Manifold& M, const std::vect
     } else if (j == N && e.kind == EndKind::Natural) {
       x.push_back(lg(N, N - 1) / 3.0);  // Log Z_N^- = -h_{N-1} v_N / 3
     } else if (j == N) {  // periodic: R_N = R_0, neighbours R_{N-1} and R_1
-      const Eigen::VectorXd v = three_point(lg(0, 1), lg(0, N - 1), h[N - 1], h[0]);
+      const Eigen::VectorXd v = flat::three_point_velocity<Eigen::VectorXd>(lg(0, 1), lg(0, N - 1), h[N - 1], h[0]);
       x.push_back(-h[N - 1] * v / 3.0);
     } else {
-      const Eigen::VectorXd v = three_point(lg(j, j + 1), lg(j, j - 1), h[j - 1], h[j]);
+      const Eigen::VectorXd v = flat::three_point_velocity<Eigen::VectorXd>(lg(j, j + 1), lg(j, j - 1), h[j - 1], h[j]);
       x.push_back(-h[j - 1] * v / 3.0);
     }
   }

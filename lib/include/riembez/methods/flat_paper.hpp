@@ -257,6 +257,16 @@ Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P);
 // for every row, ends and N = 3 included. Tests hold them to an independent
 // dense minimisation of the energy and to the curve's one-sided jets.
 
+/// The velocity at a knot from its neighbours, as vectors there (next =
+/// towards the following point, prev = towards the preceding one, steps hl
+/// before and hr after): the derivative of the parabola through the three,
+/// (hl/hr next - hr/hl prev) / (hl + hr); (next - prev)/2 for unit steps.
+/// The starts of the non-uniform solves use it.
+template <class V>
+V three_point_velocity(const V& next, const V& prev, double hl, double hr) {
+  return V((hl / hr * next - hr / hl * prev) / (hl + hr));
+}
+
 /// c_j of the C1 tie at knot j (1..N-1) for steps h_0..h_{N-1} (N >= 3).
 double c1_tie_ratio(const std::vector<double>& steps, int j);
 
