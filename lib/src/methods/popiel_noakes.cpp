@@ -36,6 +36,14 @@
 //   natural-chord: velocity Log_{R_0} R_1, zero acceleration at t_0 (the
 //       first two control points a third and two thirds along the geodesic
 //       from R_0 in that direction).
+// Non-uniform times: with r = h_i / h_{i-1} the C1 tie in physical time is
+// Z_i^+ = Exp_{R_i}(-r Log_{R_i} Z_i^-), no longer the geodesic symmetry, and
+// the C2 condition reads acc_i(0) = r^2 acc_{i-1}(1) per unit of each
+// segment's parameter. No closed form carries it, so Z_{i+1}^- is solved by
+// Newton with the exact Jacobian (cubic_third_control), from the flat step;
+// the curve is C2 in physical time to the solver's tolerance on every space.
+// The three-point start takes the parabola through R_0, R_1, R_2 at their
+// times. Equal steps keep the uniform step (the symmetry), bit for bit.
 // Every data point is interpolated: the recursion never moves a data point
 // (contrast the paper's construction, which moves R_N). What it cannot
 // control is the control polygon: a perturbation of the first segment grows
@@ -80,6 +88,7 @@ class PopielNoakes : public Method {
   }
   int min_N() const override { return 2; }
   std::vector<std::string> option_keys() const override { return {"start"}; }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -90,13 +99,17 @@ class PopielNoakes : public Method {
     // only a Lie group has: elsewhere the default is the chord start.
     const PnStart start =
         parse_start(p.options.get_string("start", p.manifold->is_lie_group() ? "three-point" : "natural-chord"));
-    const auto [a0, b1] = popiel_noakes_first_segment(M, R, start);
-    const PopielNoakesControls c = popiel_noakes_forward(M, R, a0, b1);
+    const std::vector<double> steps = unless_equal(p.nonuniform_steps());
+    const auto [a0, b1] = popiel_noakes_first_segment(M, R, start, steps);
+    const PopielNoakesControls c = popiel_noakes_forward(M, R, a0, b1, steps);
 
     std::vector<std::vector<Mat>> segments;
     for (int i = 0; i < N; ++i) segments.push_back({R[i], c.plus[i], c.minus[i + 1], R[i + 1]});
     Solution s;
-    s.curve = std::make_shared<BezierSpline>(p.manifold, p.t0, p.dt, std::move(segments));
+    if (p.times.empty())
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.t0, p.dt, std::move(segments));
+    else
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.times, std::move(segments));
     for (int i = 0; i <= N; ++i) {
       if (i > 0) s.control_points.emplace_back("Z" + std::to_string(i) + "-", c.minus[i]);
       if (i < N) s.control_points.emplace_back("Z" + std::to_string(i) + "+", c.plus[i]);
@@ -116,7 +129,7 @@ class PopielNoakes : public Method {
       Rng rng(12345);
       const Mat dir = M.random_unit_tangent(b1, rng);
       try {
-        const PopielNoakesControls q = popiel_noakes_forward(M, R, a0, M.exp(b1, dir * eps));
+        const PopielNoakesControls q = popiel_noakes_forward(M, R, a0, M.exp(b1, dir * eps), steps);
         int last = 1;
         double dlast = eps;
         for (int k = 2; k <= N; ++k) {
@@ -157,9 +170,39 @@ std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Ma
   return {next0, M.exp(next0, V)};
 }
 
-PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1) {
+std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& Rprev, const Mat& P, const Mat& a, const Mat& b,
+                                       double ratio) {
+  const Mat back = M.log(P, b);
+  const Mat tie = -ratio * back;
+  const double f = M.injectivity_fraction(P, tie);
+  if (!(f < 1.0 - so::kCutLocusAngleTol / so::kPi)) {
+    std::ostringstream os;
+    os << "the C1 tie -(h_i/h_{i-1}) Log_P Z_i^- reaches " << f << " of the injectivity radius: beyond it, the "
+       << "next segment would not leave along the tie";
+    throw CutLocusError(os.str(), P, M.exp(P, tie));
+  }
+  const Mat next0 = M.exp(P, tie);
+  // C2 in physical time: the next cubic's acceleration per unit of its
+  // parameter is r^2 times the previous one's. The guess is the flat step
+  // c = 2 b^+ - p + r^2 (a - 2 b + p) in T_P.
+  const Mat target = ratio * ratio * bezier_end_acceleration(M, {Rprev, a, b, P}, 1.0);
+  const Mat guess = 2.0 * tie + ratio * ratio * (M.log(P, a) - 2.0 * back);
+  const ForwardStep st = cubic_third_control(M, P, next0, target, guess);
+  if (!st.converged) {
+    std::ostringstream os;
+    os << "the C2 condition at the knot could not be met (Newton residual " << st.residual << " after "
+       << st.iterations << " steps)";
+    throw MethodError(os.str());
+  }
+  return {next0, st.point};
+}
+
+PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1,
+                                           const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
   if (N < 1) throw MethodError("popiel_noakes_forward: need at least 2 data points");
+  if (!steps.empty() && static_cast<int>(steps.size()) != N)
+    throw MethodError("popiel_noakes_forward: need one step per segment");
   PopielNoakesControls c;
   c.plus.resize(N);
   c.minus.resize(N + 1);
@@ -178,7 +221,12 @@ PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<
     for (int k = 0; k < N; ++k) step = std::max(step, M.distance(R[k], R[k + 1]));
   for (int i = 1; i <= N - 1; ++i) {
     try {
-      std::tie(c.plus[i], c.minus[i + 1]) = popiel_noakes_step(M, R[i], c.plus[i - 1], c.minus[i]);
+      // Uniform times keep the geodesic-symmetry step (exactly C2 on SO(n));
+      // a step ratio other than 1 needs the exact step by Newton.
+      const double ratio = steps.empty() ? 1.0 : steps[static_cast<std::size_t>(i)] / steps[static_cast<std::size_t>(i - 1)];
+      std::tie(c.plus[i], c.minus[i + 1]) =
+          ratio == 1.0 ? popiel_noakes_step(M, R[i], c.plus[i - 1], c.minus[i])
+                       : popiel_noakes_step(M, R[i - 1], R[i], c.plus[i - 1], c.minus[i], ratio);
       const double leg = M.distance(c.plus[i], c.minus[i + 1]);
       if (hadamard && !(leg <= kMaxLegRatio * step)) {
         std::ostringstream os;
@@ -192,12 +240,19 @@ PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<
       os << "popiel-noakes: the forward recursion reached the cut locus at knot " << i << " of " << N
          << " (control points grow by about 2+sqrt(3) per knot): " << e.what();
       throw CutLocusError(os.str(), e.a(), e.b());
+    } catch (const MethodError& e) {
+      const std::string what = e.what();
+      if (what.rfind("popiel-noakes:", 0) == 0) throw;
+      std::ostringstream os;
+      os << "popiel-noakes: the forward recursion failed at knot " << i << " of " << N << ": " << what;
+      throw MethodError(os.str());
     }
   }
   return c;
 }
 
-std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start) {
+std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start,
+                                                const std::vector<double>& steps) {
   const int N = static_cast<int>(R.size()) - 1;
   if (N < 2) throw MethodError("popiel_noakes_first_segment: need at least 3 data points");
   if (!M.is_lie_group()) {
@@ -223,8 +278,17 @@ std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::ve
   Mat v = Q1, alpha = Mat::Zero(Q1.rows(), Q1.cols());
   if (start == PnStart::ThreePoint) {
     const Mat Q2 = log_alg(2);
-    alpha = Q2 - 2.0 * Q1;
-    v = 2.0 * Q1 - 0.5 * Q2;
+    if (steps.empty()) {
+      alpha = Q2 - 2.0 * Q1;
+      v = 2.0 * Q1 - 0.5 * Q2;
+    } else {
+      // The parabola through 0, Q1, Q2 at t = 0, h0, h0 + h1, its velocity
+      // and acceleration at 0 in units of segment 0's parameter (times h0
+      // and h0^2); h0 = h1 gives the uniform formulas.
+      const double h0 = steps[0], h1 = steps[1], H = h0 + h1;
+      v = h0 * (H / (h0 * h1) * Q1 - h0 / (h1 * H) * Q2);
+      alpha = 2.0 * h0 * h0 * (Q2 / (h1 * H) - Q1 / (h0 * h1));
+    }
   }
   const Mat A = v / 3.0;
   const Mat a0 = M.exp(R[0], M.from_algebra(R[0], A));

@@ -38,6 +38,13 @@
 //                 + 9/2 (p_{N-1} - b^-_{N-1}), so
 //                 R~_N = Z_{N-1}^+ exp( 3 v1 + 9/2 v2 ) at knot N-1.
 //    Either way R~_N is reported as a moved data point; no other point moves.
+//  - Non-uniform times (sa-c2 only): each step is the lift of the flat C2
+//    condition in physical time, xi = kappa r^2 v1 + (kappa r^2 + c_i) v2
+//    with r = h_i / h_{i-1}, kappa the ratio of the degree factors k(k-1)
+//    and c_i the physical-time tie ratio (c2_methods.hpp); r = 1 gives the
+//    three corrected lines above. The printed lines are not the flat C2
+//    condition at any ratio, so sa-c2-printed has no physical-time form and
+//    refuses non-uniform times.
 // Whether the result is C2 on curved SO(n) is measured, not assumed
 // (tests/test_sa_methods.cpp prints the defects knot by knot).
 #include <cmath>
@@ -67,6 +74,10 @@ class SaC2 : public Method {
   }
   int min_N() const override { return 3; }
   std::vector<std::string> option_keys() const override { return {"transport"}; }
+  // The printed lines 6 and 9 have no physical-time reading: they are not
+  // the flat C2 condition at any step ratio, so there is nothing to scale
+  // (parametrisation: unit runs them on the index, as the paper would).
+  bool nonuniform_times() const override { return !printed_; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -77,7 +88,9 @@ class SaC2 : public Method {
     options.printed = printed_;
     options.wraps = c2::Algorithm2Wraps::Record;
     options.reading = paper::vector_reading(M, p.options);
-    const c2::Algorithm2Controls z = c2::algorithm2_forward(M, R, paper::algorithm1_control(M, R, 1), options, name());
+    options.steps = c2::unless_equal(p.nonuniform_steps());
+    const c2::Algorithm2Controls z =
+        c2::algorithm2_forward(M, R, paper::algorithm1_control(M, R, 1, nullptr, options.steps), options, name());
 
     std::vector<Mat> Rt = R;
     if (printed_) {
@@ -163,8 +176,22 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
       throw CutLocusError(os.str(), base, M.exp(base, v));
     }
   };
+  const std::vector<double> steps = unless_equal(options.steps);
+  if (!steps.empty() && (printed || static_cast<int>(steps.size()) != N))
+    throw MethodError(who + ": non-uniform steps need the corrected recursion and one step per segment");
+  // The corrected step at knot i on non-uniform times (uniform times keep
+  // the paper's coefficients as written, bit for bit): the lift of the flat
+  // C2 condition in physical time
+  //   k_{i-1}(k_{i-1}-1) (a - 2b + p) / h_{i-1}^2 = k_i(k_i-1) (p - 2b^+ + c) / h_i^2
+  // solved for c with b^+ - p = c_i (p - b), v1 = a - b, v2 = p - b.
+  auto combine = [&](int i, const Mat& v1, const Mat& v2) {
+    const double kl = i == 1 ? 2.0 : 3.0, kr = i == N - 1 ? 2.0 : 3.0;
+    const double r = steps[static_cast<std::size_t>(i)] / steps[static_cast<std::size_t>(i - 1)];
+    const double w = kl * (kl - 1.0) / (kr * (kr - 1.0)) * r * r;
+    return Mat(w * v1 + (w - paper::c1_tie_coefficient(i, N, steps)) * v2);
+  };
   auto tie = [&](int j, const Mat& zminus) {
-    const double c = paper::c1_tie_coefficient(j, N);
+    const double c = paper::c1_tie_coefficient(j, N, steps);
     if (options.wraps == Algorithm2Wraps::Record) {
       record_wrap(R[j], Mat(M.log(R[j], zminus) * c), "the C1 tie at knot " + std::to_string(j));
     } else if (options.wraps == Algorithm2Wraps::Throw && c != -1.0) {
@@ -172,7 +199,7 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
       const Mat v = paper::from_frame(M, R[j], paper::to_frame(M, R[j], Mat(M.log(R[j], zminus) * c)));
       refuse_wrap(R[j], v, j, "the C1 tie");
     }
-    return paper::c1_plus(M, R[j], zminus, j, N);
+    return paper::c1_plus(M, R[j], zminus, j, N, steps);
   };
   // A step from `base` along xi (in the frame at base, paper::to_frame).
   auto step = [&](const Mat& xi, const Mat& base, int knot, const char* what, int next) {
@@ -190,19 +217,20 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
   Zp[0] = tie(1, Zm[0]);
   {
     const auto [v1, v2] = knot_vectors(1, R[0], Zm[0], Zp[0]);
-    const Mat xi = printed ? Mat((v1 - 4.0 * v2) / 3.0) : Mat(v1 / 3.0 + v2);  // line 6
+    const Mat xi = printed ? Mat((v1 - 4.0 * v2) / 3.0) : steps.empty() ? Mat(v1 / 3.0 + v2) : combine(1, v1, v2);  // line 6
     Zm[1] = M.exp(Zp[0], step(xi, Zp[0], 1, "the step", 2));
   }
   for (int i = 2; i <= N - 2; ++i) {
     Zp[i - 1] = tie(i, Zm[i - 1]);  // line 8
     const auto [v1, v2] = knot_vectors(i, Zp[i - 2], Zm[i - 1], Zp[i - 1]);
-    const Mat xi = printed ? Mat(v1 - 2.0 * v2) : Mat(v1 + 2.0 * v2);  // line 9
+    const Mat xi = printed ? Mat(v1 - 2.0 * v2) : steps.empty() ? Mat(v1 + 2.0 * v2) : combine(i, v1, v2);  // line 9
     Zm[i] = M.exp(Zp[i - 1], step(xi, Zp[i - 1], i, "the step", i + 1));
   }
   Zp[N - 2] = tie(N - 1, Zm[N - 2]);  // line 12, with -3/2 (ERRATA 9)
   if (!printed) {
     const auto [v1, v2] = knot_vectors(N - 1, Zp[N - 3], Zm[N - 2], Zp[N - 2]);
-    const Mat v = step(Mat(3.0 * v1 + 4.5 * v2), Zp[N - 2], N - 1, "the lifted (15c)", 0);
+    const Mat v = step(steps.empty() ? Mat(3.0 * v1 + 4.5 * v2) : combine(N - 1, v1, v2), Zp[N - 2], N - 1,
+                       "the lifted (15c)", 0);
     out.moved_end = M.project_point(M.exp(Zp[N - 2], v));
   }
   return out;

@@ -408,7 +408,120 @@ bool evaluate_list(const Manifold& M, const std::vector<Mat>& R, const std::vect
   return (evaluate_on<Geo>(M, R, x, values, jacobian, out, sc) || ...);
 }
 
+// ---- one knot of a forward recursion ----
+
+/// The end acceleration of one de Casteljau curve, in doubles.
+template <template <typename> class Geo>
+bool end_acceleration_on(const Manifold& M, const std::vector<Mat>& ctrl, double u0, Mat& out) {
+  const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
+  if (!model) return false;
+  const Geo<Taylor2> gt(model->geometry().sizes());
+  out = end_acceleration(gt, ctrl, u0 == 0.0 ? ctrl.front() : ctrl.back(), u0);
+  return true;
+}
+
+template <template <typename> class... Geo>
+bool end_acceleration_list(const Manifold& M, const std::vector<Mat>& ctrl, double u0, Mat& out,
+                           GeometryList<Geo...>) {
+  return (end_acceleration_on<Geo>(M, ctrl, u0, out) || ...);
+}
+
+/// Newton on y, c = Exp_P(B_P y): the start acceleration of the cubic
+/// (P, Z, c, c) (the fourth point does not enter it) equal to `target`.
+/// The Jacobian is exact (Jet lanes through the same computation).
+template <template <typename> class Geo>
+bool cubic_third_on(const Manifold& M, const Mat& P, const Mat& Z, const Mat& target, const Mat& guess,
+                    double tolerance, ForwardStep& out) {
+  const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
+  if (!model) return false;
+  const std::vector<int> sizes = model->geometry().sizes();
+  const Geo<Taylor2> gdt(sizes);
+  const Geo<J> gj(sizes);
+  const Geo<Taylor2T<J>> gjt(sizes);
+  const int d = M.dim();
+  const Frame F = tangent_frame(M, P);
+  const Eigen::Map<const Eigen::VectorXd> tgt(target.data(), target.size());
+  const Eigen::VectorXd ct = F.C * tgt;
+  auto residual = [&](const Eigen::VectorXd& y) {
+    const Eigen::VectorXd amb = F.B * y;
+    const Mat c = M.exp(P, Eigen::Map<const Mat>(amb.data(), M.rows(), M.cols()));
+    const Mat a = end_acceleration(gdt, std::vector<Mat>{P, Z, c, c}, P, 0.0);
+    const Eigen::Map<const Eigen::VectorXd> av(a.data(), a.size());
+    return Eigen::VectorXd(F.C * av - ct);
+  };
+  const Eigen::Map<const Eigen::VectorXd> g0(guess.data(), guess.size());
+  Eigen::VectorXd y = F.C * g0;
+  Eigen::VectorXd r = residual(y);
+  const double scale = std::max(1.0, ct.norm());
+  out.iterations = 0;
+  for (; out.iterations < 30 && r.norm() > tolerance * scale; ++out.iterations) {
+    Eigen::MatrixXd Jm(d, d);
+    const MatX<J> Pj = lift<J>(P), Zj = lift<J>(Z);
+    for (int c0 = 0; c0 < d; c0 += kChunk) {
+      Eigen::Matrix<J, Eigen::Dynamic, 1> yj(d);
+      for (int k = 0; k < d; ++k) yj(k) = J(y(k));
+      for (int k = c0; k < std::min(d, c0 + kChunk); ++k) yj(k).v(k - c0) = 1.0;
+      const Eigen::Matrix<J, Eigen::Dynamic, 1> amb = lift<J>(F.B) * yj;
+      MatX<J> v(M.rows(), M.cols());
+      for (Eigen::Index q = 0; q < v.size(); ++q) v.data()[q] = amb(q);
+      const MatX<J> c = gj.exp(Pj, v);
+      const MatX<J> a = end_acceleration(gjt, std::vector<MatX<J>>{Pj, Zj, c, c}, Pj, 0.0);
+      for (int k = c0; k < std::min(d, c0 + kChunk); ++k)
+        for (Eigen::Index row = 0; row < F.C.rows(); ++row) {
+          double acc = 0.0;
+          for (Eigen::Index q = 0; q < a.size(); ++q) acc += F.C(row, q) * a.data()[q].v(k - c0);
+          Jm(row, k) = acc;
+        }
+    }
+    // Backtracking on |r|: far from the solution (a recursion that is
+    // blowing up asks for large accelerations) a full step can overshoot.
+    const Eigen::VectorXd dy = Jm.partialPivLu().solve(r);
+    double step = 1.0;
+    Eigen::VectorXd y1, r1;
+    for (int halvings = 0; halvings < 20; ++halvings, step *= 0.5) {
+      y1 = y - step * dy;
+      try {
+        r1 = residual(y1);
+      } catch (const CutLocusError&) {
+        continue;
+      }
+      if (r1.allFinite() && r1.norm() < r.norm()) break;
+    }
+    if (!(r1.allFinite() && r1.norm() < r.norm())) break;  // no descent: stalled
+    y = y1;
+    r = r1;
+  }
+  const Eigen::VectorXd amb = F.B * y;
+  out.point = M.exp(P, Eigen::Map<const Mat>(amb.data(), M.rows(), M.cols()));
+  out.residual = r.norm();
+  out.converged = r.norm() <= tolerance * scale;
+  return true;
+}
+
+template <template <typename> class... Geo>
+bool cubic_third_list(const Manifold& M, const Mat& P, const Mat& Z, const Mat& target, const Mat& guess,
+                      double tolerance, ForwardStep& out, GeometryList<Geo...>) {
+  return (cubic_third_on<Geo>(M, P, Z, target, guess, tolerance, out) || ...);
+}
+
 }  // namespace
+
+Mat bezier_end_acceleration(const Manifold& M, const std::vector<Mat>& ctrl, double u0) {
+  if (ctrl.size() < 3 || (u0 != 0.0 && u0 != 1.0))
+    throw MethodError("bezier_end_acceleration: need at least 3 control points and u0 = 0 or 1");
+  Mat out;
+  if (!end_acceleration_list(M, ctrl, u0, out, Geometries{}))
+    throw MethodError("bezier_end_acceleration: " + M.name() + " is not a geometry of the type list");
+  return out;
+}
+
+ForwardStep cubic_third_control(const Manifold& M, const Mat& P, const Mat& Zplus, const Mat& target,
+                                const Mat& guess, double tolerance) {
+  ForwardStep out;
+  if (!cubic_third_list(M, P, Zplus, target, guess, tolerance, out, Geometries{}))
+    throw MethodError("cubic_third_control: " + M.name() + " is not a geometry of the type list");
+  return out;
+}
 
 void generic_c2_evaluate(const Manifold& M, const std::vector<Mat>& R, const std::vector<Eigen::VectorXd>& x,
                          bool jacobian, GenericC2Eval& out, bool values, const KnotScales& scales) {

@@ -12,6 +12,9 @@
 // Starts: xi_0 = log(R_1^T Z_1^-) of Algorithm 1 (sa-c1's Z_1^-; option
 // start=sa-c2-exact takes the Z_1^- of our exact C2 solution instead, a
 // near-solution), then seeded random perturbations of xi_0 of growing size.
+// Non-uniform times: the recursion's physical-time steps (sa_c2.cpp) and
+// starts (Algorithm 1, or the exact C2 solve, in physical time); on R^m a
+// converged shot is then sa-c2-exact's curve (tests/test_times.cpp).
 // Every trial runs the recursion with algorithm2_forward's
 // injectivity check: a trial whose steps pass angle pi is infeasible (the
 // curve would silently stop being C2 there), not a solution. The initial trust
@@ -89,6 +92,7 @@ struct Shooter {
   std::vector<IterationRecord>& trace;
   int& evaluations;
   Clock::time_point t_start;
+  std::vector<double> steps;  ///< segment durations of non-uniform times (empty: uniform)
   Eigen::VectorXd xi0;  ///< the start of this stage (trace step_norm is |xi - xi0|)
   double penalty = 0.0;
   double best_f = std::numeric_limits<double>::infinity();
@@ -101,7 +105,7 @@ struct Shooter {
   /// R~_N for this xi; CutLocusError when the recursion breaks down or leaves
   /// the injectivity radius.
   Mat end_point(const Eigen::VectorXd& xi) const {
-    return algorithm2_forward(M, R, z1(xi), {false, Algorithm2Wraps::Throw, std::nullopt}, who).moved_end;
+    return algorithm2_forward(M, R, z1(xi), {false, Algorithm2Wraps::Throw, std::nullopt, steps}, who).moved_end;
   }
   double objective(const Eigen::VectorXd& xi) {
     double f = penalty;
@@ -235,8 +239,12 @@ StageResult run_stage(Shooter& sh, const ShootSettings& set) {
 }
 
 /// The start xi_0 for data R: Algorithm 1's Z_1^- or sa-c2-exact's.
-Eigen::VectorXd start_coordinates(const Manifold& M, const std::vector<Mat>& R, const std::string& start) {
-  const Mat z1 = start == "sa-c1" ? paper::algorithm1_control(M, R, 1) : solve_paper_c2(M, R).Zminus[0];
+Eigen::VectorXd start_coordinates(const Manifold& M, const std::vector<Mat>& R, const std::string& start,
+                                  const std::vector<double>& steps) {
+  ExactC2Options exact;
+  exact.steps = steps;
+  const Mat z1 =
+      start == "sa-c1" ? paper::algorithm1_control(M, R, 1, nullptr, steps) : solve_paper_c2(M, R, exact).Zminus[0];
   return coordinates_of_vector(M, R[1], M.log(R[1], z1));
 }
 
@@ -251,6 +259,7 @@ class SaC2Shoot : public Method {
   std::vector<std::string> option_keys() const override {
     return {"algorithm", "starts", "max_evaluations", "tolerance", "seed", "start", "continuation"};
   }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -284,13 +293,21 @@ class SaC2Shoot : public Method {
     // injectivity radius shrinks like (2 + sqrt 3)^-K: the same rate, so each
     // stage starts inside its island. A stage that fails ends the
     // continuation: the last stage (K = N) is then shot from its best Z_1^-.
-    Eigen::VectorXd xi = start_coordinates(M, continuation ? std::vector<Mat>(R.begin(), R.begin() + 4) : R, start);
+    const std::vector<double> steps = unless_equal(p.nonuniform_steps());
+    // The first K steps of non-uniform times (empty stays empty).
+    auto steps_to = [&](int K) {
+      return steps.empty() ? steps : std::vector<double>(steps.begin(), steps.begin() + K);
+    };
+    Eigen::VectorXd xi = continuation
+                             ? start_coordinates(M, std::vector<Mat>(R.begin(), R.begin() + 4), start, steps_to(3))
+                             : start_coordinates(M, R, start, steps);
     int stalled_at = -1;
     std::vector<Mat> prefix;
     if (continuation) {
       for (int K = 3; K < N; ++K) {
         prefix.assign(R.begin(), R.begin() + K + 1);
         Shooter stage(M, prefix, name(), trace, evaluations, t_start);
+        stage.steps = steps_to(K);
         stage.xi0 = xi;
         (void)run_stage(stage, set);
         if (stage.best_f < stage.penalty) xi = stage.best_xi;
@@ -301,6 +318,7 @@ class SaC2Shoot : public Method {
       }
     }
     Shooter sh(M, R, name(), trace, evaluations, t_start);
+    sh.steps = steps;
     sh.xi0 = xi;
     const StageResult st = run_stage(sh, set);
 
@@ -311,7 +329,7 @@ class SaC2Shoot : public Method {
       throw CutLocusError(os.str(), R[1], sh.z1(sh.xi0));
     }
     const Algorithm2Controls z =
-        algorithm2_forward(M, R, sh.z1(sh.best_xi), {false, Algorithm2Wraps::Throw, std::nullopt}, name());
+        algorithm2_forward(M, R, sh.z1(sh.best_xi), {false, Algorithm2Wraps::Throw, std::nullopt, steps}, name());
     const double residual = std::sqrt(sh.best_f);
     std::vector<Mat> Rt = R;
     Rt[N] = z.moved_end;

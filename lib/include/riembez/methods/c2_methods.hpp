@@ -271,6 +271,16 @@ double algebra_angle(const Manifold& M, const Mat& xi);
 Eigen::VectorXd coordinates_of_vector(const Manifold& M, const Mat& p, const Mat& v);
 Mat vector_from_coordinates(const Manifold& M, const Mat& p, const Eigen::VectorXd& x);
 
+/// `steps` unless they are all equal (then empty): a forward recursion
+/// amplifies rounding by 2 + sqrt 3 per knot, so times given one by one at
+/// a common step must take the uniform formulas, not their physical-time
+/// forms at ratio 1 (equal in exact arithmetic, not in rounding).
+inline std::vector<double> unless_equal(const std::vector<double>& steps) {
+  for (double h : steps)
+    if (h != steps.front()) return steps;
+  return {};
+}
+
 // ---------------------------------------------------------------------------
 // The paper's Algorithm 2 (sa_c2.cpp)
 // ---------------------------------------------------------------------------
@@ -306,6 +316,13 @@ struct Algorithm2Options {
   /// How vectors at different points are combined (paper::vector_reading;
   /// by default the manifold's default).
   std::optional<paper::VectorReading> reading;
+  /// Segment durations of non-uniform times (empty: uniform). The corrected
+  /// steps are then the physical-time lifts of flat_paper.hpp: at knot i,
+  /// joining degrees k_{i-1} | k_i with r = h_i / h_{i-1},
+  ///   xi = kappa r^2 v1 + (kappa r^2 + c_i) v2,
+  /// kappa = k_{i-1}(k_{i-1}-1) / (k_i(k_i-1)), c_i the C1 tie ratio
+  /// (-paper::c1_tie_coefficient). The printed variant has no such form.
+  std::vector<double> steps;
 };
 /// Lines 3-12 of Algorithm 2 from Z_1^-, and (corrected variant) the moved
 /// end point. CutLocusError (message naming `who` and the knot) when a log
@@ -325,21 +342,54 @@ Algorithm2Controls algorithm2_forward(const Manifold& M, const std::vector<Mat>&
 /// or the step vector is longer than the injectivity radius (the geodesic
 /// from next_0 to next_1 would then not be the one the step assumed).
 std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& P, const Mat& a, const Mat& b);
+/// The step for a step ratio r = h_i / h_{i-1} other than 1 (non-uniform
+/// times), with Rprev the previous knot: next_0 = Exp_P(-r Log_P b) (the C1
+/// tie in physical time) and next_1 the exact solution of the C2 condition
+/// in physical time, acc_next(0) = r^2 acc_prev(1) per unit of each
+/// segment's parameter (cubic_third_control). CutLocusError as above;
+/// MethodError if Newton fails.
+std::pair<Mat, Mat> popiel_noakes_step(const Manifold& M, const Mat& Rprev, const Mat& P, const Mat& a, const Mat& b,
+                                       double ratio);
+
+/// The covariant acceleration at u = u0 (0 or 1) of the geodesic de
+/// Casteljau curve with control points `ctrl` (at least 3), per unit of its
+/// parameter, ambient at its end point there; any geometry of the type list
+/// (exact: Taylor2 through the scalar-generic geometry).
+Mat bezier_end_acceleration(const Manifold& M, const std::vector<Mat>& ctrl, double u0);
+
+/// The third control point c of a cubic (P, Zplus, c, .) whose acceleration
+/// at u = 0 (bezier_end_acceleration, ambient at P) is `target`: Newton on
+/// the coordinates of Log_P c from `guess` (a vector at P), with the exact
+/// Jacobian and backtracking on |residual|, until |residual| <= tolerance
+/// max(1, |target|) (at most 30 steps; converged = false if it stalls). The step of a forward C2 recursion whose ties are not the
+/// geodesic symmetry (non-uniform times). CutLocusError if a log is not
+/// unique.
+struct ForwardStep {
+  Mat point;
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0.0;
+};
+ForwardStep cubic_third_control(const Manifold& M, const Mat& P, const Mat& Zplus, const Mat& target,
+                                const Mat& guess, double tolerance = 1e-12);
 
 /// All-cubic controls: segment i (i = 0..N-1) is (R_i, plus[i], minus[i+1], R_{i+1});
 /// plus has N entries, minus has N + 1 (minus[0] unused, empty).
 struct PopielNoakesControls {
   std::vector<Mat> plus, minus;
 };
-/// The recursion from a given first segment (R_0, a0, b1, R_1).
-PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1);
+/// The recursion from a given first segment (R_0, a0, b1, R_1); `steps`:
+/// the segment durations of non-uniform times (empty: uniform).
+PopielNoakesControls popiel_noakes_forward(const Manifold& M, const std::vector<Mat>& R, const Mat& a0, const Mat& b1,
+                                           const std::vector<double>& steps = {});
 
 enum class PnStart {
   ThreePoint,    ///< velocity and acceleration at t_0 of the parabola through R_0, R_1, R_2 in T_{R_0}
   NaturalChord,  ///< velocity Log_{R_0} R_1, zero acceleration at t_0
 };
 /// The first segment's inner control points (a0, b1) for an end condition.
-std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start);
+std::pair<Mat, Mat> popiel_noakes_first_segment(const Manifold& M, const std::vector<Mat>& R, PnStart start,
+                                                const std::vector<double>& steps = {});
 
 }  // namespace c2
 }  // namespace riembez
