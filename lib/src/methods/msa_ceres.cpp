@@ -230,6 +230,24 @@ void second_difference_residual(const Geo& G, const typename Geo::Point& g0, con
   for (Eigen::Index k = 0; k < c.size(); ++k) out[k] = c(k);
 }
 
+/// The same on a non-uniform grid (steps h_a before g1, h_b after): the
+/// edge from g0 weighted by scale_a, the edge to g2 by scale_b. Equal scales
+/// take the form above (bit for bit).
+template <class Tag, class Geo>
+void second_difference_residual(const Geo& G, const typename Geo::Point& g0, const typename Geo::Point& g1,
+                                const typename Geo::Point& g2, double scale_a, double scale_b,
+                                typename Geo::Scalar* out) {
+  if (scale_a == scale_b) return second_difference_residual<Tag>(G, g0, g1, g2, scale_a, out);
+  using T = typename Geo::Scalar;
+  VecX<T> c;
+  if constexpr (kSO<Tag>) {
+    c = Geo::vee(MatX<T>(G.log_algebra(g1, g2) * T(scale_b) - G.log_algebra(g0, g1) * T(scale_a)), 1.0);
+  } else {
+    c = G.to_coordinates(g1, MatX<T>(G.log(g1, g2) * T(scale_b) + G.log(g1, g0) * T(scale_a)));
+  }
+  for (Eigen::Index k = 0; k < c.size(); ++k) out[k] = c(k);
+}
+
 // ---------------------------------------------------------- residuals -----
 
 /// One segment of the composite (ceres_methods.hpp, make_segment_cost).
@@ -342,12 +360,12 @@ struct SegmentFunctor {
 template <class Tag>
 struct StencilFunctor {
   BlockShape shape;
-  double scale = 1.0;
+  double scale_a = 1.0, scale_b = 1.0;  ///< the edges from g_{j-1} and to g_{j+1}
   template <typename T>
   bool operator()(const std::vector<MatX<T>>& X, T* r) const {
     using Geo = typename Tag::template type<T>;
     const Geo G(shape.sizes);
-    second_difference_residual<Tag>(G, X[0], X[1], X[2], scale, r);
+    second_difference_residual<Tag>(G, X[0], X[1], X[2], scale_a, scale_b, r);
     return true;
   }
 };
@@ -539,8 +557,8 @@ struct EdgeFunctor {
 /// differentiated once (2 blocks each) instead of the whole stencil (3).
 class GridAccelerationCost final : public LoggedCost {
  public:
-  GridAccelerationCost(const Manifold& M, const BlockShape& g, double h, double weight)
-      : M_(M), g_(g), scale_(std::sqrt(weight * h) / (h * h)) {
+  GridAccelerationCost(const Manifold& M, const BlockShape& g, double scale_a, double scale_b)
+      : M_(M), g_(g), scale_a_(scale_a), scale_b_(scale_b) {
     for (int b = 0; b < 3; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
     set_num_residuals(g.dim);
   }
@@ -558,10 +576,14 @@ class GridAccelerationCost final : public LoggedCost {
         return false;
       if (!evaluate_local(f, g_, {X[1], X[2]}, {F[1], F[2]}, {want(1), want(2)}, g_.dim, eb.data(), &Jb))
         return false;
-      for (int i = 0; i < g_.dim; ++i) residuals[i] = scale_ * (eb[i] - ea[i]);
-      if (want(0)) write_ambient_jacobian(F[0], Mat(-scale_ * Ja[0]), jacobians[0]);
-      if (want(1)) write_ambient_jacobian(F[1], Mat(scale_ * (Jb[0] - Ja[1])), jacobians[1]);
-      if (want(2)) write_ambient_jacobian(F[2], Mat(scale_ * Jb[1]), jacobians[2]);
+      const double sa = scale_a_, sb = scale_b_;
+      if (sa == sb)
+        for (int i = 0; i < g_.dim; ++i) residuals[i] = sa * (eb[i] - ea[i]);
+      else
+        for (int i = 0; i < g_.dim; ++i) residuals[i] = sb * eb[i] - sa * ea[i];
+      if (want(0)) write_ambient_jacobian(F[0], Mat(-sa * Ja[0]), jacobians[0]);
+      if (want(1)) write_ambient_jacobian(F[1], Mat(sa == sb ? Mat(sa * (Jb[0] - Ja[1])) : Mat(sb * Jb[0] - sa * Ja[1])), jacobians[1]);
+      if (want(2)) write_ambient_jacobian(F[2], Mat(sb * Jb[1]), jacobians[2]);
       return true;
     });
   }
@@ -569,7 +591,7 @@ class GridAccelerationCost final : public LoggedCost {
  private:
   const Manifold& M_;
   BlockShape g_;
-  double scale_;
+  double scale_a_, scale_b_;
 };
 
 SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, const ceres_detail::SegmentSteps& steps,
@@ -636,13 +658,22 @@ ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>
   });
 }
 
-ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, double weight) {
+ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight) {
   const BlockShape g = block_shape(M);
-  if (M.is<SpecialOrthogonal>()) return new GridAccelerationCost(M, g, h, weight);
-  const double scale = std::sqrt(weight * h) / (h * h);
+  // a_j = 2/(h_a + h_b) (Log g_{j+1} / h_b + Log g_{j-1} / h_a), weighted by
+  // the dual cell (h_a + h_b)/2: uniform, sqrt(w h)/h^2 on both edges.
+  double sa, sb;
+  if (h_a == h_b) {
+    sa = sb = std::sqrt(weight * h_a) / (h_a * h_a);
+  } else {
+    const double c = std::sqrt(weight * 0.5 * (h_a + h_b)) * 2.0 / (h_a + h_b);
+    sa = c / h_a;
+    sb = c / h_b;
+  }
+  if (M.is<SpecialOrthogonal>()) return new GridAccelerationCost(M, g, sa, sb);
   return visit_geometry(M, [&](auto tag) -> ceres::CostFunction* {
     using F = StencilFunctor<decltype(tag)>;
-    return new LocalJetCost<F>(F{g, scale}, M, g, 3, g.dim);
+    return new LocalJetCost<F>(F{g, sa, sb}, M, g, 3, g.dim);
   });
 }
 
@@ -727,8 +758,14 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
 }
 
 double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, double h, Eigen::VectorXd* gradient) {
+  return grid_discrete_energy(M, grid, std::vector<double>(grid.size() > 1 ? grid.size() - 1 : 0, h), gradient);
+}
+
+double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, const std::vector<double>& steps,
+                            Eigen::VectorXd* gradient) {
   const int Mg = static_cast<int>(grid.size()) - 1;
   if (Mg < 2) return 0.0;
+  if (static_cast<int>(steps.size()) != Mg) throw MethodError("grid_discrete_energy: need one step per interval");
   require_finite(grid, "grid_discrete_energy: grid point");
   std::vector<Mat> G = grid;
   auto manifold = make_ceres_manifold(M);
@@ -737,8 +774,8 @@ double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, dou
   ceres::Problem problem(po);
   for (Mat& x : G) problem.AddParameterBlock(x.data(), static_cast<int>(x.size()), manifold.get());
   for (int j = 1; j < Mg; ++j)
-    problem.AddResidualBlock(make_grid_acceleration_cost(M, h, 1.0), nullptr, G[j - 1].data(), G[j].data(),
-                             G[j + 1].data());
+    problem.AddResidualBlock(make_grid_acceleration_cost(M, steps[j - 1], steps[j], 1.0), nullptr, G[j - 1].data(),
+                             G[j].data(), G[j + 1].data());
   ceres::Problem::EvaluateOptions eo;
   for (Mat& x : G) eo.parameter_blocks.push_back(x.data());
   double cost = 0.0;

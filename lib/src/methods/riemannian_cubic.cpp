@@ -13,6 +13,15 @@
 // segment (its fourth differences vanish), so the Hermite curve below
 // reproduces it.
 //
+// Non-uniform times: data segment i is cut into K intervals of its own step
+// h_i / K, and at a data knot between steps h_a and h_b the acceleration is
+// the non-uniform second difference 2/(h_a + h_b) (Log g_{j+1} / h_b +
+// Log g_{j-1} / h_a), weighted by (h_a + h_b)/2: the discretised energy
+// int |D_t gamma'|^2 dt in physical time, whose minimiser converges to the
+// natural cubic spline in physical time (tests/test_times.cpp, against
+// sa-c2-exact with natural ends). The Hermite curve's stencils use each
+// block's own step.
+//
 // The residuals and their Jacobians (ceres::Jet) are in msa_ceres.cpp, the
 // one file with Ceres automatic differentiation; this file has none.
 //
@@ -92,13 +101,31 @@ void quintic_basis(const S& x, S out[6]) {
 
 class GridHermiteCurve final : public Taylor2Curve {
  public:
-  GridHermiteCurve(ManifoldPtr M, double t0, double h, int per_block, std::vector<Mat> grid)
+  /// Uniform grid t0 + j h, or (data_times given) block b from data_times[b]
+  /// to data_times[b + 1] at its own step.
+  GridHermiteCurve(ManifoldPtr M, double t0, double h, int per_block, std::vector<Mat> grid,
+                   const std::vector<double>& data_times = {})
       : M_(std::move(M)), t0_(t0), h_(h), g_(std::move(grid)) {
     if (!M_) throw MethodError("grid curve: no manifold");
-    if (!(h_ > 0.0) || !std::isfinite(h_) || !std::isfinite(t0_)) throw MethodError("grid curve: need h > 0");
     const int Mg = static_cast<int>(g_.size()) - 1;
     if (Mg < 1) throw MethodError("grid curve: need at least 2 grid points");
     if (per_block < 1 || Mg % per_block != 0) throw MethodError("grid curve: per_block must divide the grid");
+    if (!data_times.empty()) {
+      if (static_cast<int>(data_times.size()) != Mg / per_block + 1)
+        throw MethodError("grid curve: need one data time per block end");
+      for (int b = 0; b + 1 < static_cast<int>(data_times.size()); ++b) {
+        const double hb = (data_times[b + 1] - data_times[b]) / per_block;
+        if (!(hb > 0.0) || !std::isfinite(hb)) throw MethodError("grid curve: the data times must increase");
+        for (int l = 0; l < per_block; ++l) {
+          times_.push_back(l == 0 ? data_times[b] : data_times[b] + hb * l);
+          steps_.push_back(hb);
+        }
+      }
+      times_.push_back(data_times.back());
+      t0_ = times_.front();
+    } else if (!(h_ > 0.0) || !std::isfinite(h_) || !std::isfinite(t0_)) {
+      throw MethodError("grid curve: need h > 0");
+    }
     so_ = M_->is<SpecialOrthogonal>();
     // Velocity and covariant acceleration at every grid point (per unit
     // time; in the algebra at g_j on SO(n), as ambient tangent vectors at
@@ -124,11 +151,12 @@ class GridHermiteCurve final : public Taylor2Curve {
         std::vector<int> off;
         for (int q = 0; q < P; ++q) off.push_back(first + q - j);
         const std::vector<std::vector<double>> w = fd_weights(off);
+        const double hb = step(lo);  // the block's own step
         for (int q = 0; q < P; ++q) {
           if (off[q] == 0) continue;  // xi(0) = 0
           const Mat xi = log_alg(g_[j], g_[j + off[q]]);
-          vs += (w[1][q] / h_) * xi;
-          as += (w[2][q] / (h_ * h_)) * xi;
+          vs += (w[1][q] / hb) * xi;
+          as += (w[2][q] / (hb * hb)) * xi;
         }
       }
       v[j] = vs / static_cast<double>(blocks.size());
@@ -142,9 +170,10 @@ class GridHermiteCurve final : public Taylor2Curve {
     E_.resize(Mg);
     F_.resize(Mg);
     for (int j = 0; j < Mg; ++j) {
+      const double hj = step(j);
       D_[j] = log_alg(g_[j], g_[j + 1]);
-      V_[j] = h_ * v[j];
-      A_[j] = (h_ * h_) * a[j];
+      V_[j] = hj * v[j];
+      A_[j] = (hj * hj) * a[j];
       // The curve near g_{j+1} is Exp_{g_{j+1}}(s v + s^2 a / 2 + O(s^3))
       // (normal coordinates there); its normal coordinates at g_j,
       // differentiated twice exactly, give the Hermite data at s = 1, so
@@ -158,15 +187,16 @@ class GridHermiteCurve final : public Taylor2Curve {
       } else {
         xi = M_->log(to_taylor2(g_[j]), M_->exp(to_taylor2(g_[j + 1]), eta));
       }
-      E_[j] = h_ * taylor2_part(xi, 1);
-      F_[j] = (h_ * h_) * taylor2_part(xi, 2);
+      E_[j] = hj * taylor2_part(xi, 1);
+      F_[j] = (hj * hj) * taylor2_part(xi, 2);
     }
   }
 
   const Manifold& manifold() const override { return *M_; }
   double t_begin() const override { return t0_; }
-  double t_end() const override { return t0_ + h_ * intervals(); }
+  double t_end() const override { return times_.empty() ? t0_ + h_ * intervals() : times_.back(); }
   std::vector<double> breakpoints() const override {
+    if (!times_.empty()) return times_;
     std::vector<double> b;
     for (int j = 0; j <= intervals(); ++j) b.push_back(t0_ + h_ * j);
     return b;
@@ -183,7 +213,7 @@ class GridHermiteCurve final : public Taylor2Curve {
  protected:
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
     const auto [j, s0] = locate(t.v, side);
-    const Taylor2 s(s0, t.d / h_, t.dd / h_);
+    const Taylor2 s(s0, t.d / step(j), t.dd / step(j));
     Taylor2 c[6];
     quintic_basis(s, c);
     const MatT2 H = to_taylor2(V_[j]) * c[1] + to_taylor2(A_[j]) * c[2] + to_taylor2(F_[j]) * c[3] +
@@ -201,11 +231,15 @@ class GridHermiteCurve final : public Taylor2Curve {
   /// Interval index and local parameter s in [0, 1]; at a grid time, side
   /// picks the interval. No extrapolation.
   std::pair<int, double> locate(double t, Side side) const {
+    if (!times_.empty()) return knots::locate_unit(times_, t, side);
     return knots::locate_uniform(t0_, h_, intervals(), t, side, "riemannian-cubic curve");
   }
+  /// The step of grid interval j.
+  double step(int j) const { return times_.empty() ? h_ : steps_[static_cast<std::size_t>(j)]; }
 
   ManifoldPtr M_;
   double t0_, h_;
+  std::vector<double> times_, steps_;  ///< non-uniform grids only: grid times and interval steps
   std::vector<Mat> g_;
   bool so_ = true;
   std::vector<Mat> D_, V_, A_, E_, F_;
@@ -224,6 +258,7 @@ class RiemannianCubic : public Method {
             "parameter_tolerance", "num_threads"};
   }
   void check_manifold(const Manifold& M) const override { (void)make_ceres_manifold(M); }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
@@ -241,7 +276,23 @@ class RiemannianCubic : public Method {
       throw InputError("option 'start'", "expected 'sa-c1' or 'geodesic', got '" + start + "'");
 
     const int Mg = N * K;
-    const double h = p.dt / K;
+    // Non-uniform times: data segment s is cut into K intervals of its own
+    // step h_s / K; grid_time(j) and grid_step(j) (interval j) in physical time.
+    // Times given one by one at one common step take the uniform grid.
+    bool uniform = true;
+    for (int s = 1; s < N && !p.times.empty(); ++s) uniform = uniform && p.step(s) == p.step(0);
+    const double t0 = p.time(0), h = p.step(0) / K;
+    auto grid_step = [&](int j) { return uniform ? h : p.step(j / K) / K; };
+    // (the grid curve's own times: make_grid_hermite_curve with data times)
+    auto grid_time = [&](int j) {
+      if (uniform) return t0 + h * j;
+      if (j == Mg) return p.time(N);
+      const int s = j / K, l = j % K;
+      return l == 0 ? p.time(s) : p.time(s) + grid_step(j) * l;
+    };
+    std::vector<double> steps;
+    if (!uniform)
+      for (int j = 0; j < Mg; ++j) steps.push_back(grid_step(j));
     Solution sol;
     std::vector<Mat> grid(Mg + 1);
     bool from_sa_c1 = false;
@@ -249,11 +300,12 @@ class RiemannianCubic : public Method {
       try {
         std::vector<Mat> Z;
         // sa-c1-local's windowed Algorithm 1: sa-c1 to 1e-12, O(N) (issue 6).
+        const std::vector<double> data_steps = p.nonuniform_steps();
         for (int i = 1; i <= N - 1; ++i)
-          Z.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth));
+          Z.push_back(paper::algorithm1_control_local(M, p.points, i, flat::kMsaWindowHalfWidth, nullptr, data_steps));
         Solution s;
-        paper::fill_solution(s, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z));
-        for (int j = 0; j <= Mg; ++j) grid[j] = j % K == 0 ? p.points[j / K] : s.curve->evaluate(p.t0 + h * j);
+        paper::fill_solution(s, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z, data_steps));
+        for (int j = 0; j <= Mg; ++j) grid[j] = j % K == 0 ? p.points[j / K] : s.curve->evaluate(grid_time(j));
         // Neighbouring grid points must have a unique log (they are h apart
         // along a smooth curve, so this only fails for a wild start).
         for (int j = 0; j < Mg; ++j) (void)M.log(grid[j], grid[j + 1]);
@@ -287,8 +339,8 @@ class RiemannianCubic : public Method {
       if (j % K == 0) problem.SetParameterBlockConstant(grid[j].data());  // the data, exactly
     }
     for (int j = 1; j < Mg; ++j)
-      problem.AddResidualBlock(ceres_detail::make_grid_acceleration_cost(M, h, 1.0), nullptr, grid[j - 1].data(),
-                               grid[j].data(), grid[j + 1].data());
+      problem.AddResidualBlock(ceres_detail::make_grid_acceleration_cost(M, grid_step(j - 1), grid_step(j), 1.0),
+                               nullptr, grid[j - 1].data(), grid[j].data(), grid[j + 1].data());
     // Mg = N K >= 2, so there is at least one free grid point.
     const ceres_detail::SolveReport rep = ceres_detail::solve_least_squares(problem, settings, &sol.trace);
     ceres_detail::check_solve(problem, rep, name());
@@ -307,7 +359,8 @@ class RiemannianCubic : public Method {
       sol.notes.push_back("Ceres did not converge: " + rep.message);
     }
     sol.notes.push_back("linear solver: " + rep.linear_solver);
-    const double E = ceres_detail::grid_discrete_energy(M, grid, h);
+    const double E = uniform ? ceres_detail::grid_discrete_energy(M, grid, h)
+                             : ceres_detail::grid_discrete_energy(M, grid, steps);
     if (!std::isfinite(E)) throw MethodError(name() + ": the discrete energy of the result is not finite");
     sol.extra["msa_discrete"] = E;
     ceres_detail::record_start_energy(rep, sol);
@@ -315,7 +368,8 @@ class RiemannianCubic : public Method {
     sol.extra["converged"] = rep.converged ? 1.0 : 0.0;
     sol.extra["start_is_sa_c1"] = from_sa_c1 ? 1.0 : 0.0;
     sol.extra["points_per_segment"] = K;
-    sol.curve = ceres_detail::make_grid_hermite_curve(p.manifold, p.t0, h, K, std::move(grid));
+    sol.curve = uniform ? ceres_detail::make_grid_hermite_curve(p.manifold, t0, h, K, std::move(grid))
+                        : ceres_detail::make_grid_hermite_curve(p.manifold, p.times, K, std::move(grid));
     return sol;
   }
 };
@@ -326,6 +380,10 @@ namespace ceres_detail {
 std::shared_ptr<const Curve> make_grid_hermite_curve(ManifoldPtr M, double t0, double h, int per_block,
                                                      std::vector<Mat> grid) {
   return std::make_shared<GridHermiteCurve>(std::move(M), t0, h, per_block, std::move(grid));
+}
+std::shared_ptr<const Curve> make_grid_hermite_curve(ManifoldPtr M, const std::vector<double>& data_times,
+                                                     int per_block, std::vector<Mat> grid) {
+  return std::make_shared<GridHermiteCurve>(std::move(M), 0.0, 1.0, per_block, std::move(grid), data_times);
 }
 }  // namespace ceres_detail
 

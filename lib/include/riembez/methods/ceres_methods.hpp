@@ -256,9 +256,12 @@ ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>
 std::vector<int> segment_blocks(int s, int N);
 
 /// Residual of riemannian-cubic at a grid point: blocks g_{j-1}, g_j, g_{j+1},
-/// residual sqrt(weight h) vee(a_j), tangent_dim entries. Exact Jacobians by
-/// ceres::Jet.
-ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h, double weight);
+/// steps h_a = t_j - t_{j-1} and h_b = t_{j+1} - t_j, residual
+/// sqrt(weight (h_a + h_b)/2) vee(a_j) with the non-uniform second difference
+/// a_j = 2/(h_a + h_b) (Log_{g_j} g_{j+1} / h_b + Log_{g_j} g_{j-1} / h_a)
+/// (uniform: sqrt(weight h) (Log g_{j+1} + Log g_{j-1}) / h^2), tangent_dim
+/// entries. Exact Jacobians by ceres::Jet.
+ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight);
 
 /// The msa-ceres discrete energy sum_s |r_s|^2 (double evaluation of the
 /// same functors as make_segment_cost).
@@ -287,6 +290,10 @@ std::vector<Mat> optimise_composite(const Manifold& M, const std::vector<Mat>& R
 /// Ceres computes it.
 double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, double h,
                             Eigen::VectorXd* gradient = nullptr);
+/// The same on a non-uniform grid, steps[j] = t_{j+1} - t_j (M values):
+/// sum_j (h_{j-1} + h_j)/2 |a_j|_F^2 (make_grid_acceleration_cost).
+double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, const std::vector<double>& steps,
+                            Eigen::VectorXd* gradient = nullptr);
 
 /// A C2 curve through the grid g_0..g_M at times t0 + j h (riemannian_cubic.cpp):
 /// on [t_j, t_{j+1}], gamma = g_j Exp(H(s)) (SO(n); g_j + H on R^m) with H the
@@ -302,6 +309,12 @@ double grid_discrete_energy(const Manifold& M, const std::vector<Mat>& grid, dou
 /// are all grid times.
 std::shared_ptr<const Curve> make_grid_hermite_curve(ManifoldPtr M, double t0, double h, int per_block,
                                                      std::vector<Mat> grid);
+/// The same on a grid whose blocks have their own steps: block b (data
+/// segment b, per_block intervals) runs from data_times[b] to
+/// data_times[b + 1] at step (data_times[b + 1] - data_times[b]) / per_block;
+/// the stencils of each block use its step.
+std::shared_ptr<const Curve> make_grid_hermite_curve(ManifoldPtr M, const std::vector<double>& data_times,
+                                                     int per_block, std::vector<Mat> grid);
 
 }  // namespace ceres_detail
 }  // namespace riembez
