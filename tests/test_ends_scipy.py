@@ -5,7 +5,8 @@ On a flat space the C2 curve with cubic segments and natural, clamped or
 periodic ends is the cubic spline with the same bc_type, so `riembez
 interpolate --method sa-c2-exact --ends X` must give scipy's values, first
 and second derivatives at any times, uniform or not, to 1e-10 of their
-scale. Usage: test_ends_scipy.py RIEMBEZ_CLI
+scale; so must sa-c1 with natural ends (the C1 minimiser of the energy with
+free ends is the natural spline). Usage: test_ends_scipy.py RIEMBEZ_CLI
 
 Exit 0 pass, 1 fail; 77 (skip) if scipy is missing, unless
 RIEMBEZ_REQUIRE_SCIPY=1.
@@ -31,7 +32,7 @@ def g17(x):
     return "%.17g" % x
 
 
-def run_case(cli, tmp, name, t, y, bc, extra):
+def run_case(cli, tmp, name, t, y, bc, extra, method="sa-c2-exact"):
     data = os.path.join(tmp, name + ".csv")
     with open(data, "w") as f:
         f.write("t," + ",".join(f"x{i + 1}" for i in range(y.shape[1])) + "\n")
@@ -42,7 +43,7 @@ def run_case(cli, tmp, name, t, y, bc, extra):
     with open(at, "w") as f:
         f.write("\n".join(g17(v) for v in ts) + "\n")
     curve, deriv = os.path.join(tmp, name + "-curve.csv"), os.path.join(tmp, name + "-d.csv")
-    cmd = [cli, "interpolate", "-m", "sa-c2-exact", "--manifold", f"R^{y.shape[1]}", "-i", data, "-o", curve,
+    cmd = [cli, "interpolate", "-m", method, "--manifold", f"R^{y.shape[1]}", "-i", data, "-o", curve,
            "--at", at, "--derivatives", deriv] + extra
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
@@ -74,6 +75,9 @@ def main():
                 np.concatenate([[2.0], rng.uniform(0.2, 1.5, N)]))
             y = np.cumsum(rng.normal(size=(N + 1, 3)), axis=0)
             ok &= run_case(cli, tmp, f"natural-{times}", t, y, "natural", ["--ends", "natural"])
+            # sa-c1's natural ends: the C1 MSA optimum with free ends, which
+            # on a flat space is the natural cubic spline too.
+            ok &= run_case(cli, tmp, f"sa-c1-natural-{times}", t, y, "natural", ["--ends", "natural"], "sa-c1")
             v0, vN = rng.normal(size=3), rng.normal(size=3)
             ok &= run_case(cli, tmp, f"clamped-{times}", t, y, ((1, v0), (1, vN)),
                            ["--ends", "clamped", "--end-velocities", ",".join(g17(v) for v in [*v0, *vN])])

@@ -712,6 +712,40 @@ Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P, const std::vector<do
   return tridiagonal_pivoted(b.sub, b.diag, b.sup, step_rhs(b, P));
 }
 
+Eigen::VectorXd natural_velocity_weights(const std::vector<double>& steps, int i) {
+  const int N = check_steps(steps, "natural_velocity_weights");
+  if (i < 0 || i > N)
+    throw MethodError("riembez::flat::natural_velocity_weights: knot i must be in 0..N = 0.." + std::to_string(N) +
+                      ", got " + std::to_string(i));
+  // Row r: the C2 condition at knot r divided by h_{r-1} h_r (ends: zero
+  // acceleration), symmetric in the m's:
+  //   m_{r-1}/h_{r-1} + 2 (1/h_{r-1} + 1/h_r) m_r + m_{r+1}/h_r
+  //     = 3 ((p_r - p_{r-1})/h_{r-1}^2 + (p_{r+1} - p_r)/h_r^2),
+  // the missing neighbour dropped at r = 0 and r = N.
+  const auto h = [&](int s) { return steps[static_cast<std::size_t>(s)]; };
+  Eigen::VectorXd sub = Eigen::VectorXd::Zero(N + 1), diag = Eigen::VectorXd::Zero(N + 1),
+                  sup = Eigen::VectorXd::Zero(N + 1);
+  for (int r = 0; r <= N; ++r) {
+    if (r > 0) sub(r) = 1.0 / h(r - 1), diag(r) += 2.0 / h(r - 1);
+    if (r < N) sup(r) = 1.0 / h(r), diag(r) += 2.0 / h(r);
+  }
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(N + 1, 1);
+  e(i, 0) = 1.0;
+  const Eigen::VectorXd z = thomas(sub, diag, sup, e).col(0);  // symmetric, diagonally dominant: row i of A^{-1}
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(N + 1);
+  for (int r = 0; r <= N; ++r) {
+    if (r > 0) {
+      const double c = 3.0 / (h(r - 1) * h(r - 1));
+      w(r) += z(r) * c, w(r - 1) -= z(r) * c;
+    }
+    if (r < N) {
+      const double c = 3.0 / (h(r) * h(r));
+      w(r + 1) += z(r) * c, w(r) -= z(r) * c;
+    }
+  }
+  return w;
+}
+
 double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus,
                         const std::vector<double>& steps) {
   check_P_steps(P, steps, "composite_energy");

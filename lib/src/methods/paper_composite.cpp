@@ -221,6 +221,20 @@ Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarP
   return M.exp(R[i], from_frame(M, R[i], y));
 }
 
+Mat algorithm1_natural_velocity(const Manifold& M, const std::vector<Mat>& R, int i, const std::vector<double>& steps,
+                                FarPairs* far) {
+  const int N = static_cast<int>(R.size()) - 1;
+  const Eigen::VectorXd w = flat::natural_velocity_weights(steps, i);
+  Mat y = Mat::Zero(R[i].rows(), R[i].cols());
+  bool this_solve_far = false;
+  for (int k = 0; k <= N; ++k) {
+    if (k == i || w(k) == 0.0) continue;
+    y += w(k) * solve_term(M, R, i, k, "Algorithm 1", far, this_solve_far);
+  }
+  if (this_solve_far) ++far->solves;
+  return from_frame(M, R[i], y);
+}
+
 namespace {
 /// Algorithm 1 at knot i with the weights of `win`.
 Mat windowed_control(const Manifold& M, const std::vector<Mat>& R, int i, const flat::WeightWindow& win,

@@ -16,7 +16,17 @@
 // a tangent space, so it stays defined where sa-c1 meets the cut locus. All
 // knots are built in one pass (paper::algorithm1_controls_local), which on
 // SO(3) computes each pair's log once.
+//
+// Ends: the paper's quadratic end segments by default; sa-c1 also takes
+// natural ends (every segment cubic, free end velocities). In flat space the
+// minimiser of int |gamma''|^2 dt over the C1 piecewise cubics through the
+// data with free ends is the natural cubic spline, so Algorithm 1's solve in
+// T_{R_i} becomes the natural spline's velocity at knot i there.
+#include <memory>
+#include <sstream>
+
 #include "riembez/core/error.hpp"
+#include "riembez/curves/bezier.hpp"
 #include "riembez/methods/builtin.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
@@ -40,11 +50,15 @@ class SaC1 : public Method {
     return local_ ? std::vector<std::string>{"window"} : std::vector<std::string>{};
   }
   bool nonuniform_times() const override { return true; }
+  std::vector<EndKind> end_conditions() const override {
+    return local_ ? std::vector<EndKind>{} : std::vector<EndKind>{EndKind::Paper, EndKind::Natural};
+  }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
     const Manifold& M = *p.manifold;
     const int N = p.N();
+    if (p.ends.kind == EndKind::Natural) return build_natural(p);
     int h = 0;
     if (local_) {
       h = p.options.get_int("window", flat::kMsaWindowHalfWidth);
@@ -71,6 +85,60 @@ class SaC1 : public Method {
   }
 
  private:
+  /// Natural ends: every segment cubic, (R_s, Z_s^+, Z_{s+1}^-, R_{s+1}),
+  /// with Z_i^+ = Exp_{R_i}(h_i v_i / 3) and Z_i^- = Exp_{R_i}(-h_{i-1} v_i / 3)
+  /// from one velocity v_i per knot, Algorithm 1's solve in T_{R_i} with
+  /// the natural spline's weights (paper::algorithm1_natural_velocity). C1
+  /// by construction; on flat spaces the natural cubic spline.
+  Solution build_natural(const InterpolationProblem& p) const {
+    const Manifold& M = *p.manifold;
+    const int N = p.N();
+    std::vector<double> steps = p.nonuniform_steps();
+    if (steps.empty()) steps.assign(static_cast<std::size_t>(N), p.dt);
+    paper::FarPairs far;
+    std::vector<Mat> plus(static_cast<std::size_t>(N)), minus(static_cast<std::size_t>(N) + 1);
+    std::vector<int> wrapped;
+    for (int i = 0; i <= N; ++i) {
+      const Mat v = paper::algorithm1_natural_velocity(M, p.points, i, steps, &far);
+      const std::size_t k = static_cast<std::size_t>(i);
+      bool wraps = false;
+      if (i < N) {
+        const Mat a = v * (steps[k] / 3.0);
+        wraps = wraps || !(M.injectivity_fraction(p.points[k], a) < 1.0);
+        plus[k] = M.exp(p.points[k], a);
+      }
+      if (i > 0) {
+        const Mat b = v * (-steps[k - 1] / 3.0);
+        wraps = wraps || !(M.injectivity_fraction(p.points[k], b) < 1.0);
+        minus[k] = M.exp(p.points[k], b);
+      }
+      if (wraps) wrapped.push_back(i);
+    }
+    Solution s;
+    std::vector<std::vector<Mat>> segments;
+    for (int i = 0; i < N; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      s.control_points.emplace_back("Z" + std::to_string(i) + "+", plus[k]);
+      s.control_points.emplace_back("Z" + std::to_string(i + 1) + "-", minus[k + 1]);
+      segments.push_back({p.points[k], plus[k], minus[k + 1], p.points[k + 1]});
+    }
+    if (p.uniform_times())
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.t0, p.dt, std::move(segments));
+    else
+      s.curve = std::make_shared<BezierSpline>(p.manifold, p.times, std::move(segments));
+    s.notes.push_back("natural ends (every segment cubic): one velocity per knot from the natural spline's weights "
+                      "in its tangent space");
+    if (!wrapped.empty()) {
+      std::ostringstream os;
+      os << "a control leg at R_" << wrapped.front() << " (and " << wrapped.size() - 1
+         << " other knots) reaches past the injectivity radius: the curve does not leave along it there (not C1)";
+      s.notes.push_back(os.str());
+    }
+    const std::string note = far.note(N + 1);
+    if (!note.empty()) s.notes.push_back(note);
+    return s;
+  }
+
   bool local_;
 };
 

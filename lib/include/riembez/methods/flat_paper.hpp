@@ -298,6 +298,15 @@ Eigen::VectorXd msa_weights_row(const std::vector<double>& steps, int i);
 WeightWindow msa_weights_window(const std::vector<double>& steps, int i, int half_width);
 /// The exact C2 interpolant in physical time (Bminus; Bplus from the ties).
 Eigen::MatrixXd c2_exact_controls(const Eigen::MatrixXd& P, const std::vector<double>& steps);
+/// The velocity at knot i (0..N) of the natural cubic spline through
+/// p_0..p_N at the knots of `steps` (all segments cubic, zero acceleration
+/// at t_0 and t_N), as weights: m_i = sum_k w_k p_k, per unit time. It is
+/// also the minimiser of int |gamma''|^2 dt over the C1 piecewise cubics
+/// through the data with free ends (the natural spline is one of them), so
+/// it is Algorithm 1's tangent-space solve for natural ends. One
+/// tridiagonal solve (the C2 conditions divided by h_{r-1} h_r are
+/// symmetric), O(N). The weights sum to 0 (constants have no velocity).
+Eigen::VectorXd natural_velocity_weights(const std::vector<double>& steps, int i);
 /// int_{t_0}^{t_N} |gamma''(t)|^2 dt of the composite curve with the given
 /// Bminus and Bplus.
 double composite_energy(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Bminus, const Eigen::MatrixXd& Bplus,

@@ -116,6 +116,13 @@ struct FarPairs {
 Mat algorithm1_control(const Manifold& M, const std::vector<Mat>& R, int i, FarPairs* far = nullptr,
                        const std::vector<double>& steps = {});
 
+/// Algorithm 1's solve in T_{R_i} for natural ends (all segments cubic): the
+/// velocity at knot i (0..N), sum_k w_k Log_{R_i} R_k with the weights of
+/// flat::natural_velocity_weights (`steps`: the segment durations, never
+/// empty), a tangent vector at R_i per unit time.
+Mat algorithm1_natural_velocity(const Manifold& M, const std::vector<Mat>& R, int i, const std::vector<double>& steps,
+                                FarPairs* far = nullptr);
+
 /// The same with the weights of flat::msa_weights_window: only the 2h + 3
 /// points R_k with |k - i| <= h + 1 are mapped into T_{R_i} (sa-c1-local).
 /// O(h) logs per knot instead of O(N); equal to algorithm1_control up to the
