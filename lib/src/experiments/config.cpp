@@ -591,7 +591,7 @@ const std::vector<std::string>& metric_columns() {
   static const std::vector<std::string> v = {
       "interp_err_max",      "interp_err_last",   "c1_defect_max", "c2_defect_max",  "c2_defect_rel",
       "c2_defect_cubic_max", "c2_defect_cubic_rel", "c2_defect_end_max", "msa",      "msa_ratio",
-      "truth_err_max",       "moved_dist_max",    "construct_s",   "eval_ns"};
+      "truth_err_max",       "truth_err_interior", "moved_dist_max", "construct_s", "eval_ns"};
   return v;
 }
 

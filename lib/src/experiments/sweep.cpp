@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -265,15 +266,17 @@ std::string plan_csv(const SweepConfig& config, const std::vector<Cell>& cells) 
 
 /// orders.csv from the table rows: per (study, manifold, n, N unless N = span
 /// / h, sigma, method), the slope of log(mean over seeds of truth_err_max)
-/// against log(h). Rows that failed, or have no truth error, are left out.
+/// against log(h), and the same of truth_err_interior (order_interior: away
+/// from the ends). Rows that failed, or have no truth error, are left out.
 Rows compute_orders(const Rows& table, const std::set<std::string>& span_studies) {
   const auto& H = table_columns();
   const std::size_t c_config = column(H, "config"), c_study = column(H, "study"), c_man = column(H, "manifold"),
                     c_n = column(H, "n"), c_N = column(H, "N"), c_sigma = column(H, "sigma"), c_h = column(H, "h"),
                     c_method = column(H, "method"), c_status = column(H, "status"),
-                    c_err = column(H, "truth_err_max");
+                    c_err = column(H, "truth_err_max"), c_err_in = column(H, "truth_err_interior");
   std::vector<std::vector<std::string>> keys;
-  std::map<std::vector<std::string>, std::map<double, std::vector<double>>> groups;
+  // Per h: the truth errors over the whole span, and in the middle half.
+  std::map<std::vector<std::string>, std::map<double, std::array<std::vector<double>, 2>>> groups;
   for (const auto& r : table) {
     if (r[c_h].empty()) continue;
     const bool span = span_studies.count(r[c_study]) > 0;
@@ -283,23 +286,30 @@ Rows compute_orders(const Rows& table, const std::set<std::string>& span_studies
     auto& by_h = groups[key];
     const double h = *io::parse_number(r[c_h]);
     by_h[h];  // every h appears, even if all its rows failed
-    if (r[c_status] == "ok" && !r[c_err].empty()) {
-      const std::optional<double> e = io::parse_number(r[c_err]);
-      if (e) by_h[h].push_back(*e);
+    if (r[c_status] == "ok") {
+      for (int w = 0; w < 2; ++w) {
+        const std::string& cell = r[w == 0 ? c_err : c_err_in];
+        if (cell.empty()) continue;
+        const std::optional<double> e = io::parse_number(cell);
+        if (e) by_h[h][static_cast<std::size_t>(w)].push_back(*e);
+      }
     }
   }
   Rows out;
   for (const auto& key : keys) {
-    std::vector<double> hs, errs;
+    std::vector<double> hs, errs, hs_in, errs_in;
     for (const auto& [h, es] : groups[key]) {
-      if (es.empty()) continue;
-      double mean = 0.0;
-      for (double e : es) mean += e;
-      hs.push_back(h);
-      errs.push_back(mean / static_cast<double>(es.size()));
+      const auto mean = [](const std::vector<double>& v) {
+        double m = 0.0;
+        for (double e : v) m += e;
+        return m / static_cast<double>(v.size());
+      };
+      if (!es[0].empty()) hs.push_back(h), errs.push_back(mean(es[0]));
+      if (!es[1].empty()) hs_in.push_back(h), errs_in.push_back(mean(es[1]));
     }
-    int used = 0;
+    int used = 0, used_in = 0;
     const std::optional<double> slope = fit_order(hs, errs, &used);
+    const std::optional<double> slope_in = fit_order(hs_in, errs_in, &used_in);
     double h_min = 0, h_max = 0, e_min = 0;
     bool any = false;
     for (std::size_t i = 0; i < hs.size(); ++i) {
@@ -314,6 +324,7 @@ Rows compute_orders(const Rows& table, const std::set<std::string>& span_studies
     row.push_back(any ? num(h_min) : "");
     row.push_back(any ? num(h_max) : "");
     row.push_back(any ? num(e_min) : "");
+    row.push_back(slope_in ? num(*slope_in) : "");
     out.push_back(std::move(row));
   }
   return out;
@@ -469,7 +480,8 @@ const std::vector<std::string>& convergence_columns() {
 
 const std::vector<std::string>& orders_columns() {
   static const std::vector<std::string> v = {"config", "study", "manifold", "n",     "N",     "sigma",
-                                             "method", "order", "points",   "h_min", "h_max", "err_h_min"};
+                                             "method", "order", "points",   "h_min", "h_max", "err_h_min",
+                                             "order_interior"};
   return v;
 }
 

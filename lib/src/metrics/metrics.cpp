@@ -281,18 +281,23 @@ MsaResult mean_square_acceleration(const Curve& curve, double rel_tol) {
   return res;
 }
 
-double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece) {
+double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece, double fraction) {
   const std::vector<double> b = curve.breakpoints();
+  const double span = b.back() - b.front();
+  const double lo = b.front() + fraction * span, hi = b.back() - fraction * span;
   double worst = 0.0;
+  const auto sample = [&](double t) {
+    if (t < lo || t > hi) return;
+    worst = std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+  };
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
     for (int k = 0; k <= per_piece; ++k) {
       if (k == 0 && i > 0) continue;
-      const double t = b[i] + (b[i + 1] - b[i]) * k / per_piece;
-      worst = std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+      sample(b[i] + (b[i + 1] - b[i]) * k / per_piece);
     }
   }
-  const double t = b.back();
-  return std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+  sample(b.back());
+  return worst;
 }
 
 std::map<std::string, double> compute_metrics(const Curve& curve, const InterpolationProblem& problem,
@@ -324,7 +329,10 @@ std::map<std::string, double> compute_metrics(const Curve& curve, const Interpol
     m["c2_defect_cubic_rel"] = relative(c2_cubic);
   }
   if (c2_end >= 0.0) m["c2_defect_end_max"] = c2_end;
-  if (truth) m["truth_err_max"] = truth_error_max(curve, *truth, options.truth_per_piece);
+  if (truth) {
+    m["truth_err_max"] = truth_error_max(curve, *truth, options.truth_per_piece);
+    m["truth_err_interior"] = truth_error_max(curve, *truth, options.truth_per_piece, 0.25);
+  }
   if (options.eval_samples > 0) {
     const int K = options.eval_samples;
     const double a = curve.t_begin(), span = curve.t_end() - curve.t_begin();

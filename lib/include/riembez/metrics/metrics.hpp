@@ -61,7 +61,11 @@ using TruthCurve = std::function<Mat(double)>;
 /// Max over a grid of `per_piece` equally spaced interior points between
 /// every pair of consecutive breakpoints (and the breakpoints themselves) of
 /// d(gamma(t), truth(t)).
-double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece = 16);
+/// With `fraction` f > 0 only the samples in [t_0 + f T, t_N - f T] (T the
+/// span) count: truth_err_interior is f = 1/4, the middle half, where the
+/// end conditions' boundary layers have decayed (a cubic spline's order
+/// there is 4 whatever its ends; at the ends it is the ends' own).
+double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piece = 16, double fraction = 0.0);
 
 struct MetricOptions {
   double msa_rel_tol = 1e-9;
@@ -73,7 +77,8 @@ struct MetricOptions {
 /// Every metric that applies, by its DESIGN.md name:
 ///   interp_err_max, interp_err_last, c1_defect_max, c2_defect_max,
 ///   c2_defect_rel (c2_defect_max / the mean acceleration norm along the
-///   curve, from the msa integral), msa, truth_err_max (if truth is given),
+///   curve, from the msa integral), msa, truth_err_max and truth_err_interior
+///   (if truth is given),
 ///   eval_ns (if options.eval_samples > 0). On a curve that reports its
 ///   piece degrees (a Bezier spline), c2_defect_max split by kind of knot:
 ///   c2_defect_cubic_max over the interior knots between two cubic pieces
