@@ -4,7 +4,8 @@
 # used on irregular data), on SO(3) and S^2 random walks whose sampling
 # times are jittered, have gaps (every fifth step longer) or grow
 # geometrically. The C1 and C2 defects and msa are measured in physical
-# time (d/dt, D_t d/dt). The study names give the spacing and its amount;
+# time (d/dt, D_t d/dt); msa_ratio divides by riemannian-cubic's, the
+# discretised natural cubic on each segment's own grid step. The study names give the spacing and its amount;
 # the step ratio of a cell is in the spacing's definition
 # (lib/include/riembez/experiments/generators.hpp).
 name: sweep-times
@@ -22,7 +23,13 @@ methods:
     label: sa-c2-exact-natural
     ends: natural
   - msa-ceres
+  - sa-c2
+  - sa-c2-shoot
+  - popiel-noakes
+  - riemannian-cubic
   - rotation-spline
+  - shoemake
+  - squad
   - name: squad
     label: squad-unit
     options: {parametrisation: unit}

@@ -671,6 +671,37 @@ def section_ends(res):
     return L
 
 
+def section_orders_by_ends(res):
+    """Convergence orders by end condition: configs/convergence-ends.yaml, the slopes over the whole span and in
+    its middle half (order_interior)."""
+    o = [r for r in res.orders.get("convergence-ends", []) if (ps.num(r, "points") or 0) > 0]
+    if not o:
+        return []
+    body = [[r["manifold"], f"`{r['method']}`", fmt(ps.num(r, "order"), 3), fmt(ps.num(r, "order_interior"), 3),
+             r["points"], fmt(ps.num(r, "err_h_min"))]
+            for r in sorted(o, key=lambda r: (r["manifold"], ps.method_sort_key(r["method"])))]
+    L = ["## Convergence orders by end condition (configs/convergence-ends.yaml)", "",
+         "The smooth curves of convergence-order.yaml sampled at step h (N = 4 .. 256), interpolated with the "
+         "paper's quadratic end segments and with natural ends (every segment cubic, zero acceleration at t_0 and "
+         "t_N). `order` is the fitted slope of truth_err_max (the whole span) against h, `order interior` that of "
+         "truth_err_interior, the largest error in the middle half of the span. The curves' end accelerations are "
+         "not zero, so natural ends are wrong by O(h^2) at the ends whatever they do inside.", "",
+         md_table(["space", "method", "order", "order interior", "h values", "error at the smallest h"], body), ""]
+    by = {(r["manifold"], r["method"]): (ps.num(r, "order"), ps.num(r, "order_interior")) for r in o}
+    lines = []
+    for sp in sorted({k[0] for k in by}):
+        got = {m: by.get((sp, m)) for m in ("sa-c2-exact-paper", "sa-c2-exact-natural", "sa-c1-paper", "sa-c1-natural")}
+        if all(v and v[0] is not None and v[1] is not None for v in got.values()):
+            lines.append(f"On {sp}: `sa-c2-exact` {got['sa-c2-exact-paper'][0]:.2f} (interior "
+                         f"{got['sa-c2-exact-paper'][1]:.2f}) with paper ends, {got['sa-c2-exact-natural'][0]:.2f} "
+                         f"(interior {got['sa-c2-exact-natural'][1]:.2f}) with natural ends; `sa-c1` "
+                         f"{got['sa-c1-paper'][0]:.2f} (interior {got['sa-c1-paper'][1]:.2f}) and "
+                         f"{got['sa-c1-natural'][0]:.2f} (interior {got['sa-c1-natural'][1]:.2f}).")
+    if lines:
+        L += [" ".join(lines), ""]
+    return L
+
+
 def section_times(res):
     """Irregular times: configs/sweep-times.yaml, each physical-time construction against the same method on unit
     knots mapped onto the data's times (parametrisation: unit)."""
@@ -728,7 +759,8 @@ def make_report(results_dir, out_path, tests_dir):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
-    lines += section_beyond(res) + section_ends(res) + section_times(res) + section_limits(res, tests)
+    lines += section_beyond(res) + section_ends(res) + section_orders_by_ends(res) + section_times(res)
+    lines += section_limits(res, tests)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
     lines += section_rerun()

@@ -582,7 +582,7 @@ TEST_F(Cli, NonUniformTimesAndEvaluationTimesWithAnExtrapolationPolicy) {
   EXPECT_TRUE(outputs().empty());
 
   // A method without a non-uniform form refuses, naming the ones that have one.
-  r = interpolate("sa-c2", "--manifold 'R^2'");
+  r = interpolate("sa-c2-printed", "--manifold 'R^2'");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("not uniformly spaced"));
   EXPECT_TRUE(outputs().empty());
@@ -626,7 +626,7 @@ TEST_F(Cli, EndConditionsAreCheckedBeforeAnyOutput) {
   for (int k = 0; k < 6; ++k) text += numbers_line({std::cos(0.6 * k), std::sin(0.9 * k)});
   write_file(input, text);
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"-m sa-c1 --ends natural", "cannot honour ends 'natural'"},
+      {"-m sa-c1-local --ends natural", "cannot honour ends 'natural'"},
       {"-m sa-c2-exact --ends clamped", "need --end-velocities"},
       {"-m sa-c2-exact --ends clamped --end-velocities 1,2,3", "expected 2 x 2 = 4 numbers"},
       {"-m sa-c2-exact --ends clamped --end-velocities 1,2,x,4", "field 3 is not a finite number"},

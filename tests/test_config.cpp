@@ -116,7 +116,7 @@ generator: paper-fig1
   EXPECT_EQ(c.methods[0].ends, EndKind::Natural);
   EXPECT_EQ(c.methods[1].ends, EndKind::Clamped);
   EXPECT_EQ(c.methods[1].end_velocities, "0,1,0,-1,0,0,0,0,0,0,0,1,0,0,0,0,-1,0");
-  expect_error("name: t\nmethods:\n  - name: sa-c1\n    ends: natural\ngenerator: paper-fig1\n", 4,
+  expect_error("name: t\nmethods:\n  - name: sa-c1-local\n    ends: natural\ngenerator: paper-fig1\n", 4,
                {"cannot honour ends 'natural'"});
   expect_error("name: t\nmethods:\n  - name: sa-c2-exact\n    ends: loose\ngenerator: paper-fig1\n", 4,
                {"expected paper, natural, clamped or periodic"});

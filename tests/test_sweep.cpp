@@ -558,8 +558,10 @@ TEST(ShippedConfigs, EverySmokeGridRuns) {
     EXPECT_EQ(table.size(), 1 + cells * smoke.methods.size());
     // A completed run is not a passed smoke test: every row must be a
     // result or an expected failure. The only failures of the smoke grids
-    // are the forward recursions reaching the cut locus (the documented
-    // finding); any other error (an internal one, a bad option) fails here.
+    // are the forward recursions reaching the cut locus or, on non-uniform
+    // times, blowing up until a step cannot meet its C2 condition (the
+    // documented finding); any other error (an internal one, a bad option)
+    // fails here.
     for (std::size_t i = 1; i < table.size(); ++i) {
       const auto& row = table[i];
       const std::string& status = row[col("status")];
@@ -568,7 +570,9 @@ TEST(ShippedConfigs, EverySmokeGridRuns) {
       EXPECT_TRUE(status == "ok" || status == "unsupported" || status == "not_converged" || status == "error") << status;
       if (status == "error") {
         EXPECT_TRUE(method == "sa-c2-shoot" || method == "popiel-noakes") << row[col("error")];
-        EXPECT_THAT(row[col("error")], ::testing::StartsWith("CutLocusError: "));
+        EXPECT_THAT(row[col("error")],
+                    ::testing::AnyOf(::testing::StartsWith("CutLocusError: "),
+                                     ::testing::StartsWith("MethodError: popiel-noakes: the forward recursion failed")));
       }
       if (status == "ok")
         for (const std::string& m : metric_columns())

@@ -291,6 +291,16 @@ std::vector<double> jittered_times(int N, std::uint64_t seed) {
   return t;
 }
 
+/// Jittered times without a gap (neighbouring steps within a factor 2): the
+/// forward recursions multiply their control legs by the step ratio at
+/// every knot, so a gap of 6 steps sends them past the cut locus at once.
+std::vector<double> gentle_times(int N, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> t{1.5};
+  for (int k = 0; k < N; ++k) t.push_back(t.back() + 0.7 + 0.7 * rng.uniform());
+  return t;
+}
+
 std::vector<Mat> minus_points(const Solution& s) {
   std::vector<Mat> z;
   for (std::size_t j = 0; j < s.control_points.size(); j += 2) z.push_back(s.control_points.matrix(j));
@@ -333,7 +343,8 @@ TEST(NonUniformMethods, SaC1IsC1InPhysicalTimeOnCurvedSpaces) {
 
 TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
   const int N = 10;
-  for (const char* method : {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres"}) {
+  for (const char* method :
+       {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres", "riemannian-cubic"}) {
     InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
     u.t0 = 2.0;
     u.dt = 0.5;
@@ -402,6 +413,159 @@ TEST(NonUniformMethods, MsaCeresOnRmIsTheFlatOptimumAndNeverEndsAboveItsStart) {
   }
 }
 
+/// Data points 0..N-1 interpolated at their times (the forward recursions
+/// of the paper move R_N; Popiel-Noakes interpolates it too).
+void expect_interpolates(const Solution& s, const InterpolationProblem& p, int upto, const std::string& what) {
+  for (int k = 0; k <= upto; ++k)
+    EXPECT_LE(p.manifold->distance(s.curve->evaluate(p.time(k)), p.points[static_cast<std::size_t>(k)]), 1e-12)
+        << what << " knot " << k;
+}
+
+TEST(NonUniformMethods, ForwardRecursionsOnRmAreC2InPhysicalTime) {
+  // On R^m the lifted recursions are the flat physical-time ones, so each
+  // curve is C2 at every knot (measured on its jets); sa-c2-shoot, once its
+  // end point lands on R_N, is the unique exact C2 interpolant of the
+  // paper's segment structure: sa-c2-exact's.
+  const int N = 7;
+  const InterpolationProblem p = problem_on("R^2", N, 0.8, 40, gentle_times(N, 41));
+  for (const char* method : {"sa-c2", "sa-c2-shoot", "popiel-noakes"}) {
+    const Solution s = MethodRegistry::builtin().get(method).solve(p);
+    EXPECT_EQ(s.status, "ok") << method;
+    const auto [dv, da] = knot_jumps(*s.curve);
+    EXPECT_LE(dv, 1e-12) << method;
+    EXPECT_LE(da, 1e-10) << method;
+    expect_interpolates(s, p, std::string(method) == "sa-c2" ? N - 1 : N, method);
+    EXPECT_EQ(s.curve->t_end(), p.times.back()) << method;
+  }
+  Eigen::MatrixXd P(N + 1, 2);
+  for (int k = 0; k <= N; ++k) P.row(k) = p.points[static_cast<std::size_t>(k)].transpose();
+  const Eigen::MatrixXd B = flat::c2_exact_controls(P, p.nonuniform_steps());
+  const std::vector<Mat> z = minus_points(MethodRegistry::builtin().get("sa-c2-shoot").solve(p));
+  for (int j = 1; j <= N - 1; ++j)
+    EXPECT_LE((z[static_cast<std::size_t>(j) - 1].transpose() - B.row(j - 1)).norm(), 1e-8 * B.norm()) << j;
+  // The paper's recursion itself, in the test's own words: from b_1^- of
+  // the C1 optimum, b_{i+1}^- solves the physical-time C2 condition
+  // k_{i-1}(k_{i-1}-1)(a - 2b + p)/h_{i-1}^2 = k_i(k_i-1)(p - 2b^+ + c)/h_i^2.
+  const std::vector<double> h = p.nonuniform_steps();
+  const Eigen::MatrixXd B1 = flat::c1_msa_controls(P, h);
+  const auto degree = [N](int seg) { return (seg == 0 || seg == N - 1) ? 2.0 : 3.0; };
+  Eigen::MatrixXd Bm(N - 1, 2), Bp(N - 1, 2);
+  Bm.row(0) = B1.row(0);
+  Eigen::RowVectorXd moved;
+  for (int i = 1; i <= N - 1; ++i) {
+    const double kl = degree(i - 1), kr = degree(i);
+    const Eigen::RowVectorXd pi = P.row(i), b = Bm.row(i - 1);
+    Bp.row(i - 1) = pi + (kl * h[i]) / (kr * h[i - 1]) * (pi - b);
+    const Eigen::RowVectorXd a = i == 1 ? Eigen::RowVectorXd(P.row(0)) : Eigen::RowVectorXd(Bp.row(i - 2));
+    const Eigen::RowVectorXd c = 2.0 * Bp.row(i - 1) - pi +
+                                 (kl * (kl - 1.0)) / (kr * (kr - 1.0)) * (h[i] * h[i]) / (h[i - 1] * h[i - 1]) *
+                                     (a - 2.0 * b + pi);
+    if (i < N - 1) Bm.row(i) = c;
+    else moved = c;
+  }
+  const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
+  const std::vector<Mat> zs = minus_points(s);
+  for (int j = 1; j <= N - 1; ++j)
+    EXPECT_LE((zs[static_cast<std::size_t>(j) - 1].transpose() - Bm.row(j - 1)).norm(), 1e-11 * P.norm()) << j;
+  ASSERT_EQ(s.moved_points.size(), 1u);
+  EXPECT_LE((s.moved_points[0].moved.transpose() - moved).norm(), 1e-10 * P.norm());
+}
+
+TEST(NonUniformMethods, PopielNoakesIsExactlyC2InPhysicalTimeOnCurvedSpaces) {
+  // Small N: the recursion multiplies perturbations by ~3.7 (and the step
+  // ratio) per knot until it leaves the injectivity radius.
+  const int N = 4;
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)", "SO(4)", "H^2", "Gr(4,2)"}) {
+    for (const char* start : {"natural-chord", "three-point"}) {
+      InterpolationProblem p = problem_on(spec, N, 0.1, 42, gentle_times(N, 43));
+      if (std::string(start) == "three-point" && !p.manifold->is_lie_group()) continue;
+      p.options = Options(std::map<std::string, std::string>{{"start", start}});
+      Solution s;
+      try {
+        s = MethodRegistry::builtin().get("popiel-noakes").solve(p);
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << spec << " " << start << ": " << e.what();
+        continue;
+      }
+      const auto [dv, da] = knot_jumps(*s.curve);
+      EXPECT_LE(dv, 1e-10) << spec << " " << start;
+      EXPECT_LE(da, 1e-9) << spec << " " << start;
+      expect_interpolates(s, p, N, std::string(spec) + " " + start);
+    }
+  }
+}
+
+TEST(NonUniformMethods, SaC2IsC1AndCloseToC2InPhysicalTime) {
+  // The lift is exact on flat space; on curved data its C2 defect in
+  // physical time is a curvature term, far below the jump by the squared
+  // step ratio of the same recursion run on unit knots.
+  const int N = 5;
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)"}) {
+    const InterpolationProblem p = problem_on(spec, N, 0.1, 44, gentle_times(N, 45));
+    const Solution s = MethodRegistry::builtin().get("sa-c2").solve(p);
+    InterpolationProblem q = p;
+    q.options = Options(std::map<std::string, std::string>{{kParametrisationKey, "unit"}});
+    const Solution u = MethodRegistry::builtin().get("sa-c2").solve(q);
+    const auto [dv, da] = knot_jumps(*s.curve);
+    const double da_unit = knot_jumps(*u.curve).second;
+    EXPECT_LE(dv, 1e-10) << spec;
+    EXPECT_LE(da, 0.05 * da_unit) << spec << ": physical-time defect " << da << ", unit-knot " << da_unit;
+    expect_interpolates(s, p, N - 1, spec);
+  }
+}
+
+TEST(NonUniformMethods, SaC2ShootLandsOnTheLastPointOnCurvedSpaces) {
+  const int N = 4;
+  for (const char* spec : {"SO(3)", "S^2"}) {
+    const InterpolationProblem p = problem_on(spec, N, 0.1, 46, gentle_times(N, 47));
+    const Solution s = MethodRegistry::builtin().get("sa-c2-shoot").solve(p);
+    EXPECT_EQ(s.status, "ok") << spec;
+    ASSERT_EQ(s.moved_points.size(), 1u);
+    EXPECT_LE(p.manifold->distance(s.moved_points[0].moved, p.points.back()), 1e-9) << spec;
+    EXPECT_LE(knot_jumps(*s.curve).first, 1e-10) << spec;
+  }
+  // Uniform times given one by one: the uniform recursion, the same shots.
+  // The forward recursions on uniform times given one by one: the uniform
+  // steps, the same curves (at the small N where they exist).
+  for (const char* method : {"sa-c2", "sa-c2-shoot", "popiel-noakes"}) {
+    InterpolationProblem u = problem_on("SO(3)", 5, 0.1, 46, {});
+    u.t0 = 2.0;
+    u.dt = 0.5;
+    InterpolationProblem g = u;
+    g.times = u.knot_times();
+    const Solution su = MethodRegistry::builtin().get(method).solve(u);
+    const Solution sg = MethodRegistry::builtin().get(method).solve(g);
+    for (double t = 2.0; t <= 4.5; t += 0.1237)
+      EXPECT_LE((su.curve->evaluate(t) - sg.curve->evaluate(t)).norm(), 1e-12) << method;
+  }
+}
+
+TEST(NonUniformMethods, RiemannianCubicConvergesToTheNaturalSplineInPhysicalTime) {
+  // The discrete spline on each segment's own grid step converges (O(h^2))
+  // to the natural cubic spline in physical time: sa-c2-exact with natural
+  // ends on R^m, the exact minimiser of int |gamma''|^2 dt.
+  const int N = 6;
+  for (const char* spec : {"R^2", "SO(3)"}) {
+    InterpolationProblem p = problem_on(spec, N, 0.5, 48, jittered_times(N, 49));
+    InterpolationProblem q = p;
+    q.ends.kind = EndKind::Natural;
+    const Solution exact = MethodRegistry::builtin().get("sa-c2-exact").solve(q);
+    double err[2] = {0.0, 0.0};
+    for (int r = 0; r < 2; ++r) {
+      p.options = Options(std::map<std::string, std::string>{{"points_per_segment", r == 0 ? "8" : "16"}});
+      const Solution s = MethodRegistry::builtin().get("riemannian-cubic").solve(p);
+      EXPECT_EQ(s.status, "ok") << spec;
+      EXPECT_EQ(s.curve->t_end(), p.times.back());
+      expect_interpolates(s, p, N, spec);
+      for (double t = p.times.front(); t <= p.times.back(); t += 0.0917)
+        err[r] = std::max(err[r], p.manifold->distance(s.curve->evaluate(t), exact.curve->evaluate(t)));
+      EXPECT_LE(knot_jumps(*s.curve).first, 1e-9) << spec << ": C1 in physical time";
+    }
+    EXPECT_LE(err[1], 0.4 * err[0]) << spec << ": K = 8 " << err[0] << ", K = 16 " << err[1];
+    EXPECT_LE(err[1], 5e-3) << spec;
+  }
+}
+
 TEST(NonUniformMethods, AWrappedTieIsNotedOrRefused) {
   // Every fifth step 20 times the others (sweep-times' gaps-20, seed 1): the
   // physical-time tie throws Z_j^+ past the cut locus of R_j on S^2.
@@ -428,7 +592,7 @@ TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHav
   int with = 0;
   for (const std::string& name : reg.names()) {
     const Method& m = reg.get(name);
-    InterpolationProblem p = problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7));
+    InterpolationProblem p = problem_on("SO(3)", 5, 0.1, 6, gentle_times(5, 7));
     if (m.nonuniform_times()) {
       ++with;
       EXPECT_NO_THROW(m.solve(p)) << name;
@@ -522,6 +686,44 @@ TEST(Ends, NaturalEndsHaveNoAccelerationAndTheCurveIsC2) {
   }
 }
 
+TEST(Ends, SaC1NaturalIsTheNaturalSplineOnRmAndC1OnCurvedSpaces) {
+  const int N = 9;
+  for (const bool uniform : {true, false}) {
+    InterpolationProblem p = problem_on("R^3", N, 0.8, 50, uniform ? std::vector<double>{} : jittered_times(N, 51));
+    p.ends.kind = EndKind::Natural;
+    const Solution c1 = MethodRegistry::builtin().get("sa-c1").solve(p);
+    const Solution c2 = MethodRegistry::builtin().get("sa-c2-exact").solve(p);
+    const auto [dv, da] = knot_jumps(*c1.curve);
+    EXPECT_LE(dv, 1e-12);
+    EXPECT_LE(da, 1e-11) << "the natural spline is C2";
+    for (double t = p.time(0); t <= p.time(N); t += 0.137) {
+      const CurveJet a = c1.curve->jet(t, Side::Right), b = c2.curve->jet(t, Side::Right);
+      EXPECT_LE((a.value - b.value).norm(), 1e-12 * (1.0 + b.value.norm()));
+      EXPECT_LE((a.acceleration - b.acceleration).norm(), 1e-10 * (1.0 + b.acceleration.norm()));
+    }
+    EXPECT_LE(c1.curve->jet(p.time(0), Side::Right).acceleration.norm(), 1e-11);
+    EXPECT_LE(c1.curve->jet(p.time(N), Side::Left).acceleration.norm(), 1e-11);
+  }
+  for (const char* spec : {"SO(3)", "S^2", "SPD(3)", "Gr(4,2)"}) {
+    InterpolationProblem p = problem_on(spec, N, 0.3, 52, jittered_times(N, 53));
+    p.ends.kind = EndKind::Natural;
+    const Solution s = MethodRegistry::builtin().get("sa-c1").solve(p);
+    const Solution e = MethodRegistry::builtin().get("sa-c2-exact").solve(p);
+    EXPECT_LE(knot_jumps(*s.curve).first, 1e-10) << spec;
+    expect_interpolates(s, p, N, spec);
+    double gap = 0.0;
+    for (double t = p.time(0); t <= p.time(N); t += 0.211)
+      gap = std::max(gap, p.manifold->distance(s.curve->evaluate(t), e.curve->evaluate(t)));
+    EXPECT_LE(gap, 0.05) << spec << ": near the exact natural C2 curve";
+    EXPECT_GT(gap, 0.0) << spec;
+  }
+  InterpolationProblem bad = problem_on("SO(3)", N, 0.3, 52, {});
+  bad.ends.kind = EndKind::Natural;
+  EXPECT_THROW(MethodRegistry::builtin().get("sa-c1-local").solve(bad), MethodError);
+  bad.ends.kind = EndKind::Clamped;
+  EXPECT_THROW(MethodRegistry::builtin().get("sa-c1").solve(bad), MethodError);
+}
+
 TEST(Ends, ClampedEndsHaveTheGivenVelocities) {
   const int N = 9;
   for (const char* spec : {"R^3", "SO(3)", "S^2", "SPD(3)", "H^2"}) {
@@ -560,8 +762,8 @@ TEST(Ends, RefusalsNameTheProblem) {
   InterpolationProblem p = problem_on("SO(3)", 6, 0.3, 48, {});
   p.ends.kind = EndKind::Natural;
   try {
-    reg.get("sa-c1").solve(p);
-    ADD_FAILURE() << "sa-c1 accepted natural ends";
+    reg.get("sa-c1-local").solve(p);
+    ADD_FAILURE() << "sa-c1-local accepted natural ends";
   } catch (const MethodError& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot honour ends 'natural'"));
   }
