@@ -51,10 +51,11 @@ using quat::Quaternion;
 
 class ShoemakeCurve : public so3::QuaternionKernelCurve {
  public:
-  ShoemakeCurve(double t0, double dt, std::vector<std::vector<Quaternion<double>>> segments)
+  /// Knots t0 + i dt, or `times` when given (QuaternionKernelCurve::set_knots).
+  ShoemakeCurve(double t0, double dt, const std::vector<double>& times,
+                std::vector<std::vector<Quaternion<double>>> segments)
       : manifold_(make_special_orthogonal(3)), segments_(std::move(segments)) {
-    dt_ = dt;
-    for (std::size_t i = 0; i <= segments_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
+    set_knots(t0, dt, segments_.size(), times);
     // The batch kernel's data: per segment its first three control
     // quaternions and the half logs of the unflipped slerps between them
     // (a segment with an S^3 angle beyond pi/2 there keeps the scalar path).
@@ -75,19 +76,19 @@ class ShoemakeCurve : public so3::QuaternionKernelCurve {
 
   Mat evaluate(double t) const override {
     const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
-    return quat::to_rotation(quat::de_casteljau(segments_[i], tau / dt_));
+    return quat::to_rotation(quat::de_casteljau(segments_[i], tau / step(static_cast<std::size_t>(i))));
   }
 
  protected:
-  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
-                     double* velocity, double* acceleration, unsigned char* bad) const override {
-    return so3k::slerp_bezier_jets(3, ctrl_.data(), half_.data(), seg, u, 1.0 / dt_, n, order, value, velocity,
+  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, double dudt, int order,
+                     double* value, double* velocity, double* acceleration, unsigned char* bad) const override {
+    return so3k::slerp_bezier_jets(3, ctrl_.data(), half_.data(), seg, u, dudt, n, order, value, velocity,
                                    acceleration, bad);
   }
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
     const int i = knots::locate_piece(knots_, t.v, side).first;
-    // u(t) = (t - t_i)/dt: the derivatives are in t, not in u.
-    const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
+    // u(t) = (t - t_i)/h_i: the derivatives are in t, not in u.
+    const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / step(static_cast<std::size_t>(i)));
     std::vector<Quaternion<Taylor2>> ctrl;
     for (const auto& c : segments_[i]) ctrl.push_back(c.cast<Taylor2>());
     return quat::to_rotation(quat::de_casteljau(ctrl, u));
@@ -116,7 +117,7 @@ class Shoemake : public Method {
       s.control_points.emplace_back("a" + std::to_string(i), quat::to_rotation(segments[i][1]));
       s.control_points.emplace_back("b" + std::to_string(i + 1), quat::to_rotation(segments[i][2]));
     }
-    s.curve = std::make_shared<ShoemakeCurve>(p.t0, p.dt, segments);
+    s.curve = std::make_shared<ShoemakeCurve>(p.t0, p.dt, p.times, segments);
     s.notes.push_back(
         "control points a_i, b_{i+1} of segment i are slerp(q_i, a_i, 1/3) and slerp(q_{i+1}, b_{i+1}, 1/3)");
     s.notes.push_back("ends: phantom keys by reflection, a_0 = q_1 and b_N = q_{N-1} (end velocity = end chord)");

@@ -38,10 +38,11 @@ using quat::Quaternion;
 
 class SquadCurve : public so3::QuaternionKernelCurve {
  public:
-  SquadCurve(double t0, double dt, std::vector<Quaternion<double>> q, std::vector<Quaternion<double>> s)
+  /// Knots t0 + i dt, or `times` when given (QuaternionKernelCurve::set_knots).
+  SquadCurve(double t0, double dt, const std::vector<double>& times, std::vector<Quaternion<double>> q,
+             std::vector<Quaternion<double>> s)
       : manifold_(make_special_orthogonal(3)), q_(std::move(q)), s_(std::move(s)) {
-    dt_ = dt;
-    for (std::size_t i = 0; i < q_.size(); ++i) knots_.push_back(t0 + dt * static_cast<double>(i));
+    set_knots(t0, dt, q_.size() - 1, times);
     // The batch kernel's data: per segment q_i, s_i and the half logs of the
     // unflipped slerps q_i -> q_{i+1}, s_i -> s_{i+1} (a segment with an S^3
     // angle beyond pi/2 there keeps the scalar path).
@@ -60,18 +61,18 @@ class SquadCurve : public so3::QuaternionKernelCurve {
 
   Mat evaluate(double t) const override {
     const auto [i, tau] = knots::locate_piece(knots_, t, Side::Right);
-    return quat::to_rotation(squad(q_[i], q_[i + 1], s_[i], s_[i + 1], tau / dt_));
+    return quat::to_rotation(squad(q_[i], q_[i + 1], s_[i], s_[i + 1], tau / step(static_cast<std::size_t>(i))));
   }
 
  protected:
-  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
-                     double* velocity, double* acceleration, unsigned char* bad) const override {
-    return so3k::squad_jets(ctrl_.data(), half_.data(), seg, u, 1.0 / dt_, n, order, value, velocity, acceleration,
-                            bad);
+  std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, double dudt, int order,
+                     double* value, double* velocity, double* acceleration, unsigned char* bad) const override {
+    return so3k::squad_jets(ctrl_.data(), half_.data(), seg, u, dudt, n, order, value, velocity, acceleration, bad);
   }
   MatT2 evaluate_t2(const Taylor2& t, Side side) const override {
     const int i = knots::locate_piece(knots_, t.v, side).first;
-    const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / dt_);
+    // u(t) = (t - t_i)/h_i: the derivatives are in t, not in u.
+    const Taylor2 u = (t - Taylor2(knots_[i])) * Taylor2(1.0 / step(static_cast<std::size_t>(i)));
     return quat::to_rotation(squad(q_[i].cast<Taylor2>(), q_[i + 1].cast<Taylor2>(), s_[i].cast<Taylor2>(),
                                    s_[i + 1].cast<Taylor2>(), u));
   }
@@ -104,7 +105,7 @@ class Squad : public Method {
     Solution sol;
     for (std::size_t i = 0; i < s.size(); ++i)
       sol.control_points.emplace_back("s" + std::to_string(i), quat::to_rotation(s[i]));
-    sol.curve = std::make_shared<SquadCurve>(p.t0, p.dt, std::move(q), std::move(s));
+    sol.curve = std::make_shared<SquadCurve>(p.t0, p.dt, p.times, std::move(q), std::move(s));
     sol.notes.push_back("ends: s_0 = q_0 and s_N = q_N (phantom keys by reflection); end velocity = end chord");
     sol.notes.push_back("C1 at the keys, not C2");
     return sol;

@@ -37,13 +37,20 @@ namespace so3 {
 /// M is SO(3).
 void require_so3(const Manifold& M, const std::string& method);
 
-/// The quaternion curves on knots dt apart (shoemake, squad): their batches
-/// of points and jets go through an SO(3) kernel (so3k::slerp_bezier_jets,
-/// squad_jets). A subclass fills knots_, dt_ and, per segment i, slot_[i]
-/// (its place in the kernel's arrays ctrl_ and half_, or -1: its own scalar
-/// path), and runs the kernel in kernel(). Points the kernel marks bad and
-/// segments without a slot go to evaluate(t) (order 0) or jet(t, side),
-/// the subclass's scalar paths, which must not call the batch.
+/// The quaternion curves of shoemake and squad, on uniform knots t0 + i dt
+/// or on any strictly increasing knots: their batches of points and jets go
+/// through an SO(3) kernel (so3k::slerp_bezier_jets, squad_jets). A subclass
+/// fills the knots (set_knots), per segment i, slot_[i] (its place in the
+/// kernel's arrays ctrl_ and half_, or -1: its own scalar path), and runs the
+/// kernel in kernel(). Points the kernel marks bad and segments without a
+/// slot go to evaluate(t) (order 0) or jet(t, side), the subclass's scalar
+/// paths, which must not call the batch.
+///
+/// Segment i is parametrised by u = (t - t_i)/h_i (h_i = step(i)). On
+/// uniform knots the kernel gets du/dt = 1/dt, as it always has; on
+/// non-uniform ones it gets du/dt = 1 (derivatives in u) and each point's
+/// velocity and covariant acceleration are scaled by 1/h_i and 1/h_i^2
+/// (u is affine in t), as BezierSpline does on its non-uniform knots.
 class QuaternionKernelCurve : public Taylor2Curve {
  public:
   double t_begin() const override { return knots_.front(); }
@@ -55,13 +62,21 @@ class QuaternionKernelCurve : public Taylor2Curve {
                  double* acceleration) const override;
 
  protected:
-  /// The kernel on slots seg[0..n) at u[0..n) (du/dt = 1/dt_), the outputs
-  /// and bad flags of so3k::slerp_bezier_jets.
-  virtual std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
-                             double* velocity, double* acceleration, unsigned char* bad) const = 0;
+  /// The kernel on slots seg[0..n) at u[0..n), with du/dt = dudt, the
+  /// outputs and bad flags of so3k::slerp_bezier_jets.
+  virtual std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, double dudt, int order,
+                             double* value, double* velocity, double* acceleration, unsigned char* bad) const = 0;
+
+  /// Knots of `segments` segments: t0 + i dt when `times` is empty, else
+  /// `times` (segments + 1 strictly increasing values, validated by the
+  /// method) with steps h_i = t_{i+1} - t_i.
+  void set_knots(double t0, double dt, std::size_t segments, const std::vector<double>& times);
+  /// h_i: dt on uniform knots.
+  double step(std::size_t i) const { return steps_.empty() ? dt_ : steps_[i]; }
 
   double dt_ = 1.0;
   std::vector<double> knots_;
+  std::vector<double> steps_;  ///< h_0..h_{N-1} on non-uniform knots; empty: uniform (dt_)
   std::vector<double> ctrl_, half_;
   std::vector<std::int32_t> slot_;
 };
