@@ -445,29 +445,39 @@ TEST(Jets, ShoemakeAndSquadBatchesEqualTheirScalarPathsOnEveryIsa) {
   IsaGuard guard;
   // Steps up to 2.6 rad: some control quaternions more than pi/2 apart on
   // S^3, where the kernel declines (the scalar slerp takes the long arc).
+  // Uniform knots, and non-uniform ones (steps from 0.02 to 3, a gap of 8):
+  // there the kernel differentiates in u and the curve scales each point.
+  Rng trng(53);
+  std::vector<double> irregular{-1.0};
+  for (int k = 0; k < 40; ++k)
+    irregular.push_back(irregular.back() + (k == 17 ? 8.0 : 0.02 * std::pow(150.0, trng.uniform())));
   for (double sigma : {0.3, 1.9}) {
-    InterpolationProblem p;
-    p.manifold = make_special_orthogonal(3);
-    p.points = testing::random_walk(*p.manifold, 40, sigma, 51);
-    p.t0 = -1.0;
-    p.dt = 0.3;
-    for (const char* name : {"shoemake", "squad"}) {
-      const Solution s = MethodRegistry::builtin().get(name).solve(p);
-      const Curve& c = *s.curve;
-      Rng rng(52);
-      std::vector<double> ts;
-      for (int i = 0; i <= 40; ++i) ts.push_back(p.time(i));
-      for (int i = 0; i < 400; ++i) ts.push_back(c.t_begin() + (c.t_end() - c.t_begin()) * rng.uniform());
-      for (so3k::Isa isa : isas()) {
-        ASSERT_TRUE(so3k::set_isa(isa));
-        double worst = 0.0;
-        for (int order = 0; order <= 2; ++order)
-          for (Side side : {Side::Left, Side::Right}) worst = std::max(worst, check_jets(c, ts, order, side, name));
-        const std::vector<Mat> values = c.evaluate_batch(ts);
-        for (std::size_t k = 0; k < ts.size(); ++k)
-          EXPECT_LE(rel(values[k], c.evaluate(ts[k])), 1e-13) << name << " t " << ts[k];
-        std::printf("%s (sigma %.1f) batch (%s) vs scalar path: max relative difference %.2e\n", name, sigma,
-                    so3k::isa_name(isa), worst);
+    for (bool uniform : {true, false}) {
+      InterpolationProblem p;
+      p.manifold = make_special_orthogonal(3);
+      p.points = testing::random_walk(*p.manifold, 40, sigma, 51);
+      p.t0 = -1.0;
+      p.dt = 0.3;
+      if (!uniform) p.times = irregular;
+      for (const char* name : {"shoemake", "squad"}) {
+        if (!uniform && std::string(name) == "shoemake") continue;  // uniform times only
+        const Solution s = MethodRegistry::builtin().get(name).solve(p);
+        const Curve& c = *s.curve;
+        Rng rng(52);
+        std::vector<double> ts;
+        for (int i = 0; i <= 40; ++i) ts.push_back(p.time(i));
+        for (int i = 0; i < 400; ++i) ts.push_back(c.t_begin() + (c.t_end() - c.t_begin()) * rng.uniform());
+        for (so3k::Isa isa : isas()) {
+          ASSERT_TRUE(so3k::set_isa(isa));
+          double worst = 0.0;
+          for (int order = 0; order <= 2; ++order)
+            for (Side side : {Side::Left, Side::Right}) worst = std::max(worst, check_jets(c, ts, order, side, name));
+          const std::vector<Mat> values = c.evaluate_batch(ts);
+          for (std::size_t k = 0; k < ts.size(); ++k)
+            EXPECT_LE(rel(values[k], c.evaluate(ts[k])), 1e-13) << name << " t " << ts[k];
+          std::printf("%s (sigma %.1f, %s knots) batch (%s) vs scalar path: max relative difference %.2e\n", name,
+                      sigma, uniform ? "uniform" : "non-uniform", so3k::isa_name(isa), worst);
+        }
       }
     }
   }

@@ -9,6 +9,8 @@
 //  - flat-case reductions (rotations about one fixed axis) to the Euclidean
 //    formulas on the angles: Catmull-Rom Bezier, quadrangle blend of lerps,
 //    clamped cubic spline with chord end slopes; values AND exact jets;
+//  - non-uniform times: squad's reduction in physical time (its C1 inner
+//    points); its key tangent is the chord;
 //  - shoemake equals the SO(3) geodesic de Casteljau Bezier of its control
 //    rotations; squad equals its rotation-matrix formula;
 //  - n != 3 (and R^3) is a MethodError naming the method and the manifold.
@@ -345,6 +347,125 @@ TEST(FlatReduction, SquadIsTheQuadrangleBlendOfLerpsOnTheAngles) {
     };
     expect_flat_equal(*s.curve, d.axis, phi, "squad N " + std::to_string(N));
   }
+}
+
+// Non-uniform times: the same reductions in physical time. Rotations about
+// one axis are a flat SO(3), so the curves must be the Euclidean
+// non-uniform formulas on the angles, written here from their definitions.
+
+/// The largest value, velocity and acceleration differences between the
+/// curve and R(t) = exp(phi(t) hat(axis)) with its exact jets (as
+/// expect_flat_equal samples it), relative to max(1, |expected|) and, for
+/// the derivatives, to 1/h and 1/h^2 of the segment: the curves compute in
+/// u = (t - t_i)/h on unit quaternions, where rounding is of size eps, and
+/// d/dt = (1/h) d/du scales it up on a short step.
+struct FlatDefect {
+  double value = 0.0, velocity = 0.0, acceleration = 0.0;
+};
+FlatDefect flat_defect(const Curve& c, const Vec3& axis, const FlatEval& phi) {
+  const Mat K = so::hat3(axis(0), axis(1), axis(2));
+  const std::vector<double> b = c.breakpoints();
+  FlatDefect d;
+  const auto rel = [](const Mat& got, const Mat& want, double floor) {
+    return (got - want).norm() / std::max({1.0, floor, want.norm()});
+  };
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+    const double h = b[i + 1] - b[i];
+    for (double f : {0.0, 0.13, 0.5, 0.71, 1.0}) {
+      const double t = f == 1.0 ? b[i + 1] : b[i] + f * h;
+      const Side side = f == 1.0 ? Side::Left : Side::Right;  // stay on piece i
+      const std::array<double, 3> e = phi(t, static_cast<int>(i));
+      const Mat R = rotation(e[0] * axis);
+      const CurveJet j = c.jet(t, side);
+      d.value = std::max({d.value, rel(c.evaluate(t), R, 1.0), rel(j.value, R, 1.0)});
+      d.velocity = std::max(d.velocity, rel(j.velocity, Mat(R * K * e[1]), 1.0 / h));
+      d.acceleration = std::max(d.acceleration, rel(j.acceleration, Mat(R * K * e[2]), 1.0 / (h * h)));
+    }
+  }
+  return d;
+}
+
+/// Squad on knots t, flat: the quadrangle blend with the inner angles
+/// sigma_i = phi_i - (h_i (phi_{i-1} - phi_i) + h_{i-1} (phi_{i+1} - phi_i)) / (2 H),
+/// H = h_{i-1} + h_i (twice the quaternion offset e_i of squad.cpp, angles
+/// being twice S^3 arcs), sigma_0 = phi_0, sigma_N = phi_N.
+FlatEval squad_flat(const std::vector<double>& t, const std::vector<double>& phi) {
+  const int N = static_cast<int>(t.size()) - 1;
+  std::vector<double> h(N), sv(N + 1);
+  for (int i = 0; i < N; ++i) h[i] = t[i + 1] - t[i];
+  sv[0] = phi[0];
+  sv[N] = phi[N];
+  for (int i = 1; i < N; ++i)
+    sv[i] = phi[i] - (h[i] * (phi[i - 1] - phi[i]) + h[i - 1] * (phi[i + 1] - phi[i])) / (2 * (h[i - 1] + h[i]));
+  return [t, phi, h, sv](double s, int i) {
+    const double u = (s - t[i]) / h[i];
+    const double A = phi[i] + u * (phi[i + 1] - phi[i]), A1 = phi[i + 1] - phi[i];
+    const double B = sv[i] + u * (sv[i + 1] - sv[i]), B1 = sv[i + 1] - sv[i];
+    const double g = 2 * u * (1 - u), g1 = 2 - 4 * u, g2 = -4;
+    const double f = A + g * (B - A), f1 = A1 + g1 * (B - A) + g * (B1 - A1), f2 = g2 * (B - A) + 2 * g1 * (B1 - A1);
+    return std::array<double, 3>{f, f1 / h[i], f2 / (h[i] * h[i])};
+  };
+}
+
+InterpolationProblem so3_problem_at(std::vector<Mat> points, std::vector<double> times) {
+  InterpolationProblem p = so3_problem(std::move(points));
+  p.times = std::move(times);
+  return p;
+}
+
+TEST(FlatReduction, NonUniformSquadIsItsEuclideanFormulaInPhysicalTime) {
+  struct Case {
+    std::vector<double> t, phi;
+    std::string what;
+  };
+  std::vector<Case> cases;
+  for (int N : {1, 2, 5, 9}) {
+    const FlatData d = flat_data(N, 70 + N);
+    cases.push_back({random_times(N, 80 + N), d.phi, "random steps, N " + std::to_string(N)});
+  }
+  // A gap 20 times its neighbours and a step 20 times shorter.
+  cases.push_back({{0.0, 0.7, 1.4, 15.4, 16.1, 16.135, 16.835},
+                   {0.1, 0.55, 1.0, 2.8, 3.22, 3.245, 3.7},
+                   "gap and short step"});
+  for (const Case& c : cases) {
+    const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+    std::vector<Mat> R;
+    for (double a : c.phi) R.push_back(rotation(a * axis));
+    const Solution sq = make_squad()->solve(so3_problem_at(R, c.t));
+    const FlatDefect b = flat_defect(*sq.curve, axis, squad_flat(c.t, c.phi));
+    std::printf("flat, %-22s squad %.1e %.1e %.1e (value, velocity, acceleration)\n", c.what.c_str(), b.value,
+                b.velocity, b.acceleration);
+    EXPECT_LE(b.value, 1e-13) << "squad, " << c.what;
+    EXPECT_LE(b.velocity, 1e-13) << "squad, " << c.what;
+    EXPECT_LE(b.acceleration, 1e-12) << "squad, " << c.what;
+  }
+}
+
+TEST(NonUniformTangents, SquadTakesTheChord) {
+  // phi(t) = 0.3 + 0.4 t + 0.05 t^2 about a fixed axis, at irregular times:
+  // Squad's key velocity is the chord (phi_{n+1} - phi_{n-1}) / H, off the
+  // derivative by 0.05 (h_n - h_{n-1}).
+  const int N = 9;
+  const std::vector<double> t = random_times(N, 91);
+  const Vec3 axis = Vec3(-0.2, 0.9, 0.4).normalized();
+  const Mat K = so::hat3(axis(0), axis(1), axis(2));
+  std::vector<double> phi;
+  std::vector<Mat> R;
+  for (double s : t) {
+    phi.push_back(0.3 + 0.4 * s + 0.05 * s * s);
+    R.push_back(rotation(phi.back() * axis));
+  }
+  const Solution sq = make_squad()->solve(so3_problem_at(R, t));
+  double worst_chord = 0.0, chord_error = 0.0;
+  for (int n = 1; n < N; ++n) {
+    const double exact = 0.4 + 0.1 * t[n], chord = (phi[n + 1] - phi[n - 1]) / (t[n + 1] - t[n - 1]);
+    chord_error = std::max(chord_error, std::abs(chord - exact));
+    for (Side side : {Side::Left, Side::Right})
+      worst_chord = std::max(worst_chord, (sq.curve->jet(t[n], side).velocity - R[n] * K * chord).norm());
+  }
+  std::printf("quadratic angles: squad tangent - chord %.1e; chord - exact up to %.1e\n", worst_chord, chord_error);
+  EXPECT_LE(worst_chord, 1e-13);
+  EXPECT_GE(chord_error, 1e-2) << "the steps are too even to tell the tangents apart";
 }
 
 /// The clamped cubic spline through (t_k, y_k) with end slopes m0, mN, by the

@@ -4,7 +4,9 @@
 // the energy measured on the curve itself, and to the curve's one-sided
 // jets; the manifold methods to the flat systems on R^m, to each other
 // (sa-c1-local against sa-c1), and to their own C1 property in physical
-// time. Uniform times given one by one must reproduce the uniform curves.
+// time (squad too: C1, not C2, on SO(3); its flat reduction is in
+// test_so3_methods.cpp). Uniform times given one by one
+// must reproduce the uniform curves.
 #include <cmath>
 #include <map>
 #include <string>
@@ -331,9 +333,71 @@ TEST(NonUniformMethods, SaC1IsC1InPhysicalTimeOnCurvedSpaces) {
   }
 }
 
+TEST(NonUniformMethods, SquadIsC1InPhysicalTimeNotC2AndInterpolates) {
+  // Generic SO(3) data on jittered, gapped (every fifth step 20 times the
+  // others) and geometric times: the velocities match at every knot to
+  // round-off (squad: its e_i), the accelerations do not.
+  const int N = 14;
+  const std::vector<std::pair<std::string, std::vector<double>>> spacings = {
+      {"jitter", jittered_times(N, 61)},
+      {"gaps-20", spaced_times(TimeSpacing::Gaps, 20.0, N, 62)},
+      {"geometric-1.3", spaced_times(TimeSpacing::Geometric, 1.3, N, 63)}};
+  for (const char* method : {"squad"}) {
+    for (const auto& [spacing, times] : spacings) {
+      const InterpolationProblem p = problem_on("SO(3)", N, 0.4, 60, times);
+      const Solution s = MethodRegistry::builtin().get(method).solve(p);
+      const auto [dv, da] = knot_jumps(*s.curve);
+      double at_keys = 0.0;
+      for (int k = 0; k <= N; ++k)
+        at_keys = std::max(at_keys,
+                           p.manifold->distance(s.curve->evaluate(p.time(k)), p.points[static_cast<std::size_t>(k)]));
+      std::printf("%-8s %-13s C1 jump %.1e  C2 jump %.2e (relative)  at the keys %.1e\n", method, spacing.c_str(), dv,
+                  da, at_keys);
+      EXPECT_LE(dv, 1e-12) << method << " " << spacing;
+      EXPECT_GE(da, 1e-2) << method << " " << spacing << " is C1, not C2";
+      EXPECT_LE(at_keys, 1e-12) << method << " " << spacing;
+      EXPECT_EQ(s.curve->t_begin(), times.front());
+      EXPECT_EQ(s.curve->t_end(), times.back());
+    }
+  }
+}
+
+TEST(NonUniformMethods, SquadOnEqualStepsIsTheUniformConstructionBitForBit) {
+  // Times given one by one whose steps are exactly equal (t0 = 2, dt = 0.5:
+  // every knot exact in binary) take the printed uniform formulas key by
+  // key: the control points are the uniform ones, bit for bit. A single
+  // unequal step changes the two keys beside it only.
+  const int N = 10;
+  InterpolationProblem u = problem_on("SO(3)", N, 0.5, 8, {});
+  u.t0 = 2.0;
+  u.dt = 0.5;
+  InterpolationProblem g = u;
+  g.times = u.knot_times();
+  InterpolationProblem one = g;
+  for (int k = 6; k <= N; ++k) one.times[static_cast<std::size_t>(k)] += 0.125;  // step 5 is 0.625
+  for (const char* method : {"squad"}) {
+    const Solution su = MethodRegistry::builtin().get(method).solve(u);
+    const Solution sg = MethodRegistry::builtin().get(method).solve(g);
+    const Solution so = MethodRegistry::builtin().get(method).solve(one);
+    ASSERT_EQ(su.control_points.size(), sg.control_points.size());
+    for (std::size_t j = 0; j < su.control_points.size(); ++j) {
+      EXPECT_EQ((su.control_points.matrix(j) - sg.control_points.matrix(j)).norm(), 0.0) << method << " " << j;
+      // shoemake: a_i, b_{i+1} of segment i at 2i, 2i + 1; squad: s_i at i.
+      const int key = std::string(method) == "squad" ? static_cast<int>(j) : static_cast<int>((j + 1) / 2);
+      const double d = (su.control_points.matrix(j) - so.control_points.matrix(j)).norm();
+      if (key == 5 || key == 6) {
+        EXPECT_GT(d, 1e-6) << method << " control point " << j << " (key " << key << ")";
+      } else {
+        EXPECT_EQ(d, 0.0) << method << " control point " << j << " (key " << key << ")";
+      }
+    }
+  }
+}
+
 TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
   const int N = 10;
-  for (const char* method : {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres"}) {
+  for (const char* method :
+       {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres", "squad"}) {
     InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
     u.t0 = 2.0;
     u.dt = 0.5;
@@ -442,7 +506,16 @@ TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHav
       EXPECT_THAT(std::string(e.what()), HasSubstr("sa-c1")) << name;
     }
   }
-  EXPECT_GE(with, 3);
+  EXPECT_GE(with, 6);
+  for (const char* name : {"sa-c1", "sa-c2-exact", "rotation-spline", "squad"})
+    EXPECT_TRUE(reg.get(name).nonuniform_times()) << name;
+  try {
+    reg.get("sa-c2").solve(problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7)));
+    ADD_FAILURE() << "sa-c2 accepted non-uniform times";
+  } catch (const MethodError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("msa-ceres, squad, rotation-spline"))
+        << "the list names them";
+  }
   InterpolationProblem bad = problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7));
   bad.times[4] = bad.times[3];
   EXPECT_THROW(reg.get("sa-c1").solve(bad), MethodError);

@@ -1,21 +1,37 @@
 // squad: spherical quadrangle interpolation of Shoemake, "Quaternion calculus
 // and fast animation", SIGGRAPH 1987 course notes; SO(3) only.
 //
-// On [t_i, t_{i+1}], u = (t - t_i)/dt,
+// On [t_i, t_{i+1}], u = (t - t_i)/h_i (h_i = dt on uniform knots),
 //   Squad(u) = Slerp( Slerp(q_i, q_{i+1}, u), Slerp(s_i, s_{i+1}, u), 2u(1-u) ),
-//   s_i = q_i exp( -( log(q_i* q_{i+1}) + log(q_i* q_{i-1}) ) / 4 ).
-// (quaternion log = half the rotation vector.) This is Boehm's quadrangle
-// blend of lerps made spherical; in flat space it is
+//   s_i = q_i exp(e_i),   e_i = -( log(q_i* q_{i+1}) + log(q_i* q_{i-1}) ) / 4
+// on uniform knots. (quaternion log = half the rotation vector.) This is
+// Boehm's quadrangle blend of lerps made spherical; in flat space it is
 // lerp(lerp(x_i, x_{i+1}, u), lerp(s_i, s_{i+1}, u), 2u(1-u)) with
 // s_i = x_i - (x_{i+1} - 2 x_i + x_{i-1})/4 (tests: flat-case reduction).
 //
 // Continuity: C1 at the keys. At u = 0 the outer weight 2u(1-u) vanishes with
-// slope 2, so the body velocity is log(q_i* q_{i+1}) + 2 log(q_i* s_i)
-// = (L+ - L-)/2 with L+- = log(q_i* q_{i+-1}); at u = 1 of the previous
-// segment it is -L- - 2 log(q_i* s_i) = the same. (Shoemake's own argument
-// is known to be incomplete; Kim, Kim & Shin 1995 and Dam, Koch & Lillholm
-// 1998 give correct derivations; the exact statement needs uniform knots.)
-// Not C2: the second derivatives at the keys differ (tests assert it).
+// slope 2, so the body velocity in u is log(q_i* q_{i+1}) + 2 log(q_i* s_i)
+// = L+ + 2 e_i with L+- = log(q_i* q_{i+-1}); at u = 1 of the previous
+// segment it is -L- - 2 e_i. These are exact on S^3 (log(q_i* s_i) = e_i
+// while |e_i| < pi; here |e_i| < pi/4), and depend on s_i alone of the inner
+// points. (Shoemake's own argument is known to be incomplete; Kim, Kim &
+// Shin 1995 and Dam, Koch & Lillholm 1998 give correct derivations.) Not C2:
+// the second derivatives at the keys differ (tests assert it).
+//
+// Non-uniform times: in physical time the two velocities are
+// (L+ + 2 e_i)/h_i and (-L- - 2 e_i)/h_{i-1}; they agree for exactly one e_i,
+//   e_i = -(h_i L- + h_{i-1} L+) / (2 H),   H = h_{i-1} + h_i,
+// (uniform: -(L+ + L-)/4, the formula above), and the common velocity is
+// then (L+ - L-)/H, the chord tangent (in flat space (x_{i+1} - x_{i-1})/H).
+// With one inner point per key that tangent is forced: Squad's key velocity
+// depends on s_i only through e_i, and C1 fixes e_i. This is why the
+// "non-uniform squad" formulas of quaternion libraries disagree: scaling the
+// tangents (or the e_i) by step ratios chosen otherwise gives another e_i,
+// and then the two sides of a key do not match in t; this one is the unique
+// C1 one. A
+// more accurate tangent (shoemake's three-point one) would need a second
+// inner point per key, i.e. another construction. Keys with equal steps on
+// both sides take the uniform formula as printed, bit for bit.
 //
 // Choices made here:
 //  - Signs: keys aligned so that q_{k-1}.q_k > 0 (align_signs); the logs
@@ -24,7 +40,12 @@
 //    log(R_i^T R_{i-1}))/4) as a rotation. Slerps are Shoemake's, unflipped.
 //  - Ends: s_0 = q_0 and s_N = q_N. This is what the phantom keys by
 //    geodesic reflection (q_{-1} = q_0 (q_0* q_1)*) give: their logs cancel.
-//    The end velocities are then the end chords log(q_0* q_1)/dt.
+//    The end velocities are then the end chords log(q_0* q_1)/h_0 and
+//    -log(q_N* q_{N-1})/h_{N-1}. On non-uniform times the ends need no
+//    step: with the phantom reflected in time too (h_{-1} = h_0) the formula
+//    for e_0 gives 0 again.
+//  - Batches go through the SO(3) kernel (squad_jets); on non-uniform knots
+//    its derivatives in u are scaled per point (QuaternionKernelCurve).
 #include <memory>
 
 #include "riembez/core/error.hpp"
@@ -92,20 +113,25 @@ class Squad : public Method {
  public:
   std::string name() const override { return "squad"; }
   std::string description() const override {
-    return "Shoemake 1987 Squad: Slerp(Slerp(q_i, q_i+1, u), Slerp(s_i, s_i+1, u), 2u(1-u)); C1; s_0 = q_0, "
-           "s_N = q_N; SO(3) only";
+    return "Shoemake 1987 Squad: Slerp(Slerp(q_i, q_i+1, u), Slerp(s_i, s_i+1, u), 2u(1-u)); non-uniform times: "
+           "the inner points that make it C1 in physical time (chord tangent); C1; s_0 = q_0, s_N = q_N; SO(3) only";
   }
   int min_N() const override { return 1; }
   void check_manifold(const Manifold& M) const override { so3::require_so3(M, name()); }
+  bool nonuniform_times() const override { return true; }
 
  protected:
   Solution build(const InterpolationProblem& p) const override {
     std::vector<Quaternion<double>> q = quat::aligned_quaternions(p.points);
-    std::vector<Quaternion<double>> s = so3::squad_inner_quaternions(q);
+    std::vector<Quaternion<double>> s = so3::squad_inner_quaternions(q, p.nonuniform_steps());
     Solution sol;
     for (std::size_t i = 0; i < s.size(); ++i)
       sol.control_points.emplace_back("s" + std::to_string(i), quat::to_rotation(s[i]));
     sol.curve = std::make_shared<SquadCurve>(p.t0, p.dt, p.times, std::move(q), std::move(s));
+    if (!p.uniform_times())
+      sol.notes.push_back(
+          "non-uniform times: s_i = q_i exp(-(h_i L- + h_{i-1} L+)/(2 (h_{i-1} + h_i))), the only inner point that "
+          "makes Squad C1 in physical time; its key velocity is the chord (L+ - L-)/(h_{i-1} + h_i)");
     sol.notes.push_back("ends: s_0 = q_0 and s_N = q_N (phantom keys by reflection); end velocity = end chord");
     sol.notes.push_back("C1 at the keys, not C2");
     return sol;
@@ -116,16 +142,25 @@ class Squad : public Method {
 
 namespace so3 {
 
-std::vector<Quaternion<double>> squad_inner_quaternions(const std::vector<Quaternion<double>>& q) {
+std::vector<Quaternion<double>> squad_inner_quaternions(const std::vector<Quaternion<double>>& q,
+                                                        const std::vector<double>& steps) {
   const std::size_t n = q.size();
   if (n < 2) throw MethodError("squad needs at least 2 rotations");
+  if (!steps.empty() && steps.size() + 1 != n) throw MethodError("squad: need one step per segment");
   std::vector<Quaternion<double>> s(n);
   s.front() = q.front();
   s.back() = q.back();
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const quat::Vec3<double> lp = quat::log_unit(Quaternion<double>(conj(q[i]) * q[i + 1]));
     const quat::Vec3<double> lm = quat::log_unit(Quaternion<double>(conj(q[i]) * q[i - 1]));
-    s[i] = q[i] * quat::exp_pure(quat::Vec3<double>(-0.25 * (lp + lm)));
+    if (steps.empty() || steps[i - 1] == steps[i]) {
+      s[i] = q[i] * quat::exp_pure(quat::Vec3<double>(-0.25 * (lp + lm)));  // equal steps: Shoemake's, bit for bit
+    } else {
+      // e_i = -(h_i L- + h_{i-1} L+) / (2 H): the velocities (L+ + 2 e)/h_i
+      // and (-L- - 2 e)/h_{i-1} on either side agree (file comment).
+      const double hl = steps[i - 1], hr = steps[i], H2 = 2.0 * (hl + hr);
+      s[i] = q[i] * quat::exp_pure(quat::Vec3<double>(-((hr / H2) * lm + (hl / H2) * lp)));
+    }
   }
   return s;
 }

@@ -5,7 +5,8 @@
 //   shoemake         Shoemake 1985 slerp-Bezier, Bisect/Double control
 //                    points a third of the way along (shoemake.cpp). C1.
 //   squad            Shoemake 1987 spherical quadrangle interpolation
-//                    (squad.cpp). C1.
+//                    (squad.cpp). C1; on non-uniform times the inner
+//                    points that make it C1 in physical time.
 //   rotation-spline  the cubic-in-rotation-vector spline with solved angular
 //                    rates of scipy.spatial.transform.RotationSpline
 //                    (rotation_spline.cpp). C2 once its fixed point has
@@ -94,7 +95,13 @@ std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(
 
 /// Shoemake's (1987) inner quaternions s_i = q_i exp(-(log(q_i* q_{i+1}) + log(q_i* q_{i-1}))/4)
 /// of the sign-aligned keys; s_0 = q_0 and s_N = q_N (see squad.cpp).
-std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<quat::Quaternion<double>>& q);
+/// `steps` h_0..h_{N-1} (empty: uniform) give the physical-time form:
+/// s_i = q_i exp(-(h_i L- + h_{i-1} L+) / (2 (h_{i-1} + h_i))), L+- =
+/// log(q_i* q_{i+-1}), the only inner point with which Squad is C1 in t
+/// (its key velocity is the chord (L+ - L-)/(h_{i-1} + h_i)); a key with
+/// equal steps on both sides gets the uniform formula.
+std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<quat::Quaternion<double>>& q,
+                                                              const std::vector<double>& steps = {});
 
 // ------------------------------------------------------ rotation-spline ---
 
