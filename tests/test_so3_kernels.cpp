@@ -460,7 +460,6 @@ TEST(Jets, ShoemakeAndSquadBatchesEqualTheirScalarPathsOnEveryIsa) {
       p.dt = 0.3;
       if (!uniform) p.times = irregular;
       for (const char* name : {"shoemake", "squad"}) {
-        if (!uniform && std::string(name) == "shoemake") continue;  // uniform times only
         const Solution s = MethodRegistry::builtin().get(name).solve(p);
         const Curve& c = *s.curve;
         Rng rng(52);

@@ -9,10 +9,13 @@
 //  - flat-case reductions (rotations about one fixed axis) to the Euclidean
 //    formulas on the angles: Catmull-Rom Bezier, quadrangle blend of lerps,
 //    clamped cubic spline with chord end slopes; values AND exact jets;
-//  - non-uniform times: squad's reduction in physical time (its C1 inner
-//    points); its key tangent is the chord;
+//  - non-uniform times: the same reductions in physical time (shoemake's
+//    three-point tangent, squad's C1 inner points), also past the step
+//    ratio where a plain Bisect would pick the wrong midpoint; shoemake's
+//    tangent is exact on quadratic angles, squad's is the chord;
 //  - shoemake equals the SO(3) geodesic de Casteljau Bezier of its control
-//    rotations; squad equals its rotation-matrix formula;
+//    rotations (uniform and non-uniform knots); squad equals its
+//    rotation-matrix formula;
 //  - n != 3 (and R^3) is a MethodError naming the method and the manifold.
 #include <algorithm>
 #include <array>
@@ -385,6 +388,26 @@ FlatDefect flat_defect(const Curve& c, const Vec3& axis, const FlatEval& phi) {
   return d;
 }
 
+/// Shoemake on knots t, flat: per segment the Hermite cubic (Bezier points
+/// phi_i + h_i m_i/3 and phi_{i+1} - h_i m_{i+1}/3) with the three-point
+/// (Bessel) tangent m_n = [(h_{n-1}/h_n) (phi_{n+1} - phi_n) +
+/// (h_n/h_{n-1}) (phi_n - phi_{n-1})] / (h_{n-1} + h_n) inside and the chord
+/// slopes at the ends.
+FlatEval shoemake_flat(const std::vector<double>& t, const std::vector<double>& phi) {
+  const int N = static_cast<int>(t.size()) - 1;
+  std::vector<double> h(N), m(N + 1);
+  for (int i = 0; i < N; ++i) h[i] = t[i + 1] - t[i];
+  m[0] = (phi[1] - phi[0]) / h[0];
+  m[N] = (phi[N] - phi[N - 1]) / h[N - 1];
+  for (int n = 1; n < N; ++n)
+    m[n] = ((h[n - 1] / h[n]) * (phi[n + 1] - phi[n]) + (h[n] / h[n - 1]) * (phi[n] - phi[n - 1])) / (h[n - 1] + h[n]);
+  return [t, phi, h, m](double s, int i) {
+    const auto b = cubic_bezier(phi[i], phi[i] + h[i] * m[i] / 3, phi[i + 1] - h[i] * m[i + 1] / 3, phi[i + 1],
+                                (s - t[i]) / h[i]);
+    return std::array<double, 3>{b[0], b[1] / h[i], b[2] / (h[i] * h[i])};
+  };
+}
+
 /// Squad on knots t, flat: the quadrangle blend with the inner angles
 /// sigma_i = phi_i - (h_i (phi_{i-1} - phi_i) + h_{i-1} (phi_{i+1} - phi_i)) / (2 H),
 /// H = h_{i-1} + h_i (twice the quaternion offset e_i of squad.cpp, angles
@@ -413,7 +436,7 @@ InterpolationProblem so3_problem_at(std::vector<Mat> points, std::vector<double>
   return p;
 }
 
-TEST(FlatReduction, NonUniformSquadIsItsEuclideanFormulaInPhysicalTime) {
+TEST(FlatReduction, NonUniformShoemakeAndSquadAreTheirEuclideanFormulasInPhysicalTime) {
   struct Case {
     std::vector<double> t, phi;
     std::string what;
@@ -423,7 +446,9 @@ TEST(FlatReduction, NonUniformSquadIsItsEuclideanFormulaInPhysicalTime) {
     const FlatData d = flat_data(N, 70 + N);
     cases.push_back({random_times(N, 80 + N), d.phi, "random steps, N " + std::to_string(N)});
   }
-  // A gap 20 times its neighbours and a step 20 times shorter.
+  // A gap 20 times its neighbours and a step 20 times shorter: at key 3,
+  // P+ = slerp(q_3, q_4, 20) lies 20 * 0.21 = 4.2 rad of S^3 out, more than
+  // pi from P- (0.2 rad out): the short-arc Bisect alone would give -a_3.
   cases.push_back({{0.0, 0.7, 1.4, 15.4, 16.1, 16.135, 16.835},
                    {0.1, 0.55, 1.0, 2.8, 3.22, 3.245, 3.7},
                    "gap and short step"});
@@ -431,20 +456,25 @@ TEST(FlatReduction, NonUniformSquadIsItsEuclideanFormulaInPhysicalTime) {
     const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
     std::vector<Mat> R;
     for (double a : c.phi) R.push_back(rotation(a * axis));
+    const Solution sh = make_shoemake()->solve(so3_problem_at(R, c.t));
     const Solution sq = make_squad()->solve(so3_problem_at(R, c.t));
+    const FlatDefect a = flat_defect(*sh.curve, axis, shoemake_flat(c.t, c.phi));
     const FlatDefect b = flat_defect(*sq.curve, axis, squad_flat(c.t, c.phi));
-    std::printf("flat, %-22s squad %.1e %.1e %.1e (value, velocity, acceleration)\n", c.what.c_str(), b.value,
-                b.velocity, b.acceleration);
+    std::printf("flat, %-22s shoemake %.1e %.1e %.1e   squad %.1e %.1e %.1e (value, velocity, acceleration)\n",
+                c.what.c_str(), a.value, a.velocity, a.acceleration, b.value, b.velocity, b.acceleration);
+    EXPECT_LE(a.value, 1e-13) << "shoemake, " << c.what;
+    EXPECT_LE(a.velocity, 1e-13) << "shoemake, " << c.what;
+    EXPECT_LE(a.acceleration, 1e-12) << "shoemake, " << c.what;
     EXPECT_LE(b.value, 1e-13) << "squad, " << c.what;
     EXPECT_LE(b.velocity, 1e-13) << "squad, " << c.what;
     EXPECT_LE(b.acceleration, 1e-12) << "squad, " << c.what;
   }
 }
 
-TEST(NonUniformTangents, SquadTakesTheChord) {
+TEST(NonUniformTangents, ShoemakeIsExactOnQuadraticAnglesAndSquadTakesTheChord) {
   // phi(t) = 0.3 + 0.4 t + 0.05 t^2 about a fixed axis, at irregular times:
-  // Squad's key velocity is the chord (phi_{n+1} - phi_{n-1}) / H, off the
-  // derivative by 0.05 (h_n - h_{n-1}).
+  // the three-point tangent of a parabola is its derivative (Bessel), the
+  // chord (phi_{n+1} - phi_{n-1}) / H is off by 0.05 (h_n - h_{n-1}).
   const int N = 9;
   const std::vector<double> t = random_times(N, 91);
   const Vec3 axis = Vec3(-0.2, 0.9, 0.4).normalized();
@@ -455,15 +485,20 @@ TEST(NonUniformTangents, SquadTakesTheChord) {
     phi.push_back(0.3 + 0.4 * s + 0.05 * s * s);
     R.push_back(rotation(phi.back() * axis));
   }
+  const Solution sh = make_shoemake()->solve(so3_problem_at(R, t));
   const Solution sq = make_squad()->solve(so3_problem_at(R, t));
-  double worst_chord = 0.0, chord_error = 0.0;
+  double worst_exact = 0.0, worst_chord = 0.0, chord_error = 0.0;
   for (int n = 1; n < N; ++n) {
     const double exact = 0.4 + 0.1 * t[n], chord = (phi[n + 1] - phi[n - 1]) / (t[n + 1] - t[n - 1]);
     chord_error = std::max(chord_error, std::abs(chord - exact));
-    for (Side side : {Side::Left, Side::Right})
+    for (Side side : {Side::Left, Side::Right}) {
+      worst_exact = std::max(worst_exact, (sh.curve->jet(t[n], side).velocity - R[n] * K * exact).norm());
       worst_chord = std::max(worst_chord, (sq.curve->jet(t[n], side).velocity - R[n] * K * chord).norm());
+    }
   }
-  std::printf("quadratic angles: squad tangent - chord %.1e; chord - exact up to %.1e\n", worst_chord, chord_error);
+  std::printf("quadratic angles: shoemake tangent - exact %.1e, squad tangent - chord %.1e; chord - exact up to %.1e\n",
+              worst_exact, worst_chord, chord_error);
+  EXPECT_LE(worst_exact, 1e-13);
   EXPECT_LE(worst_chord, 1e-13);
   EXPECT_GE(chord_error, 1e-2) << "the steps are too even to tell the tangents apart";
 }
@@ -551,6 +586,34 @@ TEST(Shoemake, EqualsTheSO3GeodesicBezierOfItsControlRotations) {
     // End handling: the first inner point is a third of the way to R_1.
     EXPECT_MAT_NEAR(s.control_points[0].second, so3m()->geodesic(p.points[0], p.points[1], 1.0 / 3.0), 1e-14);
     EXPECT_MAT_NEAR(s.control_points[s.control_points.size() - 1].second, so3m()->geodesic(p.points[N], p.points[N - 1], 1.0 / 3.0), 1e-14);
+  }
+}
+
+TEST(Shoemake, OnNonUniformTimesEqualsTheSO3GeodesicBezierOnTheSameKnots) {
+  // The same with the data's times: BezierSpline's own non-uniform knots
+  // (u = (t - t_i)/h_i, its derivatives scaled per segment) against the
+  // quaternion curve's, and the C1 tie read off the control rotations:
+  // 3 Log_{R_n}(a_n')/h_n = -3 Log_{R_n}(b_n')/h_{n-1}.
+  const int N = 8;
+  InterpolationProblem p = so3_problem(random_steps(N, 1.0, 62));
+  p.times = random_times(N, 63);
+  const Solution s = make_shoemake()->solve(p);
+  std::vector<std::vector<Mat>> segments;
+  for (int i = 0; i < N; ++i)
+    segments.push_back({p.points[i], s.control_points[2 * i].second, s.control_points[2 * i + 1].second,
+                        p.points[i + 1]});
+  const BezierSpline bezier(p.manifold, p.times, segments);
+  for (int k = 0; k <= 10 * N; ++k) {
+    const double t = p.times.front() + (p.times.back() - p.times.front()) * k / (10.0 * N);
+    EXPECT_MAT_NEAR(s.curve->evaluate(t), bezier.evaluate(t), 1e-12) << "t " << t;
+    const CurveJet a = s.curve->jet(t, Side::Right), b = bezier.jet(t, Side::Right);
+    EXPECT_MAT_NEAR(a.velocity, b.velocity, 1e-11) << "t " << t;
+    EXPECT_MAT_NEAR(a.acceleration, b.acceleration, 1e-10) << "t " << t;
+  }
+  for (int n = 1; n < N; ++n) {
+    const Mat out = so3m()->log(p.points[n], s.control_points[2 * n].second) * (3.0 / p.step(n));
+    const Mat in = so3m()->log(p.points[n], s.control_points[2 * n - 1].second) * (-3.0 / p.step(n - 1));
+    EXPECT_MAT_NEAR(out, in, 1e-13 * (1.0 + out.norm())) << "key " << n;
   }
 }
 

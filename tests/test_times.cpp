@@ -4,8 +4,8 @@
 // the energy measured on the curve itself, and to the curve's one-sided
 // jets; the manifold methods to the flat systems on R^m, to each other
 // (sa-c1-local against sa-c1), and to their own C1 property in physical
-// time (squad too: C1, not C2, on SO(3); its flat reduction is in
-// test_so3_methods.cpp). Uniform times given one by one
+// time (shoemake and squad too: C1, not C2, on SO(3); their flat
+// reductions are in test_so3_methods.cpp). Uniform times given one by one
 // must reproduce the uniform curves.
 #include <cmath>
 #include <map>
@@ -333,16 +333,17 @@ TEST(NonUniformMethods, SaC1IsC1InPhysicalTimeOnCurvedSpaces) {
   }
 }
 
-TEST(NonUniformMethods, SquadIsC1InPhysicalTimeNotC2AndInterpolates) {
+TEST(NonUniformMethods, ShoemakeAndSquadAreC1InPhysicalTimeNotC2AndInterpolate) {
   // Generic SO(3) data on jittered, gapped (every fifth step 20 times the
   // others) and geometric times: the velocities match at every knot to
-  // round-off (squad: its e_i), the accelerations do not.
+  // round-off (shoemake: b_n is a_n reflected through q_n; squad: its e_i),
+  // the accelerations do not.
   const int N = 14;
   const std::vector<std::pair<std::string, std::vector<double>>> spacings = {
       {"jitter", jittered_times(N, 61)},
       {"gaps-20", spaced_times(TimeSpacing::Gaps, 20.0, N, 62)},
       {"geometric-1.3", spaced_times(TimeSpacing::Geometric, 1.3, N, 63)}};
-  for (const char* method : {"squad"}) {
+  for (const char* method : {"shoemake", "squad"}) {
     for (const auto& [spacing, times] : spacings) {
       const InterpolationProblem p = problem_on("SO(3)", N, 0.4, 60, times);
       const Solution s = MethodRegistry::builtin().get(method).solve(p);
@@ -362,7 +363,24 @@ TEST(NonUniformMethods, SquadIsC1InPhysicalTimeNotC2AndInterpolates) {
   }
 }
 
-TEST(NonUniformMethods, SquadOnEqualStepsIsTheUniformConstructionBitForBit) {
+TEST(NonUniformMethods, ShoemakeNotesAMidpointPastAHalfTurnAndStaysC1) {
+  // A step 60 times its neighbours next to steps of 0.5 rad: the
+  // three-point rule carries the short chord's rate over the long step,
+  // past a half turn of S^3, where slerp's principal log cannot reach.
+  const int N = 10;
+  std::vector<double> times{0.0};
+  for (int k = 0; k < N; ++k) times.push_back(times.back() + (k == 4 ? 60.0 : 1.0));
+  const InterpolationProblem p = problem_on("SO(3)", N, 0.5, 64, times);
+  const Solution s = MethodRegistry::builtin().get("shoemake").solve(p);
+  bool noted = false;
+  for (const std::string& n : s.notes) noted = noted || n.find("past a half turn of S^3 from q_") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_LE(knot_jumps(*s.curve).first, 1e-12);
+  const Solution even = MethodRegistry::builtin().get("shoemake").solve(problem_on("SO(3)", N, 0.5, 64, {}));
+  for (const std::string& n : even.notes) EXPECT_EQ(n.find("half turn"), std::string::npos) << n;
+}
+
+TEST(NonUniformMethods, ShoemakeAndSquadOnEqualStepsAreTheUniformConstructionBitForBit) {
   // Times given one by one whose steps are exactly equal (t0 = 2, dt = 0.5:
   // every knot exact in binary) take the printed uniform formulas key by
   // key: the control points are the uniform ones, bit for bit. A single
@@ -375,7 +393,7 @@ TEST(NonUniformMethods, SquadOnEqualStepsIsTheUniformConstructionBitForBit) {
   g.times = u.knot_times();
   InterpolationProblem one = g;
   for (int k = 6; k <= N; ++k) one.times[static_cast<std::size_t>(k)] += 0.125;  // step 5 is 0.625
-  for (const char* method : {"squad"}) {
+  for (const char* method : {"shoemake", "squad"}) {
     const Solution su = MethodRegistry::builtin().get(method).solve(u);
     const Solution sg = MethodRegistry::builtin().get(method).solve(g);
     const Solution so = MethodRegistry::builtin().get(method).solve(one);
@@ -397,7 +415,7 @@ TEST(NonUniformMethods, SquadOnEqualStepsIsTheUniformConstructionBitForBit) {
 TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
   const int N = 10;
   for (const char* method :
-       {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres", "squad"}) {
+       {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres", "shoemake", "squad"}) {
     InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
     u.t0 = 2.0;
     u.dt = 0.5;
@@ -506,14 +524,14 @@ TEST(NonUniformMethods, MethodsWithoutANonUniformFormRefuseAndNameTheOnesThatHav
       EXPECT_THAT(std::string(e.what()), HasSubstr("sa-c1")) << name;
     }
   }
-  EXPECT_GE(with, 6);
-  for (const char* name : {"sa-c1", "sa-c2-exact", "rotation-spline", "squad"})
+  EXPECT_GE(with, 7);
+  for (const char* name : {"sa-c1", "sa-c2-exact", "rotation-spline", "shoemake", "squad"})
     EXPECT_TRUE(reg.get(name).nonuniform_times()) << name;
   try {
     reg.get("sa-c2").solve(problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7)));
     ADD_FAILURE() << "sa-c2 accepted non-uniform times";
   } catch (const MethodError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("msa-ceres, squad, rotation-spline"))
+    EXPECT_THAT(std::string(e.what()), HasSubstr("msa-ceres, shoemake, squad, rotation-spline"))
         << "the list names them";
   }
   InterpolationProblem bad = problem_on("SO(3)", 8, 0.3, 6, jittered_times(8, 7));

@@ -43,7 +43,8 @@ class BadInputIsValueError(unittest.TestCase):
         times = np.array([0.0, 1.0, 2.5, 3.0, 4.5, 5.0, 7.0])
         with self.assertRaisesRegex(ValueError, "sa-c2: the times are not uniformly spaced and this method has no "
                                                 "non-uniform form yet \\(methods that take any increasing times: "
-                                                "sa-c1, sa-c1-local, sa-c2-exact, msa-ceres, squad, rotation-spline\\)"):
+                                                "sa-c1, sa-c1-local, sa-c2-exact, msa-ceres, shoemake, squad, "
+                                                "rotation-spline\\)"):
             riembez.interpolate(self.R, times=times, method="sa-c2")
         # Uniform to round-off is uniform, as the CLI reads a time column.
         curve = riembez.interpolate(self.R, times=0.1 * np.arange(7) + 3.0, method="sa-c2")

@@ -3,7 +3,9 @@
 // use (non-uniform times, quaternion control points):
 //
 //   shoemake         Shoemake 1985 slerp-Bezier, Bisect/Double control
-//                    points a third of the way along (shoemake.cpp). C1.
+//                    points a third of the way along (shoemake.cpp). C1;
+//                    on non-uniform times the three-point (Bessel)
+//                    tangent, C1 in physical time.
 //   squad            Shoemake 1987 spherical quadrangle interpolation
 //                    (squad.cpp). C1; on non-uniform times the inner
 //                    points that make it C1 in physical time.
@@ -12,9 +14,10 @@
 //                    (rotation_spline.cpp). C2 once its fixed point has
 //                    converged.
 //
-// All three take rotation matrices and give rotation matrices; n != 3 is a
-// MethodError ("shoemake works on SO(3) only, got SO(4)"). The lead
-// registers the factories in lib/src/methods/registry.cpp.
+// All three take rotation matrices and give rotation matrices, on uniform
+// or any strictly increasing times; n != 3 is a MethodError ("shoemake
+// works on SO(3) only, got SO(4)"). The lead registers the factories in
+// lib/src/methods/registry.cpp.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -89,7 +92,20 @@ class QuaternionKernelCurve : public Taylor2Curve {
 /// b_n = Double(a_n, q_n), a_n' = slerp(q_n, a_n, 1/3), b_n' = slerp(q_n, b_n, 1/3),
 /// and the phantom keys q_{-1} = Double(q_1, q_0), q_{N+1} = Double(q_{N-1}, q_N)
 /// (so a_0 = q_1 and b_N = q_{N-1}: the end tangents are the end chords).
-std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(const std::vector<Mat>& rotations);
+///
+/// `steps` h_0..h_{N-1} (empty: uniform) give the physical-time form, C1 in
+/// t (shoemake.cpp): at an interior key with h_{n-1} != h_n the three-point
+/// (Bessel) tangent, a_n = Bisect(P-, P+) with P+ = slerp(q_n, q_{n+1},
+/// h_{n-1}/h_n), P- = slerp(q_n, Double(q_{n-1}, q_n), h_n/h_{n-1}) (the
+/// midpoint along the arc through q_n), and a_n' = slerp(q_n, a_n, 2 h_n /
+/// (3 H)), b_n' = slerp(q_n, b_n, 2 h_{n-1} / (3 H)), H = h_{n-1} + h_n; a key
+/// with equal steps on both sides and the ends are built as above.
+/// half_turn_keys (if given) receives the keys whose midpoint a_n is, to
+/// first order, at least pi from q_n on S^3, where slerp's principal log
+/// cannot follow it (the tangent there is then not the three-point one).
+std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(
+    const std::vector<Mat>& rotations, const std::vector<double>& steps = {},
+    std::vector<int>* half_turn_keys = nullptr);
 
 // ---------------------------------------------------------------- squad ---
 
