@@ -41,10 +41,12 @@ class BadInputIsValueError(unittest.TestCase):
 
     def test_non_uniform_times_on_a_method_without_that_form(self):
         times = np.array([0.0, 1.0, 2.5, 3.0, 4.5, 5.0, 7.0])
-        with self.assertRaisesRegex(ValueError, "sa-c2: the times are not uniformly spaced and this method has no "
-                                                "non-uniform form yet \\(methods that take any increasing times: "
-                                                "sa-c1, sa-c1-local, sa-c2-exact, msa-ceres, rotation-spline\\)"):
-            riembez.interpolate(self.R, times=times, method="sa-c2")
+        with self.assertRaisesRegex(ValueError, "sa-c2-printed: the times are not uniformly spaced and this method "
+                                                "has no non-uniform form \\(methods that take any increasing "
+                                                "times: sa-c1, sa-c1-local, sa-c2, sa-c2-exact, sa-c2-shoot, "
+                                                "popiel-noakes, msa-ceres, riemannian-cubic, shoemake, squad, "
+                                                "rotation-spline; or option parametrisation: unit\\)"):
+            riembez.interpolate(self.R, times=times, method="sa-c2-printed")
         # Uniform to round-off is uniform, as the CLI reads a time column.
         curve = riembez.interpolate(self.R, times=0.1 * np.arange(7) + 3.0, method="sa-c2")
         self.assertAlmostEqual(curve.t_end, 3.6, places=14)
@@ -79,7 +81,7 @@ class BadInputIsValueError(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "ends='loose': expected one of"):
             riembez.interpolate(self.R, ends="loose")
         with self.assertRaisesRegex(ValueError, "cannot honour ends 'natural'"):
-            riembez.interpolate(self.R, method="sa-c1", ends="natural")
+            riembez.interpolate(self.R, method="sa-c1-local", ends="natural")
         with self.assertRaisesRegex(ValueError, "needs end_velocities"):
             riembez.interpolate(self.R, ends="clamped")
         with self.assertRaisesRegex(ValueError, "repeat the first"):

@@ -190,7 +190,8 @@ void validate_problem(const Method& method, const InterpolationProblem& p) {
       for (const std::string& name : MethodRegistry::builtin().names())
         if (MethodRegistry::builtin().get(name).nonuniform_times()) have += (have.empty() ? "" : ", ") + name;
       throw MethodError(method.name() + ": the times are not uniformly spaced and this method has no non-uniform "
-                        "form yet (methods that take any increasing times: " + (have.empty() ? "none" : have) + ")");
+                        "form (methods that take any increasing times: " + (have.empty() ? "none" : have) +
+                        "; or option parametrisation: unit)");
     }
   }
   check_ends(method, p);

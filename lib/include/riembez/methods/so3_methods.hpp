@@ -3,17 +3,21 @@
 // use (non-uniform times, quaternion control points):
 //
 //   shoemake         Shoemake 1985 slerp-Bezier, Bisect/Double control
-//                    points a third of the way along (shoemake.cpp). C1.
+//                    points a third of the way along (shoemake.cpp). C1;
+//                    on non-uniform times the three-point (Bessel)
+//                    tangent, C1 in physical time.
 //   squad            Shoemake 1987 spherical quadrangle interpolation
-//                    (squad.cpp). C1.
+//                    (squad.cpp). C1; on non-uniform times the inner
+//                    points that make it C1 in physical time.
 //   rotation-spline  the cubic-in-rotation-vector spline with solved angular
 //                    rates of scipy.spatial.transform.RotationSpline
 //                    (rotation_spline.cpp). C2 once its fixed point has
 //                    converged.
 //
-// All three take rotation matrices and give rotation matrices; n != 3 is a
-// MethodError ("shoemake works on SO(3) only, got SO(4)"). The lead
-// registers the factories in lib/src/methods/registry.cpp.
+// All three take rotation matrices and give rotation matrices, on uniform
+// or any strictly increasing times; n != 3 is a MethodError ("shoemake
+// works on SO(3) only, got SO(4)"). The lead registers the factories in
+// lib/src/methods/registry.cpp.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,13 +41,20 @@ namespace so3 {
 /// M is SO(3).
 void require_so3(const Manifold& M, const std::string& method);
 
-/// The quaternion curves on knots dt apart (shoemake, squad): their batches
-/// of points and jets go through an SO(3) kernel (so3k::slerp_bezier_jets,
-/// squad_jets). A subclass fills knots_, dt_ and, per segment i, slot_[i]
-/// (its place in the kernel's arrays ctrl_ and half_, or -1: its own scalar
-/// path), and runs the kernel in kernel(). Points the kernel marks bad and
-/// segments without a slot go to evaluate(t) (order 0) or jet(t, side),
-/// the subclass's scalar paths, which must not call the batch.
+/// The quaternion curves of shoemake and squad, on uniform knots t0 + i dt
+/// or on any strictly increasing knots: their batches of points and jets go
+/// through an SO(3) kernel (so3k::slerp_bezier_jets, squad_jets). A subclass
+/// fills the knots (set_knots), per segment i, slot_[i] (its place in the
+/// kernel's arrays ctrl_ and half_, or -1: its own scalar path), and runs the
+/// kernel in kernel(). Points the kernel marks bad and segments without a
+/// slot go to evaluate(t) (order 0) or jet(t, side), the subclass's scalar
+/// paths, which must not call the batch.
+///
+/// Segment i is parametrised by u = (t - t_i)/h_i (h_i = step(i)). On
+/// uniform knots the kernel gets du/dt = 1/dt, as it always has; on
+/// non-uniform ones it gets du/dt = 1 (derivatives in u) and each point's
+/// velocity and covariant acceleration are scaled by 1/h_i and 1/h_i^2
+/// (u is affine in t), as BezierSpline does on its non-uniform knots.
 class QuaternionKernelCurve : public Taylor2Curve {
  public:
   double t_begin() const override { return knots_.front(); }
@@ -55,13 +66,21 @@ class QuaternionKernelCurve : public Taylor2Curve {
                  double* acceleration) const override;
 
  protected:
-  /// The kernel on slots seg[0..n) at u[0..n) (du/dt = 1/dt_), the outputs
-  /// and bad flags of so3k::slerp_bezier_jets.
-  virtual std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, int order, double* value,
-                             double* velocity, double* acceleration, unsigned char* bad) const = 0;
+  /// The kernel on slots seg[0..n) at u[0..n), with du/dt = dudt, the
+  /// outputs and bad flags of so3k::slerp_bezier_jets.
+  virtual std::size_t kernel(const std::int32_t* seg, const double* u, std::size_t n, double dudt, int order,
+                             double* value, double* velocity, double* acceleration, unsigned char* bad) const = 0;
+
+  /// Knots of `segments` segments: t0 + i dt when `times` is empty, else
+  /// `times` (segments + 1 strictly increasing values, validated by the
+  /// method) with steps h_i = t_{i+1} - t_i.
+  void set_knots(double t0, double dt, std::size_t segments, const std::vector<double>& times);
+  /// h_i: dt on uniform knots.
+  double step(std::size_t i) const { return steps_.empty() ? dt_ : steps_[i]; }
 
   double dt_ = 1.0;
   std::vector<double> knots_;
+  std::vector<double> steps_;  ///< h_0..h_{N-1} on non-uniform knots; empty: uniform (dt_)
   std::vector<double> ctrl_, half_;
   std::vector<std::int32_t> slot_;
 };
@@ -73,13 +92,32 @@ class QuaternionKernelCurve : public Taylor2Curve {
 /// b_n = Double(a_n, q_n), a_n' = slerp(q_n, a_n, 1/3), b_n' = slerp(q_n, b_n, 1/3),
 /// and the phantom keys q_{-1} = Double(q_1, q_0), q_{N+1} = Double(q_{N-1}, q_N)
 /// (so a_0 = q_1 and b_N = q_{N-1}: the end tangents are the end chords).
-std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(const std::vector<Mat>& rotations);
+///
+/// `steps` h_0..h_{N-1} (empty: uniform) give the physical-time form, C1 in
+/// t (shoemake.cpp): at an interior key with h_{n-1} != h_n the three-point
+/// (Bessel) tangent, a_n = Bisect(P-, P+) with P+ = slerp(q_n, q_{n+1},
+/// h_{n-1}/h_n), P- = slerp(q_n, Double(q_{n-1}, q_n), h_n/h_{n-1}) (the
+/// midpoint along the arc through q_n), and a_n' = slerp(q_n, a_n, 2 h_n /
+/// (3 H)), b_n' = slerp(q_n, b_n, 2 h_{n-1} / (3 H)), H = h_{n-1} + h_n; a key
+/// with equal steps on both sides and the ends are built as above.
+/// half_turn_keys (if given) receives the keys whose midpoint a_n is, to
+/// first order, at least pi from q_n on S^3, where slerp's principal log
+/// cannot follow it (the tangent there is then not the three-point one).
+std::vector<std::vector<quat::Quaternion<double>>> shoemake_control_quaternions(
+    const std::vector<Mat>& rotations, const std::vector<double>& steps = {},
+    std::vector<int>* half_turn_keys = nullptr);
 
 // ---------------------------------------------------------------- squad ---
 
 /// Shoemake's (1987) inner quaternions s_i = q_i exp(-(log(q_i* q_{i+1}) + log(q_i* q_{i-1}))/4)
 /// of the sign-aligned keys; s_0 = q_0 and s_N = q_N (see squad.cpp).
-std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<quat::Quaternion<double>>& q);
+/// `steps` h_0..h_{N-1} (empty: uniform) give the physical-time form:
+/// s_i = q_i exp(-(h_i L- + h_{i-1} L+) / (2 (h_{i-1} + h_i))), L+- =
+/// log(q_i* q_{i+-1}), the only inner point with which Squad is C1 in t
+/// (its key velocity is the chord (L+ - L-)/(h_{i-1} + h_i)); a key with
+/// equal steps on both sides gets the uniform formula.
+std::vector<quat::Quaternion<double>> squad_inner_quaternions(const std::vector<quat::Quaternion<double>>& q,
+                                                              const std::vector<double>& steps = {});
 
 // ------------------------------------------------------ rotation-spline ---
 
