@@ -423,18 +423,22 @@ TEST(NonUniformMethods, ShoemakeAndSquadOnEqualStepsAreTheUniformConstructionBit
 }
 
 TEST(NonUniformMethods, UniformTimesGivenOneByOneReproduceTheUniformCurve) {
-  const int N = 10;
-  for (const char* method :
-       {"sa-c1", "sa-c1-local", "rotation-spline", "sa-c2-exact", "msa-ceres", "riemannian-cubic", "shoemake",
-        "squad"}) {
-    InterpolationProblem u = problem_on("SO(3)", N, 0.5, 5, {});
+  // The forward recursions (sa-c2, sa-c2-shoot, popiel-noakes) at the small
+  // N where they exist; every other method at N = 10.
+  const std::vector<std::pair<const char*, bool>> cases = {
+      {"sa-c1", false},       {"sa-c1-local", false}, {"rotation-spline", false}, {"sa-c2-exact", false},
+      {"msa-ceres", false},   {"riemannian-cubic", false}, {"shoemake", false},  {"squad", false},
+      {"sa-c2", true},        {"sa-c2-shoot", true},  {"popiel-noakes", true}};
+  for (const auto& [method, fwd] : cases) {
+    const int N = fwd ? 5 : 10;
+    InterpolationProblem u = problem_on("SO(3)", N, fwd ? 0.1 : 0.5, fwd ? 46 : 5, {});
     u.t0 = 2.0;
     u.dt = 0.5;
     InterpolationProblem g = u;
     g.times = u.knot_times();
     const Solution su = MethodRegistry::builtin().get(method).solve(u);
     const Solution sg = MethodRegistry::builtin().get(method).solve(g);
-    for (double t = 2.0; t <= 7.0; t += 0.1237)
+    for (double t = 2.0; t <= 2.0 + 0.5 * N; t += 0.1237)
       EXPECT_LE((su.curve->evaluate(t) - sg.curve->evaluate(t)).norm(), 1e-12) << method << " t " << t;
     const CurveJet ju = su.curve->jet(3.3, Side::Right), jg = sg.curve->jet(3.3, Side::Right);
     EXPECT_LE((ju.velocity - jg.velocity).norm(), 1e-11 * ju.velocity.norm()) << method;
@@ -606,20 +610,7 @@ TEST(NonUniformMethods, SaC2ShootLandsOnTheLastPointOnCurvedSpaces) {
     EXPECT_LE(p.manifold->distance(s.moved_points[0].moved, p.points.back()), 1e-9) << spec;
     EXPECT_LE(knot_jumps(*s.curve).first, 1e-10) << spec;
   }
-  // Uniform times given one by one: the uniform recursion, the same shots.
-  // The forward recursions on uniform times given one by one: the uniform
-  // steps, the same curves (at the small N where they exist).
-  for (const char* method : {"sa-c2", "sa-c2-shoot", "popiel-noakes"}) {
-    InterpolationProblem u = problem_on("SO(3)", 5, 0.1, 46, {});
-    u.t0 = 2.0;
-    u.dt = 0.5;
-    InterpolationProblem g = u;
-    g.times = u.knot_times();
-    const Solution su = MethodRegistry::builtin().get(method).solve(u);
-    const Solution sg = MethodRegistry::builtin().get(method).solve(g);
-    for (double t = 2.0; t <= 4.5; t += 0.1237)
-      EXPECT_LE((su.curve->evaluate(t) - sg.curve->evaluate(t)).norm(), 1e-12) << method;
-  }
+
 }
 
 TEST(NonUniformMethods, RiemannianCubicConvergesToTheNaturalSplineInPhysicalTime) {
