@@ -677,7 +677,25 @@ def section_orders_by_ends(res):
     o = [r for r in res.orders.get("convergence-ends", []) if (ps.num(r, "points") or 0) > 0]
     if not o:
         return []
+    # The local slopes between the two smallest h (means over seeds): the
+    # least-squares fit over all h also sees the coarse h, where the ends'
+    # boundary layers still reach the middle of the span.
+    means = defaultdict(lambda: defaultdict(list))
+    for r in res.tables.get("convergence-ends", []):
+        if r["status"] == "ok" and r.get("h") and r.get("truth_err_max") and r.get("truth_err_interior"):
+            means[(r["manifold"], r["method"])][float(r["h"])].append(
+                (float(r["truth_err_max"]), float(r["truth_err_interior"])))
+
+    def local(key, which):
+        by_h = means.get(key, {})
+        hs = sorted(by_h)[:2]
+        if len(hs) < 2:
+            return None
+        e = [sum(x[which] for x in by_h[h]) / len(by_h[h]) for h in hs]
+        return math.log(e[1] / e[0]) / math.log(hs[1] / hs[0]) if e[0] > 0 and e[1] > 0 else None
+
     body = [[r["manifold"], f"`{r['method']}`", fmt(ps.num(r, "order"), 3), fmt(ps.num(r, "order_interior"), 3),
+             fmt(local((r["manifold"], r["method"]), 0), 3), fmt(local((r["manifold"], r["method"]), 1), 3),
              r["points"], fmt(ps.num(r, "err_h_min"))]
             for r in sorted(o, key=lambda r: (r["manifold"], ps.method_sort_key(r["method"])))]
     L = ["## Convergence orders by end condition (configs/convergence-ends.yaml)", "",
@@ -685,9 +703,13 @@ def section_orders_by_ends(res):
          "paper's quadratic end segments and with natural ends (every segment cubic, zero acceleration at t_0 and "
          "t_N). `order` is the fitted slope of truth_err_max (the whole span) against h, `order interior` that of "
          "truth_err_interior, the largest error in the middle half of the span. The curves' end accelerations are "
-         "not zero, so natural ends are wrong by O(h^2) at the ends whatever they do inside.", "",
-         md_table(["space", "method", "order", "order interior", "h values", "error at the smallest h"], body), ""]
-    by = {(r["manifold"], r["method"]): (ps.num(r, "order"), ps.num(r, "order_interior")) for r in o}
+         "not zero, so natural ends are wrong by O(h^2) at the ends whatever they do inside. The fitted slopes "
+         "use every h; the local ones only the two smallest (at coarse h the ends' boundary layers, decaying by "
+         "about 2 - sqrt 3 per knot, still reach the middle half, which steepens the fitted interior slope).", "",
+         md_table(["space", "method", "order (fit)", "order interior (fit)", "order (local)",
+                   "order interior (local)", "h values", "error at the smallest h"], body), ""]
+    by = {(r["manifold"], r["method"]): (local((r["manifold"], r["method"]), 0), local((r["manifold"], r["method"]), 1))
+          for r in o}
     lines = []
     for sp in sorted({k[0] for k in by}):
         got = {m: by.get((sp, m)) for m in ("sa-c2-exact-paper", "sa-c2-exact-natural", "sa-c1-paper", "sa-c1-natural")}
@@ -698,7 +720,13 @@ def section_orders_by_ends(res):
                          f"{got['sa-c1-paper'][0]:.2f} (interior {got['sa-c1-paper'][1]:.2f}) and "
                          f"{got['sa-c1-natural'][0]:.2f} (interior {got['sa-c1-natural'][1]:.2f}).")
     if lines:
-        L += [" ".join(lines), ""]
+        L += ["Local orders at the smallest h. " + " ".join(lines) + " Away from the ends every variant converges "
+              "at order 4, the cubic spline's; over the whole span the ends decide: 3 with "
+              "the paper's quadratic ends for the exact C2 curve, 2 with natural ends (the data's end "
+              "accelerations are not zero) and 2 for sa-c1 with either. sa-c1 reaches order 4 inside because in "
+              "flat space the minimiser of the energy over C1 piecewise cubics is C2 at every knot where two "
+              "cubics meet (ERRATA 4: its first variation is the jump of the acceleration there); only the knots next "
+              "to its quadratic ends are not, and with natural ends it is the natural spline.", ""]
     return L
 
 
@@ -741,6 +769,16 @@ def section_times(res):
               f"every knot (median c1_defect_max {fmt(med(unit, 'c1_defect_max'))} against "
               f"{fmt(med(phys, 'c1_defect_max'))} for the physical-time sa-c1 and sa-c2-exact), and the jumps and "
               f"the energy grow with the spread of the steps.", ""]
+    fwd = [r for r in rows if r["method"] in ("sa-c2", "sa-c2-shoot", "popiel-noakes")]
+    if fwd:
+        sa = [r for r in fwd if r["method"] == "sa-c2" and r["status"] == "ok"]
+        others = [r for r in fwd if r["method"] != "sa-c2"]
+        L += [f"The forward recursions fare on irregular times as on uniform ones at these N (sweep-N): "
+              f"`sa-c2-shoot` and `popiel-noakes` fail in {failed(others)} of {len(others)} rows (their recursion "
+              f"leaves the injectivity radius, or a step cannot meet its C2 condition, and the row says where), and "
+              f"`sa-c2` runs on past it"
+              + (f" with a median c1_defect_max of {fmt(med(sa, 'c1_defect_max'))} (its notes name the wrapped ties "
+                 f"and steps)." if sa else "."), ""]
     return L
 
 

@@ -81,9 +81,9 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
     times: None (t_i = t0 + i dt, t0 = 0 and dt = 1 unless given) or N+1
         strictly increasing times. Times uniform to 1e-9 dt are the uniform
         knots (as the CLI reads a time column); other times need a method
-        whose entry in methods() has nonuniform_times (sa-c1, sa-c1-local,
-        sa-c2-exact, msa-ceres, shoemake, squad, rotation-spline), the
-        others raise ValueError.
+        whose entry in methods() has nonuniform_times (every method but
+        sa-c2-printed, which raises ValueError unless given the option
+        parametrisation="unit").
     method: a name from riembez.methods() (default "sa-c2-exact").
     manifold: a spec ("S^2", "SPD(3)", "Gr(4,2)", ...) or a riembez.Manifold;
         None: SO(n), inferred from square matrices as the CLI does.
