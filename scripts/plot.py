@@ -11,13 +11,17 @@ are left out and counted in the legend ("3/10 failed"). Figures:
   msa-ratio-vs-sigma_<g>.png  msa_ratio (msa / msa of riemannian-cubic) against sigma
   msa-ratio-vs-n_<g>.png      msa_ratio against n
   traces.png                cost and gradient norm against iteration, every iterative method
-  orders_<group>.png        truth_err_max against h, log-log, fitted slope in the legend
+  orders_<group>.png        truth_err_max (and dashed truth_err_interior) against h, log-log, fitted slopes in the legend
   construct-vs-N_<g>.png    construct_s against N, log-log, fitted exponent in the legend
 
-A figure whose data are absent (no N axis, no riemannian-cubic, no traces) is
+<group> names the study, the manifold (SO3, S2, SPD3, Gr4-2, ...) and the
+other fixed axes, so a sweep over several spaces gets one figure per space.
+DIR/plots/ belongs to this script: its old PNGs are removed first. A figure
+whose data are absent (no N axis, no riemannian-cubic, no traces) is
 skipped with a line on stderr. Prints the paths written, one per line.
 """
 import argparse
+import glob
 import os
 import sys
 from collections import defaultdict
@@ -28,12 +32,19 @@ from plotstyle import plt  # noqa: E402
 
 
 def label_value(x):
-    return f"{float(x):g}" if x not in ("", None) else ""
+    if x in ("", None):
+        return ""
+    try:
+        return f"{float(x):g}"
+    except ValueError:  # a manifold's name
+        return str(x)
 
 
 def group_name(study, fixed):
-    parts = [study] + [f"{k}{label_value(v)}" for k, v in fixed if v != ""]
-    return "_".join(p.replace("(", "").replace(")", "").replace(" ", "") for p in parts if p)
+    # The manifold's name alone ("SO3", "S2", "Gr4-2"); other axes keyed ("sigma0.2").
+    parts = [study] + [label_value(v) if k == "manifold" else f"{k}{label_value(v)}" for k, v in fixed if v != ""]
+    return "_".join(p.replace("(", "").replace(")", "").replace(" ", "").replace("^", "").replace(",", "-")
+                    for p in parts if p)
 
 
 def series(rows, xkey, fixed_keys, with_h=False):
@@ -94,7 +105,7 @@ def title_of(study, fixed):
 
 
 def plot_vs_N(rows, out, written):
-    for (study, fixed), by_method in sorted(series(rows, "N", ["n", "sigma"]).items()):
+    for (study, fixed), by_method in sorted(series(rows, "N", ["manifold", "sigma"]).items()):
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
         ok1 = draw_metric(axes[0], by_method, "interp_err_last", logx=True)
         ok2 = draw_metric(axes[1], by_method, "c2_defect_max", logx=True)
@@ -215,19 +226,26 @@ def positive_medians(data, metric):
 
 
 def plot_orders(rows, orders, out, written):
-    slope = {(o["study"], o["n"], o["method"]): ps.num(o, "order") for o in orders}
-    for (study, fixed), by_method in sorted(series(rows, "h", ["n"]).items()):
+    slope = {(o["study"], o["manifold"], o["method"]): ps.num(o, "order") for o in orders}
+    interior = {(o["study"], o["manifold"], o["method"]): ps.num(o, "order_interior") for o in orders}
+    for (study, fixed), by_method in sorted(series(rows, "h", ["manifold"]).items()):
         fig, ax = plt.subplots(figsize=(6.5, 4.2))
-        n = dict(fixed).get("n", "")
+        manifold = dict(fixed).get("manifold", "")
         drawn = False
         for method in sorted(by_method, key=ps.method_sort_key):
-            p = slope.get((study, n, method))
+            p = slope.get((study, manifold, method))
             xs, ys = positive_medians(by_method[method], "truth_err_max")
             if not xs:
                 continue
             lab = f"{method} (slope {p:.2f})" if p is not None else method
             ax.plot(xs, ys, marker=ps.marker(method), color=ps.color(method), label=lab)
             drawn = True
+            # Away from the ends (the middle half of the span), dashed.
+            xi, yi = positive_medians(by_method[method], "truth_err_interior")
+            if xi:
+                pi = interior.get((study, manifold, method))
+                ax.plot(xi, yi, marker=ps.marker(method), color=ps.color(method), linestyle="--", fillstyle="none",
+                        label=f"{method}, interior" + (f" (slope {pi:.2f})" if pi is not None else ""))
         if not drawn:
             plt.close(fig)
             continue
@@ -243,7 +261,7 @@ def plot_orders(rows, orders, out, written):
 
 
 def plot_construct(rows, out, written):
-    for (study, fixed), by_method in sorted(series(rows, "N", ["n"], with_h=True).items()):
+    for (study, fixed), by_method in sorted(series(rows, "N", ["manifold"], with_h=True).items()):
         fig, ax = plt.subplots(figsize=(6.5, 4.2))
         drawn = False
         for method in sorted(by_method, key=ps.method_sort_key):
@@ -279,11 +297,16 @@ def plot_folder(folder, out=None):
             raise SystemExit(f"plot.py: {table_path}: no column '{col}'")
     trace = ps.read_csv(os.path.join(folder, "convergence.csv"))
     orders = ps.read_csv(os.path.join(folder, "orders.csv"))
-    out = out or os.path.join(folder, "plots")
+    if not out:
+        # The folder's own plots/ is this script's: figures a change of
+        # grouping no longer draws must not linger beside the new ones.
+        out = os.path.join(folder, "plots")
+        for old in glob.glob(os.path.join(out, "*.png")):
+            os.remove(old)
     ps.apply()
     written = []
     plot_vs_N(rows, out, written)
-    plot_msa_ratio(rows, out, written, "sigma", ["n", "N"], "sigma (random-walk step)", logx=False)
+    plot_msa_ratio(rows, out, written, "sigma", ["manifold", "N"], "sigma (random-walk step)", logx=False)
     plot_msa_ratio(rows, out, written, "n", ["N", "sigma"], "n (SO(n))", logx=False)
     plot_traces(trace, out, written)
     plot_orders(rows, orders, out, written)
