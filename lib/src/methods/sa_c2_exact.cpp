@@ -51,6 +51,11 @@
 // system is linear and Newton ends after one step (flat reduction: equal to
 // flat::c2_exact_controls to rounding).
 //
+// Convergence: max_i |r_i|_F <= tolerance * max(1, mean acceleration), or,
+// at the rounding floor, within 1e3 of that when no step decreases |r|^2
+// any more (the line search fails) or an accepted step is of rounding size
+// (<= 1e-13 of the largest unknown): past that point Newton only dithers.
+//
 // Solver. Newton with backtracking on |r|^2 (Armijo 1e-4), the linear system
 // by block Thomas elimination (the flat matrix is block diagonally dominant
 // with ratio >= 2 at every row: 12 vs 6, 24 vs 10, 24 vs 12, 18 vs 6), with a
@@ -759,9 +764,24 @@ SolverOutcome run_solver(const L& lie, const Sys& sys, std::vector<typename L::V
         break;
       }
       step_norm = 0.0;
-      for (int i = 0; i < n; ++i) step_norm = std::max(step_norm, lie.frob(Vec(t * delta[i])));
+      double x_norm = 0.0;
+      for (int i = 0; i < n; ++i) {
+        step_norm = std::max(step_norm, lie.frob(Vec(t * delta[i])));
+        x_norm = std::max(x_norm, lie.frob(xn[i]));
+      }
       std::swap(x, xn);
       cur.swap_values(trial);  // cur's Jacobian is rebuilt at the new x before it is used
+      // At the rounding floor: a step of rounding size that leaves the
+      // residual within 1e3 of the tolerance. Newton then only dithers (the
+      // max over N knots of the residual's rounding grows with N, and each
+      // further iteration costs a Jacobian), so it stops here, converged.
+      if (step_norm <= 1e-13 * std::max(1.0, x_norm) && cur.rmax <= 1e3 * out.tol && !(cur.rmax <= out.tol)) {
+        out.rmax = cur.rmax;
+        out.converged = true;
+        out.iterations = it + 1;
+        trace.push_back({it + 1, cur.rmax, 0.0, step_norm, elapsed()});
+        break;
+      }
     } else {
       step_norm = 0.0;
       for (int i = 0; i < n; ++i) {

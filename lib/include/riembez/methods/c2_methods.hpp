@@ -37,7 +37,8 @@
 ///                  solver = newton | fixed-point (alias bmv), backend = auto |
 ///                  generic, window (>= 2, default 4), sa_c1_max_N (100),
 ///                  max_iterations (0 = 50 Newton / 2000 fixed point),
-///                  tolerance (1e-13, relative to the mean acceleration).
+///                  tolerance (1e-13, relative to the mean acceleration;
+///                  at the rounding floor within 1e3 of it, sa_c2_exact.cpp).
 ///                  extra: iterations, residual_evaluations, c2_residual_max,
 ///                  start_residual_max; trace: one record per iteration.
 ///   sa-c2-shoot:   algorithm (NLopt name, default LN_BOBYQA), starts (4),
