@@ -381,7 +381,7 @@ std::vector<Mat> points_from_numpy(const py::array& any, const riembez::Manifold
 
 PyCurve interpolate(const py::array& points, const py::object& manifold, const py::object& times, double t0, double dt,
                     const std::string& method_name, const std::map<std::string, std::string>& options,
-                    const std::string& ends, const std::vector<double>& end_velocities) {
+                    const std::string& ends, const std::vector<double>& end_velocities, double max_step_ratio) {
   const riembez::Method& method = riembez::MethodRegistry::builtin().get(method_name);
   riembez::InterpolationProblem problem;
   problem.options = riembez::Options(options);
@@ -421,6 +421,10 @@ PyCurve interpolate(const py::array& points, const py::object& manifold, const p
       problem.times = ts;  // validate_problem names what is wrong with them
     }
   }
+  // The CLI reader's data rules, from the same code and in its order
+  // (consecutive points on each other's cut locus, the step-ratio cap),
+  // named by index; before the method's checks, as the reader runs first.
+  riembez::io::check_problem_data(problem, !manifold.is_none(), max_step_ratio, "max_step_ratio");
   // Bad input is a ValueError with the library's message: a MethodError of
   // the validation (too few points, a point off the manifold, non-uniform
   // times for a method without that form) becomes an InputError here. A
@@ -528,6 +532,7 @@ void translate_errors(std::exception_ptr p) {
 PYBIND11_MODULE(_riembez, m) {
   m.doc() = "riembez's compiled core; use the package riembez (its __init__ wraps this module).";
   m.attr("__version__") = RIEMBEZ_VERSION;
+  m.attr("_DEFAULT_MAX_STEP_RATIO") = riembez::io::kDefaultMaxStepRatio;
 
   // Exception types: CutLocusError(RuntimeError) with the two points as .a
   // and .b; OutOfRangeError(ValueError) with .t, .t_begin, .t_end.
@@ -805,7 +810,8 @@ PYBIND11_MODULE(_riembez, m) {
       });
 
   m.def("_interpolate", &interpolate, py::arg("points"), py::arg("manifold"), py::arg("times"), py::arg("t0"),
-        py::arg("dt"), py::arg("method"), py::arg("options"), py::arg("ends"), py::arg("end_velocities"));
+        py::arg("dt"), py::arg("method"), py::arg("options"), py::arg("ends"), py::arg("end_velocities"),
+        py::arg("max_step_ratio"));
 
   m.def(
       "methods",

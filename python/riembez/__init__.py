@@ -73,7 +73,7 @@ def _option_text(key, value):
 
 
 def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=None, *, end_velocities=None,
-                t0=None, dt=None, **options):
+                t0=None, dt=None, max_step_ratio=None, **options):
     """Interpolate the points with a method; returns a riembez.Curve.
 
     points: (N+1, n, n) or (N+1, n, k) matrices, (N+1, D) vectors, or
@@ -83,16 +83,25 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
         knots (as the CLI reads a time column); other times need a method
         whose entry in methods() has nonuniform_times (sa-c1, sa-c1-local,
         sa-c2-exact, msa-ceres, shoemake, squad, rotation-spline), the
-        others raise ValueError.
+        others raise ValueError. Non-uniform times are refused (ValueError
+        naming the indices of both steps) when the largest step is more than
+        max_step_ratio times the smallest.
     method: a name from riembez.methods() (default "sa-c2-exact").
     manifold: a spec ("S^2", "SPD(3)", "Gr(4,2)", ...) or a riembez.Manifold;
         None: SO(n), inferred from square matrices as the CLI does.
+
+    The data are checked as the CLI's reader checks a data file, by the same
+    code: consecutive points on each other's cut locus (no unique geodesic
+    between them) raise ValueError naming their indices, as do the step
+    ratio above, points off the manifold and times that do not increase.
     ends: None (each method's own end conditions), "paper", "natural",
         "clamped" or "periodic", as the CLI's --ends (a method that cannot
         honour them raises ValueError; periodic data repeat the first point
         last).
     end_velocities: with ends="clamped", (v0, vN): the velocities at t_0 and
         t_N in the points' shape (or their 2D numbers flat, row-major).
+    max_step_ratio: that cap, a number in [1, 1e300]; None: the CLI's default
+        (1e6), as its --max-step-ratio.
     **options: the method's options (methods()[name]["options"]); values
         may be strings, numbers or bools. An unknown key raises ValueError.
     """
@@ -119,7 +128,8 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
     return _riembez._interpolate(np.asarray(points, dtype=float), manifold,
                                  None if times is None else np.asarray(times, dtype=float),
                                  0.0 if t0 is None else float(t0), 1.0 if dt is None else float(dt),
-                                 method, text, "default" if ends is None else ends, velocities)
+                                 method, text, "default" if ends is None else ends, velocities,
+                                 _riembez._DEFAULT_MAX_STEP_RATIO if max_step_ratio is None else float(max_step_ratio))
 
 
 def methods():

@@ -47,7 +47,7 @@ class CliRun:
     """`riembez interpolate` on points (and times) in a scratch folder; its outputs parsed."""
 
     def __init__(self, method, points, times=None, manifold=None, options=None, at=None, extrapolate=None,
-                 samples=None):
+                 samples=None, extra_args=()):
         if not CLI:
             raise RuntimeError("RIEMBEZ_CLI is not set (ctest sets it to this build's riembez)")
         self._dir = tempfile.TemporaryDirectory(prefix="riembez-pytest-")
@@ -69,6 +69,7 @@ class CliRun:
             cmd += ["--extrapolate", extrapolate]
         if samples is not None:
             cmd += ["--samples", str(samples)]
+        cmd += list(extra_args)
         self.process = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
         if self.process.returncode != 0:
             raise AssertionError(f"{' '.join(cmd)} exited {self.process.returncode}: {self.process.stderr}")

@@ -13,7 +13,7 @@ import unittest
 import numpy as np
 
 import riembez
-from helpers import CLI, SOURCE_DIR, CliRun, flat, nonuniform_times, random_walk
+from helpers import CLI, SOURCE_DIR, CliRun, flat, nonuniform_times, random_walk, write_data_csv
 
 # (method, space, N, sigma, seed, non-uniform times); SO(3) cases alternate
 # between naming the space and letting both front ends infer it.
@@ -168,6 +168,123 @@ class MethodsEqualTheCli(unittest.TestCase):
                 self.assertGreaterEqual(mine[name]["min_N"], 1)
         self.assertEqual(mine["rotation-spline"]["spaces"], ["SO(3)"])
         self.assertIn("S^d", mine["sa-c1"]["spaces"])
+
+
+def cli_refusal(points, times=None, manifold=None, args=()):
+    """`riembez interpolate` on data it must refuse (exit 2): (line, problem) of its "FILE:LINE: problem"."""
+    with tempfile.TemporaryDirectory(prefix="riembez-pyrefuse-") as d:
+        data = os.path.join(d, "data.csv")
+        write_data_csv(data, points, times)
+        cmd = [CLI, "interpolate", "--method", "sa-c1", "--input", data, "--output", os.path.join(d, "curve.csv")]
+        cmd += (["--manifold", manifold] if manifold else []) + list(args)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        m = re.match(r"^riembez: error: (.*):(\d+): (.*)\n$", r.stderr, re.S)
+        if r.returncode != 2 or not m or m.group(1) != data:
+            raise AssertionError(f"{' '.join(cmd)} exited {r.returncode}: {r.stderr}")
+        return int(m.group(2)), m.group(3)
+
+
+def by_index(problem):
+    """The CLI's message with file lines (1-based, no header) as the points' indices, as Python names them."""
+    problem = re.sub(r"\(lines (\d+)-(\d+)\)", lambda m: f"(indices {int(m.group(1)) - 1}-{int(m.group(2)) - 1})",
+                     problem)
+    problem = re.sub(r"\(lines (\d+) and (\d+)\)",
+                     lambda m: f"(indices {int(m.group(1)) - 1} and {int(m.group(2)) - 1})", problem)
+    problem = re.sub(r"\(line (\d+)\)", lambda m: f"(index {int(m.group(1)) - 1})", problem)
+    return problem.replace("(--max-step-ratio)", "(max_step_ratio)")
+
+
+def rotation(angle, axis):
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+class InputChecksEqualTheCli(unittest.TestCase):
+    """The data rules of the CLI's reader (consecutive points on each other's cut locus, the step-ratio cap)
+    refuse the same data in interpolate(), with the CLI's message, the points named by index."""
+
+    def assert_same_refusal(self, points, times=None, manifold=None, source="points", line=None, **kwargs):
+        cli_line, problem = cli_refusal(points, times, manifold, kwargs.pop("args", ()))
+        if line is not None:
+            self.assertEqual(cli_line, line)
+        with self.assertRaises(ValueError) as caught:
+            riembez.interpolate(points, times=times, manifold=manifold, method="sa-c1", **kwargs)
+        self.assertEqual(str(caught.exception), f"{source}: {by_index(problem)}")
+        return str(caught.exception)
+
+    def test_consecutive_rotations_on_each_others_cut_locus(self):
+        R = np.array([rotation(0.1, [0, 0, 1]), np.eye(3), np.diag([1.0, -1.0, -1.0]), np.eye(3)])
+        # Inferred rotations: the rotation-angle message; a named SO(3): the named space's.
+        message = self.assert_same_refusal(R, line=3)
+        self.assertIn("consecutive points (indices 1 and 2) are on each other's cut locus: the rotation angle", message)
+        message = self.assert_same_refusal(R, manifold="SO(3)", line=3)
+        self.assertIn("cut locus in SO(3)", message)
+        # Within 1e-12 of pi is on it; pi - 1e-8 is not, for both.
+        near = np.array([np.eye(3), rotation(np.pi - 1e-12, [0, 1, 1])])
+        self.assert_same_refusal(near, line=2)
+        clear = np.array([np.eye(3), rotation(np.pi - 1e-8, [0, 1, 1])])
+        riembez.interpolate(clear, method="shoemake")
+        # Points at pi that are not consecutive pass the reader (a method may still fail on them).
+        riembez.interpolate(np.array([np.eye(3), rotation(np.pi / 2, [0, 0, 1]), np.diag([-1.0, -1.0, 1.0])]),
+                            method="shoemake")
+
+    def test_the_first_problem_in_the_data_is_the_one_named(self):
+        # The reader stops at the first bad line: a point off SO(3) before a cut-locus pair is what both
+        # report (the point check's own wording differs: "not a rotation matrix" there, validate_problem's here).
+        R = np.array([np.eye(3), 1.01 * np.eye(3), np.eye(3), np.diag([1.0, -1.0, -1.0])])
+        line, problem = cli_refusal(R)
+        self.assertEqual(line, 2)
+        self.assertIn("not a rotation matrix", problem)
+        with self.assertRaisesRegex(ValueError, "data point 1 is not on SO\\(3\\)"):
+            riembez.interpolate(R, method="sa-c1")
+        # A cut-locus pair before a bad point, and before the method's own checks (too few points for sa-c1).
+        R = np.array([np.eye(3), np.diag([1.0, -1.0, -1.0]), 1.01 * np.eye(3)])
+        self.assertEqual(cli_refusal(R)[0], 2)
+        with self.assertRaisesRegex(ValueError, "^points: consecutive points \\(indices 0 and 1\\)"):
+            riembez.interpolate(R, method="sa-c1")
+
+    def test_a_scipy_rotation_stack_is_checked_as_rotations(self):
+        try:
+            from scipy.spatial.transform import Rotation
+        except ImportError:
+            self.skipTest("scipy is not installed")
+        R = Rotation.from_rotvec([[0, 0, 0.1], [0, 0, 0], [np.pi, 0, 0], [0, 0, 0.2]])
+        with self.assertRaisesRegex(ValueError, r"^points: consecutive points \(indices 1 and 2\) are on each "
+                                                r"other's cut locus: the rotation angle"):
+            riembez.interpolate(R, method="sa-c1")
+
+    def test_antipodes_on_the_sphere_and_perpendicular_planes(self):
+        e0, e1 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+        message = self.assert_same_refusal(np.array([e1, e0, -e0, e1]), manifold="S^2", line=3)
+        self.assertIn("(indices 1 and 2) are on each other's cut locus in S^2", message)
+        planes = np.array([[[1, 0], [0, 1], [0, 0], [0, 0]], [[0, 0], [0, 0], [1, 0], [0, 1]]], dtype=float)
+        self.assert_same_refusal(planes, manifold="Gr(4,2)", line=2)
+
+    def test_the_step_ratio_cap_and_its_keyword(self):
+        R2 = np.array([[0.1 * k, 0.05 * k * k] for k in range(5)])
+        wide = [0.0, 1.0, 1.0 + 1e-7, 2.0, 3.0]
+        message = self.assert_same_refusal(R2, wide, manifold="R^2", source="times", line=3)
+        self.assertIn("(indices 1-2)", message)
+        self.assertIn("a ratio above the cap 1e+06 (max_step_ratio)", message)
+        # The same on inferred rotations, and the cap's keyword as the CLI's option.
+        R = random_walk("SO(3)", 4, 0.5, 3)
+        self.assert_same_refusal(R, wide, source="times", line=3)
+        self.assert_same_refusal(R, wide, source="times", line=3, args=("--max-step-ratio", "1e6"),
+                                 max_step_ratio=1e6)
+        narrow = self.assert_same_refusal(R2, [0.0, 1.0, 1.5, 2.0, 12.0], manifold="R^2", source="times",
+                                          args=("--max-step-ratio", "4"), max_step_ratio=4)
+        self.assertIn("from 0.5 (indices 1-2) to 10 (indices 3-4), a ratio above the cap 4", narrow)
+        raised = riembez.interpolate(R2, times=wide, manifold="R^2", method="sa-c1", max_step_ratio=1e8)
+        t = np.linspace(0.0, 3.0, 31)
+        cli = CliRun("sa-c1", R2, wide, manifold="R^2", at=t, extra_args=("--max-step-ratio", "1e8"))
+        self.assertIs(cli.summary["uniform_times"], False)
+        self.assertTrue(close(flat(raised(t)), cli.values, 1e-12), f"{max_diff(flat(raised(t)), cli.values):.3g}")
+        for bad in (0.5, float("nan"), float("inf")):
+            with self.assertRaisesRegex(ValueError, r"^max_step_ratio: must be a number in \[1, 1e300\], got "):
+                riembez.interpolate(R2, times=wide, manifold="R^2", method="sa-c1", max_step_ratio=bad)
+        # Uniform times have no cap to meet.
+        riembez.interpolate(R2, times=np.arange(5.0), manifold="R^2", method="sa-c1", max_step_ratio=1)
 
 
 CONFIG = """\

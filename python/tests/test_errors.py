@@ -120,9 +120,11 @@ class OutOfRange(unittest.TestCase):
 
 class MethodFailuresAreRuntimeErrors(unittest.TestCase):
     def test_the_cut_locus_names_both_points(self):
-        # Consecutive antipodal points on S^2: no unique geodesic between them.
-        e0, e1 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-        points = np.array([e1, e0, -e0, e1])
+        # Antipodal points on S^2 two apart: valid data (consecutive points are a quarter turn apart), but sa-c1
+        # takes the log of every point in every tangent space, and e0's of -e0 is not unique. (Consecutive
+        # antipodes are bad input, a ValueError: test_cli_agreement.InputChecksEqualTheCli.)
+        e0, e1, e2 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
+        points = np.array([e0, e1, -e0, e2])
         with self.assertRaises(riembez.CutLocusError) as caught:
             riembez.interpolate(points, method="sa-c1", manifold="S^2")
         e = caught.exception

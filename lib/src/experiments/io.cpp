@@ -308,6 +308,7 @@ class DataParser {
     if (options.dt && !(std::isfinite(*options.dt) && *options.dt > 0.0))
       throw InputError("--dt", "must be a finite number > 0, got " + format_double(*options.dt));
     if (options.max_n < 1) throw InputError("--max-n", "must be >= 1, got " + std::to_string(options.max_n));
+    check_max_step_ratio(options.max_step_ratio, "--max-step-ratio");
     named_ = options.manifold.get();
     if (named_) {
       if (named_->rows() > options.max_n || named_->cols() > options.max_n)
@@ -383,26 +384,6 @@ class DataParser {
     data_.lines.push_back(line_no);
   }
 
-  /// Non-uniform times: the steps' spread is capped (max_step_ratio), since
-  /// every construction divides by the steps and squares their ratios. The
-  /// message names the lines of the smallest and the largest step.
-  void check_steps(const DataSet& data) const {
-    std::size_t lo = 0, hi = 0;
-    for (std::size_t i = 1; i + 1 < data.times.size(); ++i) {
-      const double h = data.times[i + 1] - data.times[i];
-      if (h < data.times[lo + 1] - data.times[lo]) lo = i;
-      if (h > data.times[hi + 1] - data.times[hi]) hi = i;
-    }
-    const double h_lo = data.times[lo + 1] - data.times[lo], h_hi = data.times[hi + 1] - data.times[hi];
-    if (!(h_lo > 0.0) || !(h_hi <= options_.max_step_ratio * h_lo))
-      throw InputError(at_line(data.source, data.lines[lo + 1]),
-                       "the time steps range from " + short_number(h_lo) + " (lines " +
-                           std::to_string(data.lines[lo]) + "-" + std::to_string(data.lines[lo + 1]) + ") to " +
-                           short_number(h_hi) + " (lines " + std::to_string(data.lines[hi]) + "-" +
-                           std::to_string(data.lines[hi + 1]) + "), a ratio above the cap " +
-                           short_number(options_.max_step_ratio) + " (--max-step-ratio)");
-  }
-
   DataSet finish() {
     DataSet& data = data_;
     const std::string& source = data.source;
@@ -424,7 +405,7 @@ class DataParser {
       data.t0 = grid.t0;
       data.dt = grid.dt;
       data.uniform_times = grid.uniform;
-      if (!data.uniform_times) check_steps(data);
+      if (!data.uniform_times) check_step_ratio(data.times, data.lines, options_.max_step_ratio, PointNaming{source});
     } else {
       data.t0 = options_.t0.value_or(0.0);
       data.dt = options_.dt.value_or(1.0);
@@ -524,6 +505,7 @@ class DataParser {
 
   void set_manifold(ManifoldPtr M) {
     data_.n = special_orthogonal_n(*M);
+    pairs_.emplace(M, named_ != nullptr, PointNaming{data_.source});
     data_.manifold = std::move(M);
   }
 
@@ -570,20 +552,7 @@ class DataParser {
                          "det R = " + short_number(det) + ": a reflection, not a rotation");
     }
 
-    // Consecutive points on each other's cut locus: the geodesic between
-    // them, and so every geodesic-based interpolant, is not unique (ERRATA 14).
-    if (!data_.points.empty() && !below_quarter_turn(data_.points.back(), R)) {
-      try {
-        (void)data_.manifold->log(data_.points.back(), R);
-      } catch (const CutLocusError&) {
-        throw InputError(at_line(data_.source, line_no),
-                         "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
-                             std::to_string(line_no) +
-                             ") are on each other's cut locus: the rotation angle of R_k^T R_{k+1} is "
-                             "within " + short_number(so::kCutLocusAngleTol) +
-                             " of pi, so the geodesic between them is not unique");
-      }
-    }
+    if (!data_.points.empty()) (*pairs_)(data_.points.back(), data_.lines.back(), R, line_no);
   }
 
   /// A named space: its own check_point and cut locus.
@@ -591,30 +560,15 @@ class DataParser {
     const std::string why = named_->check_point(P, kPointTol);
     if (!why.empty())
       throw InputError(at_line(data_.source, line_no), "not a point of " + named_->name() + ": " + why);
-    if (!data_.points.empty() && !(data_.n > 0 && below_quarter_turn(data_.points.back(), P))) {
-      try {
-        (void)named_->log(data_.points.back(), P);
-      } catch (const CutLocusError& e) {
-        throw InputError(at_line(data_.source, line_no),
-                         "consecutive points (lines " + std::to_string(data_.lines.back()) + " and " +
-                             std::to_string(line_no) + ") are on each other's cut locus in " + named_->name() +
-                             ", so the geodesic between them is not unique (" + e.what() + ")");
-      } catch (const Error& e) {
-        // Two points that each pass check_point but whose log the space
-        // cannot compute (SPD(3) with entries of 1e17 next to entries of 1:
-        // the whitened matrix is not numerically positive definite). Bad
-        // input, reported as such, not an internal failure.
-        throw InputError(at_line(data_.source, line_no), "the geodesic from the previous point (line " +
-                                                             std::to_string(data_.lines.back()) + ") cannot be computed in " +
-                                                             named_->name() + ": " + e.what());
-      }
-    }
+    if (!data_.points.empty()) (*pairs_)(data_.points.back(), data_.lines.back(), P, line_no);
   }
 
   const DataReadOptions& options_;
   const Manifold* named_ = nullptr;
   DataSet data_;
   std::optional<Layout> layout_;
+  /// The cut-locus rule for consecutive points, made with the space.
+  std::optional<ConsecutivePointsCheck> pairs_;
   std::vector<double> values_;
   bool seen_first_line_ = false;
   std::uint64_t expected_bytes_ = 0, bytes_seen_ = 0;
@@ -740,6 +694,100 @@ InterpolationProblem make_problem(const DataSet& data) {
   p.dt = data.dt;
   if (!data.uniform_times) p.times = data.times;
   return p;
+}
+
+// ------------------------------------------------- shared data checks
+
+std::string PointNaming::where(int position) const {
+  return by_line ? at_line(source, position) : source;
+}
+
+void check_max_step_ratio(double max_step_ratio, const std::string& option) {
+  if (!(max_step_ratio >= 1.0 && max_step_ratio <= 1e300))
+    throw InputError(option, "must be a number in [1, 1e300], got " + format_double(max_step_ratio));
+}
+
+void check_step_ratio(const std::vector<double>& times, const std::vector<int>& positions, double max_step_ratio,
+                      const PointNaming& naming) {
+  if (times.size() < 2 || positions.size() != times.size())
+    throw Error("check_step_ratio: " + std::to_string(times.size()) + " times and " +
+                std::to_string(positions.size()) + " positions");
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 1; i + 1 < times.size(); ++i) {
+    const double h = times[i + 1] - times[i];
+    if (h < times[lo + 1] - times[lo]) lo = i;
+    if (h > times[hi + 1] - times[hi]) hi = i;
+  }
+  const double h_lo = times[lo + 1] - times[lo], h_hi = times[hi + 1] - times[hi];
+  if (!(h_lo > 0.0) || !(h_hi <= max_step_ratio * h_lo)) {
+    const std::string word = naming.plural();
+    throw InputError(naming.where(positions[lo + 1]),
+                     "the time steps range from " + short_number(h_lo) + " (" + word + " " +
+                         std::to_string(positions[lo]) + "-" + std::to_string(positions[lo + 1]) + ") to " +
+                         short_number(h_hi) + " (" + word + " " + std::to_string(positions[hi]) + "-" +
+                         std::to_string(positions[hi + 1]) + "), a ratio above the cap " +
+                         short_number(max_step_ratio) + " (" + naming.cap_option + ")");
+  }
+}
+
+ConsecutivePointsCheck::ConsecutivePointsCheck(ManifoldPtr manifold, bool named, PointNaming naming)
+    : manifold_(std::move(manifold)), named_(named), naming_(std::move(naming)) {
+  if (!manifold_) throw Error("ConsecutivePointsCheck: no manifold");
+  special_orthogonal_ = special_orthogonal_n(*manifold_) > 0;
+}
+
+void ConsecutivePointsCheck::operator()(const Mat& p, int p_pos, const Mat& q, int q_pos) const {
+  if (special_orthogonal_ && below_quarter_turn(p, q)) return;
+  const std::string pair = "consecutive points (" + std::string(naming_.plural()) + " " + std::to_string(p_pos) +
+                           " and " + std::to_string(q_pos) + ")";
+  // The geodesic between them, and so every geodesic-based interpolant, is
+  // not unique (ERRATA 14).
+  if (!named_) {
+    try {
+      (void)manifold_->log(p, q);
+    } catch (const CutLocusError&) {
+      throw InputError(naming_.where(q_pos), pair +
+                                                 " are on each other's cut locus: the rotation angle of R_k^T R_{k+1} "
+                                                 "is within " + short_number(so::kCutLocusAngleTol) +
+                                                 " of pi, so the geodesic between them is not unique");
+    }
+    return;
+  }
+  try {
+    (void)manifold_->log(p, q);
+  } catch (const CutLocusError& e) {
+    throw InputError(naming_.where(q_pos), pair + " are on each other's cut locus in " + manifold_->name() +
+                                               ", so the geodesic between them is not unique (" + e.what() + ")");
+  } catch (const Error& e) {
+    // Two points that each pass check_point but whose log the space
+    // cannot compute (SPD(3) with entries of 1e17 next to entries of 1:
+    // the whitened matrix is not numerically positive definite). Bad
+    // input, reported as such, not an internal failure.
+    throw InputError(naming_.where(q_pos), "the geodesic from the previous point (" +
+                                               std::string(naming_.by_line ? "line " : "index ") +
+                                               std::to_string(p_pos) + ") cannot be computed in " +
+                                               manifold_->name() + ": " + e.what());
+  }
+}
+
+void check_problem_data(const InterpolationProblem& problem, bool named, double max_step_ratio,
+                        const std::string& cap_option) {
+  check_max_step_ratio(max_step_ratio, cap_option);
+  if (!problem.manifold) throw Error("check_problem_data: no manifold");
+  const Manifold& M = *problem.manifold;
+  const ConsecutivePointsCheck pairs(problem.manifold, named, PointNaming{"points", false, cap_option});
+  for (std::size_t k = 0; k < problem.points.size(); ++k) {
+    if (!M.check_point(problem.points[k], kPointTol).empty()) return;
+    if (k > 0) pairs(problem.points[k - 1], static_cast<int>(k - 1), problem.points[k], static_cast<int>(k));
+  }
+  const std::vector<double>& t = problem.times;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (!std::isfinite(t[k]) || (k > 0 && !(t[k] > t[k - 1]))) return;
+  if (!problem.uniform_times() && t.size() >= 2) {
+    std::vector<int> positions(problem.times.size());
+    for (std::size_t k = 0; k < positions.size(); ++k) positions[k] = static_cast<int>(k);
+    check_step_ratio(problem.times, positions, max_step_ratio, PointNaming{"times", false, cap_option});
+  }
 }
 
 // ---------------------------------------------------------------- curve CSV

@@ -64,7 +64,9 @@
 //  Consecutive points p_k, p_{k+1} on each other's cut locus (the space's
 //    log throws CutLocusError; for SO(n) a relative rotation angle within
 //    1e-10 of pi, so::kCutLocusAngleTol) are rejected: the geodesic between
-//    them is not unique. Both line numbers are named.
+//    them is not unique. Both line numbers are named. This rule and the step
+//    ratio above are check_step_ratio and ConsecutivePointsCheck below,
+//    which riembez.interpolate applies too.
 //
 // The file reader (read_data_csv) reads "-" as standard input, and any
 // regular file or pipe (so process substitution, <(...), works); it refuses
@@ -160,6 +162,75 @@ struct TimeGrid {
   bool uniform = true;
 };
 TimeGrid time_grid(const std::vector<double>& times);
+
+// ---- data checks shared by the reader and the Python bindings ----
+//
+// Two of the reader's rules hold for data however they arrive: the step
+// ratio of non-uniform times, and consecutive points on each other's cut
+// locus. The reader calls these functions with the file's lines, the
+// Python bindings with the points' indices, so both front ends refuse the
+// same data with the same message.
+
+/// How the checks name the data points in their messages.
+struct PointNaming {
+  /// The data's name: the file ("data.csv", "<stdin>") or the argument ("times").
+  std::string source;
+  /// Positions are 1-based file lines: where() is "FILE:LINE" and two of
+  /// them read "lines 3 and 4". Otherwise 0-based indices: where() is
+  /// `source` alone and "indices 2 and 3".
+  bool by_line = true;
+  /// How the caller raises the step-ratio cap, named in its message.
+  std::string cap_option = "--max-step-ratio";
+
+  std::string where(int position) const;
+  const char* plural() const { return by_line ? "lines" : "indices"; }
+};
+
+/// The step-ratio cap itself must be a number in [1, 1e300]; InputError
+/// naming `option` otherwise.
+void check_max_step_ratio(double max_step_ratio, const std::string& option);
+
+/// Non-uniform times (finite, strictly increasing, at least two): the
+/// largest step t_{i+1} - t_i may be at most max_step_ratio times the
+/// smallest, since every construction divides by the steps and squares their
+/// ratios. InputError at the position ending the smallest step, naming the
+/// positions of both steps. positions[k] names times[k].
+void check_step_ratio(const std::vector<double>& times, const std::vector<int>& positions, double max_step_ratio,
+                      const PointNaming& naming);
+
+/// Consecutive data points p_k, p_{k+1} on each other's cut locus (the
+/// space's log throws CutLocusError; on SO(n) a relative rotation angle
+/// within so::kCutLocusAngleTol of pi) have no unique geodesic between them:
+/// InputError at p_{k+1}'s position naming both. Two valid points whose log
+/// the space cannot compute (InvalidPointError or another Error of the log)
+/// are bad input too. Both points must already pass the space's point check.
+class ConsecutivePointsCheck {
+ public:
+  /// named: the space was named (--manifold, manifold=), so the message
+  /// names it; otherwise the data are rotations of SO(n) read from their
+  /// shape and the message speaks of the rotation angle.
+  ConsecutivePointsCheck(ManifoldPtr manifold, bool named, PointNaming naming);
+  /// p at position p_pos, then q at q_pos.
+  void operator()(const Mat& p, int p_pos, const Mat& q, int q_pos) const;
+
+ private:
+  ManifoldPtr manifold_;
+  bool named_ = false;
+  bool special_orthogonal_ = false;  ///< SO(n): a quarter-turn test skips most logs
+  PointNaming naming_;
+};
+
+/// Both checks on a problem's data in the reader's order, positions being
+/// the indices 0..N: the cap itself; each point's pair with the previous one
+/// (source "points") up to the first point that fails the space's
+/// check_point, which is left to validate_problem to name (the reader stops
+/// at it too); then, when every point passed and the times are finite and
+/// strictly increasing (else validate_problem names them), the steps of
+/// non-uniform times (source "times", the cap named as `cap_option`). The
+/// Python bindings' call, made before validate_problem as the reader runs
+/// before the method's checks.
+void check_problem_data(const InterpolationProblem& problem, bool named, double max_step_ratio,
+                        const std::string& cap_option);
 
 /// Reads and validates a data CSV (rules above); "-" is standard input.
 /// Throws InputError.
