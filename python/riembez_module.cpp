@@ -20,6 +20,17 @@
 // release guard, which takes the GIL back before the translator below
 // builds the Python exception.
 //
+// Ctrl-C. Python's SIGINT handler only sets a flag, which the interpreter
+// reads between bytecodes, never while C++ runs. So a long call from the
+// main thread installs an interrupt hook (riembez/core/interrupt.hpp) that
+// takes the GIL at most every 20 ms and runs the pending signal handlers
+// (PyErr_CheckSignals): when one raises (KeyboardInterrupt), the library
+// stops at its next interruption point, and the call raises that exception
+// once the GIL is back. A construction's interruption points are listed in
+// interrupt.hpp; a sweep's are between cells and between the methods of a
+// cell. A call from another thread is not interrupted (Python delivers
+// signals to the main thread only).
+//
 // No Ceres header is included here (compile time; the library hides Ceres
 // behind its Method interface).
 #include <pybind11/numpy.h>
@@ -33,11 +44,13 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/core/random.hpp"
 #include "riembez/curves/curve.hpp"
 #include "riembez/curves/extrapolation.hpp"
@@ -65,6 +78,60 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 /// is never dropped, so plain handles stay valid as long as the interpreter.
 py::handle g_cut_locus_error;
 py::handle g_out_of_range_error;
+
+// ------------------------------------------------------------- Ctrl-C --
+
+/// threading.main_thread().ident, read at import.
+unsigned long g_main_thread = 0;
+
+/// The pending signals of the main thread, checked from C++ that runs with
+/// the GIL released. Made and consumed with the GIL held.
+class SignalWatch {
+ public:
+  SignalWatch() : active_(PyThread_get_thread_ident() == g_main_thread) {}
+  ~SignalWatch() {
+    Py_XDECREF(type_);
+    Py_XDECREF(value_);
+    Py_XDECREF(traceback_);
+  }
+  SignalWatch(const SignalWatch&) = delete;
+  SignalWatch& operator=(const SignalWatch&) = delete;
+
+  bool active() const { return active_; }
+
+  /// Called without the GIL, as often as the library asks: true once a
+  /// signal handler has raised (the exception is kept for raise_if_caught).
+  bool poll() noexcept {
+    if (!active_ || type_) return type_ != nullptr;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) return false;
+    next_ = now + std::chrono::milliseconds(20);
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyErr_Fetch(&type_, &value_, &traceback_);
+    return true;
+  }
+  static bool hook(void* self) { return static_cast<SignalWatch*>(self)->poll(); }
+
+  /// With the GIL: raises the exception a handler raised during the call
+  /// (kept by poll, or pending now), if any.
+  void raise_if_caught() {
+    if (!active_) return;
+    if (type_) {
+      PyErr_Restore(type_, value_, traceback_);
+      type_ = value_ = traceback_ = nullptr;
+      throw py::error_already_set();
+    }
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+
+ private:
+  bool active_;
+  std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+  PyObject* type_ = nullptr;
+  PyObject* value_ = nullptr;
+  PyObject* traceback_ = nullptr;
+};
 
 std::string shape_text(const py::array& a) {
   std::string s = "(";
@@ -436,12 +503,21 @@ PyCurve interpolate(const py::array& points, const py::object& manifold, const p
   }
   PyCurve c;
   c.method = method.name();
-  {
+  // Ctrl-C during the construction raises KeyboardInterrupt and returns no
+  // curve: at the method's next interruption point, or when it returns.
+  SignalWatch signals;
+  try {
     py::gil_scoped_release release;
+    std::optional<riembez::ScopedInterruptHook> hook;
+    if (signals.active()) hook.emplace(&SignalWatch::hook, &signals);
     auto solution = std::make_shared<riembez::Solution>(method.solve(problem));
     if (!solution->curve) throw riembez::Error(method.name() + " returned no curve");
     c.solution = std::move(solution);
+  } catch (...) {
+    signals.raise_if_caught();  // the interrupt, rather than what it caused
+    throw;
   }
+  signals.raise_if_caught();
   c.problem = std::move(problem);
   c.policies[static_cast<std::size_t>(riembez::Extrapolation::Error)] =
       std::make_shared<const riembez::ExtrapolatedCurve>(c.solution->curve, riembez::Extrapolation::Error);
@@ -518,6 +594,10 @@ void translate_errors(std::exception_ptr p) {
     PyErr_SetObject(g_out_of_range_error.ptr(), err.ptr());
   } catch (const riembez::InputError& e) {
     PyErr_SetString(PyExc_ValueError, e.what());
+  } catch (const riembez::Interrupted&) {
+    // Only a hook stops the library, and the hooks here keep the exception
+    // that asked; this is the fallback should none be kept.
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
   } catch (const riembez::Error& e) {
     // MethodError from a construction or an evaluation, InvalidPointError
     // from a method's own intermediate points (an SPD recursion that loses
@@ -533,6 +613,7 @@ PYBIND11_MODULE(_riembez, m) {
   m.doc() = "riembez's compiled core; use the package riembez (its __init__ wraps this module).";
   m.attr("__version__") = RIEMBEZ_VERSION;
   m.attr("_DEFAULT_MAX_STEP_RATIO") = riembez::io::kDefaultMaxStepRatio;
+  g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
 
   // Exception types: CutLocusError(RuntimeError) with the two points as .a
   // and .b; OutOfRangeError(ValueError) with .t, .t_begin, .t_end.
@@ -837,8 +918,20 @@ PYBIND11_MODULE(_riembez, m) {
         a.overwrite = overwrite;
         a.quiet = quiet;
         a.max_cells = max_cells;
-        py::gil_scoped_release release;
-        return riembez::experiments::run_sweep_from_args(a).out_dir;
+        // Ctrl-C stops the sweep (RunOptions::interrupted): the finished
+        // cells stay, and resume=True finishes the run.
+        SignalWatch signals;
+        if (signals.active()) a.interrupted = [&signals] { return signals.poll(); };
+        std::string out_dir;
+        try {
+          py::gil_scoped_release release;
+          out_dir = riembez::experiments::run_sweep_from_args(a).out_dir;
+        } catch (...) {
+          signals.raise_if_caught();
+          throw;
+        }
+        signals.raise_if_caught();
+        return out_dir;
       },
       py::arg("config"), py::arg("out"), py::arg("jobs"), py::arg("shard"), py::arg("resume"), py::arg("smoke"),
       py::arg("overwrite"), py::arg("quiet"), py::arg("max_cells"));

@@ -27,6 +27,14 @@ raises riembez.OutOfRangeError (a ValueError).
 
 Construction, batch evaluation, metrics and run_config release the GIL, so
 other Python threads run meanwhile.
+
+Ctrl-C (from the main thread) raises KeyboardInterrupt in a construction at
+the method's next interruption point (before it builds, every Ceres
+iteration, every Newton step or fixed-point sweep of sa-c2-exact, every
+solve of rotation-spline's fixed point; a direct method, such as sa-c1 or
+squad, when it returns), and in run_config between cells and methods; the
+interrupted sweep's folder then says "interrupted" in meta.json and
+run_config(..., resume=True) finishes it.
 """
 
 import numbers

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/experiments/generators.hpp"
 #include "riembez/experiments/io.hpp"
 #include "csv_codec.hpp"
@@ -151,6 +152,7 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
   };
   std::vector<Result> results;
   for (const MethodSpec& spec : config.methods) {
+    interruption_point();
     Result r;
     const Method& method = MethodRegistry::builtin().get(spec.name);
     if (!data_error.empty()) {
@@ -190,6 +192,8 @@ CellOutput compute_cell(const SweepConfig& config, const Cell& cell) {
       for (const IterationRecord& it : sol.trace)
         out.trace.push_back({config.name, grid[1], cell.id, spec.label, std::to_string(it.iteration), num(it.cost),
                              num(it.gradient_norm), num(it.step_norm), num(it.elapsed_s)});
+    } catch (const Interrupted&) {
+      throw;  // not the method's failure: the cell is left unwritten
     } catch (const InputError& e) {
       throw InputError(config.source, "methods: " + spec.label + ": " + e.what());
     } catch (const std::exception& e) {
@@ -590,11 +594,16 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
               << " jobs -> " << dir << "\n";
 
   std::atomic<int> next{0}, done{0}, failed_now{0};
-  std::atomic<bool> stop{false};
+  // stop: no new cell is started (an error, or an interruption); interrupt:
+  // the cells being computed are abandoned at their next interruption
+  // point too (unwritten, so --resume computes them).
+  std::atomic<bool> stop{false}, interrupt{false};
   std::mutex mutex;
   std::condition_variable cv;
   std::exception_ptr first_error;
   auto worker = [&] {
+    const ScopedInterruptHook hook([](void* flag) { return static_cast<std::atomic<bool>*>(flag)->load(); },
+                                   &interrupt);
     while (!stop) {
       const int k = next.fetch_add(1);
       if (k >= to_run) break;
@@ -616,6 +625,15 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
   {
     std::unique_lock<std::mutex> g(mutex);
     while (done < to_run && !stop) {
+      if (o.interrupted) {  // asked without the lock: a hook may wait (for Python's GIL)
+        g.unlock();
+        const bool now = o.interrupted();
+        g.lock();
+        if (now) {
+          interrupt = stop = true;
+          break;
+        }
+      }
       cv.wait_for(g, std::chrono::milliseconds(100));
       g.unlock();
       progress.update(done);
@@ -623,6 +641,20 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
     }
   }
   for (auto& t : threads) t.join();
+  if (interrupt) {
+    // As a killed run leaves it, but saying so: the finished cells are in
+    // cells/, and --resume computes the rest.
+    int finished = 0;
+    for (const Cell& c : cells) finished += exists(cell_file(dir, c.id)) ? 1 : 0;
+    if (o.progress != ProgressMode::Off)
+      std::cerr << "\n[run] interrupted: " << finished << " of " << cells.size()
+                << " cells done; --resume finishes the run in " << dir << "\n";
+    meta["status"] = "interrupted";
+    meta["end_time"] = utc_now();
+    meta["cells"] = count_json(static_cast<int>(cells.size()), finished, 0, 0, 0);
+    io::write_file_atomic(join_path(dir, "meta.json"), meta.dump(2) + "\n");
+    throw Interrupted();
+  }
   if (first_error) std::rethrow_exception(first_error);
 
   SweepReport report;
@@ -672,6 +704,7 @@ SweepReport run_sweep_from_args(const SweepArgs& a) {
   o.progress = a.quiet ? ProgressMode::Off : ProgressMode::Auto;
   if (!(a.max_cells >= 1.0)) throw InputError("--max-cells", "must be >= 1");
   o.cell_cap = a.max_cells;
+  o.interrupted = a.interrupted;
   if (a.out.empty() && !a.smoke) check_output_path(config);
   check_cell_count(config, o.cell_cap);  // before a --smoke temp folder is made
   o.out_dir = !a.out.empty() ? a.out : a.smoke ? make_temp_dir(config.name) : config.default_output();

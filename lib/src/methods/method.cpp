@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/curves/reparametrised.hpp"
 
 namespace riembez {
@@ -241,6 +242,7 @@ Solution Method::solve(const InterpolationProblem& problem) const {
     return s;
   }
   validate_problem(*this, problem);
+  interruption_point();
   const auto start = std::chrono::steady_clock::now();
   Solution s = build(problem);
   s.construct_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

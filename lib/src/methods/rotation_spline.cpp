@@ -80,6 +80,7 @@
 #include <Eigen/LU>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/geometry/so3_kernels.hpp"
 #include "riembez/methods/so3_methods.hpp"
 
@@ -280,6 +281,7 @@ RotationSplineCurve::RotationSplineCurve(std::vector<double> times, const std::v
     std::vector<Vector3d> y(m);
     const double tol = settings.tolerance;
     for (int it = 1; it <= settings.max_iterations; ++it) {
+      interruption_point();
       // Forward sweep, forming the right side from the current rates.
       Vector3d y_prev = Vector3d::Zero();
       for (int j = 1; j <= N - 1; ++j) {

@@ -93,6 +93,7 @@
 #include <Eigen/SparseLU>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
@@ -712,6 +713,7 @@ SolverOutcome run_solver(const L& lie, const Sys& sys, std::vector<typename L::V
   double best_rmax = cur.rmax;
   double step_norm = 0.0;
   for (int it = 0;; ++it) {
+    interruption_point();
     out.tol = opt.tolerance * std::max(1.0, cur.acc_scale);
     out.rmax = cur.rmax;
     trace.push_back({it, cur.rmax, 0.0, step_norm, elapsed()});

@@ -10,6 +10,7 @@
 #include <ceres/solver.h>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/interrupt.hpp"
 #include "riembez/geometry/so_n.hpp"
 #include "riembez/methods/ceres_methods.hpp"
 #include "riembez/geometry/euclidean.hpp"
@@ -165,6 +166,16 @@ SolverSettings read_solver_settings(const Options& o, const SolverSettings& d) {
 }
 
 namespace {
+/// Aborts the solve when this thread's interrupt hook says stop
+/// (core/interrupt.hpp); solve_least_squares then throws Interrupted, since
+/// an exception must not cross Ceres.
+class InterruptCallback final : public ceres::IterationCallback {
+ public:
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return interrupt_requested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+};
+
 /// Records every Ceres iteration (iteration 0 is the starting point).
 class TraceCallback final : public ceres::IterationCallback {
  public:
@@ -211,8 +222,11 @@ SolveReport solve_least_squares(ceres::Problem& problem, const SolverSettings& s
     cb = std::make_unique<TraceCallback>(trace);
     opt.callbacks.push_back(cb.get());
   }
+  InterruptCallback interrupt;
+  opt.callbacks.push_back(&interrupt);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
+  interruption_point();
   rep.usable = summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::NO_CONVERGENCE;
   rep.converged = summary.termination_type == ceres::CONVERGENCE;
   rep.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;

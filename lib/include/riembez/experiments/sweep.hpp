@@ -32,6 +32,7 @@
 // Every problem the user can fix (config, folder, --shard) is an InputError
 // (exit 2). A method failing on a cell is not: its row says status=error and
 // why, and the sweep goes on.
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -55,6 +56,7 @@ struct SweepArgs {
   bool overwrite = false; ///< delete DIR's previous riembez results first (only the files riembez writes)
   bool quiet = false;     ///< no progress on stderr
   double max_cells = kDefaultMaxCells;  ///< refuse a grid of more cells (before expanding it)
+  std::function<bool()> interrupted;     ///< RunOptions::interrupted
 };
 
 struct SweepReport;
@@ -99,6 +101,13 @@ struct RunOptions {
   int max_cells = -1;
   /// A config with more cells is refused before its grid is expanded.
   double cell_cap = kDefaultMaxCells;
+  /// Asked every 100 ms, on the thread that called run_sweep, while cells
+  /// run; true interrupts the sweep: the cells being computed stop at their
+  /// next interruption point (core/interrupt.hpp) and are not written, no
+  /// new cell starts, meta.json says "interrupted", and run_sweep throws
+  /// Interrupted. The folder is then what a killed run leaves, and --resume
+  /// finishes it. Empty: never interrupted.
+  std::function<bool()> interrupted;
 };
 
 struct SweepReport {
