@@ -42,6 +42,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <optional>
@@ -446,6 +447,9 @@ std::vector<Mat> points_from_numpy(const py::array& any, const riembez::Manifold
   return out;
 }
 
+PyCurve construct(const riembez::Method& method, riembez::InterpolationProblem problem,
+                  std::optional<double> construct_s = std::nullopt);
+
 PyCurve interpolate(const py::array& points, const py::object& manifold, const py::object& times, double t0, double dt,
                     const std::string& method_name, const std::map<std::string, std::string>& options,
                     const std::string& ends, const std::vector<double>& end_velocities, double max_step_ratio) {
@@ -501,6 +505,14 @@ PyCurve interpolate(const py::array& points, const py::object& manifold, const p
   } catch (const riembez::MethodError& e) {
     throw riembez::InputError("", e.what());
   }
+  return construct(method, std::move(problem));
+}
+
+/// Runs the method on a validated problem: the construction of interpolate()
+/// and of an unpickled Curve. construct_s, when given, replaces the
+/// construction's own timing (an unpickled curve keeps its original's).
+PyCurve construct(const riembez::Method& method, riembez::InterpolationProblem problem,
+                  std::optional<double> construct_s) {
   PyCurve c;
   c.method = method.name();
   // Ctrl-C during the construction raises KeyboardInterrupt and returns no
@@ -512,6 +524,7 @@ PyCurve interpolate(const py::array& points, const py::object& manifold, const p
     if (signals.active()) hook.emplace(&SignalWatch::hook, &signals);
     auto solution = std::make_shared<riembez::Solution>(method.solve(problem));
     if (!solution->curve) throw riembez::Error(method.name() + " returned no curve");
+    if (construct_s) solution->construct_s = *construct_s;
     c.solution = std::move(solution);
   } catch (...) {
     signals.raise_if_caught();  // the interrupt, rather than what it caused
@@ -521,6 +534,105 @@ PyCurve interpolate(const py::array& points, const py::object& manifold, const p
   c.problem = std::move(problem);
   c.policies[static_cast<std::size_t>(riembez::Extrapolation::Error)] =
       std::make_shared<const riembez::ExtrapolatedCurve>(c.solution->curve, riembez::Extrapolation::Error);
+  return c;
+}
+
+// -------------------------------------------------------------- pickling --
+//
+// A Curve pickles as the problem and the method that built it, not as its
+// pieces (each method has its own curve class): unpickling runs the same
+// construction again, which for one riembez build on one machine gives the
+// same doubles. The state also holds a fingerprint of the curve, its values
+// and velocities at every breakpoint and segment midpoint, and unpickling
+// holds the rebuilt curve to it bit for bit: a pickle read by a different
+// riembez, or a construction that does not repeat itself (Ceres with the
+// option num_threads > 1 may sum in another order), raises
+// pickle.UnpicklingError instead of giving a different curve.
+
+constexpr int kPickleFormat = 1;
+
+/// The fingerprint's times (each breakpoint and each segment's midpoint),
+/// then the values and the velocities there (right limits), column-major.
+std::vector<double> fingerprint(const PyCurve& c) {
+  const std::vector<double> b = c.solution->curve->breakpoints();
+  std::vector<double> t;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    t.push_back(b[i]);
+    if (i + 1 < b.size()) t.push_back(0.5 * (b[i] + b[i + 1]));
+  }
+  const std::size_t P = static_cast<std::size_t>(c.manifold().rows()) * static_cast<std::size_t>(c.manifold().cols());
+  std::vector<double> out(t.size() * (1 + 2 * P));
+  std::copy(t.begin(), t.end(), out.begin());
+  double* v = out.data() + t.size();
+  c.policies[static_cast<std::size_t>(riembez::Extrapolation::Error)]->jet_batch(
+      t.data(), t.size(), 1, riembez::Side::Right, v, v + t.size() * P, nullptr);
+  return out;
+}
+
+py::array_t<double> to_array(const std::vector<double>& x) {
+  py::array_t<double> a(static_cast<py::ssize_t>(x.size()));
+  std::copy(x.begin(), x.end(), a.mutable_data());
+  return a;
+}
+
+py::dict curve_state(const PyCurve& c) {
+  const riembez::InterpolationProblem& p = c.problem;
+  py::dict d;
+  d["format"] = kPickleFormat;
+  d["version"] = RIEMBEZ_VERSION;
+  d["method"] = c.method;
+  d["manifold"] = p.manifold->name();
+  py::list points;
+  for (const Mat& x : p.points) points.append(point_to_numpy(x));
+  d["points"] = points;
+  d["t0"] = p.t0;
+  d["dt"] = p.dt;
+  d["times"] = p.times.empty() ? py::object(py::none()) : py::object(to_array(p.times));
+  d["options"] = p.options.values();
+  d["ends"] = riembez::to_string(p.ends.kind);
+  d["start_velocity"] = p.ends.start_velocity.size() ? py::object(point_to_numpy(p.ends.start_velocity)) : py::none();
+  d["end_velocity"] = p.ends.end_velocity.size() ? py::object(point_to_numpy(p.ends.end_velocity)) : py::none();
+  d["construct_s"] = c.solution->construct_s;
+  d["fingerprint"] = to_array(fingerprint(c));
+  return d;
+}
+
+[[noreturn]] void unpickling_error(const std::string& message) {
+  const py::object type = py::module_::import("pickle").attr("UnpicklingError");
+  PyErr_SetString(type.ptr(), ("riembez.Curve: " + message).c_str());
+  throw py::error_already_set();
+}
+
+PyCurve curve_from_state(const py::dict& d) {
+  if (!d.contains("format") || d["format"].cast<int>() != kPickleFormat)
+    unpickling_error("not a state this riembez writes (format " + std::to_string(kPickleFormat) + ")");
+  const std::string version = d["version"].cast<std::string>();
+  if (version != RIEMBEZ_VERSION)
+    unpickling_error("pickled by riembez " + version + ", and this is riembez " + RIEMBEZ_VERSION +
+                     ", whose construction may differ");
+  const riembez::Method& method = riembez::MethodRegistry::builtin().get(d["method"].cast<std::string>());
+  riembez::InterpolationProblem p;
+  p.manifold = riembez::make_manifold(d["manifold"].cast<std::string>());
+  for (const py::handle x : d["points"].cast<py::list>()) p.points.push_back(point_from_numpy(x, *p.manifold, "points"));
+  p.t0 = d["t0"].cast<double>();
+  p.dt = d["dt"].cast<double>();
+  if (!d["times"].is_none()) p.times = d["times"].cast<std::vector<double>>();
+  p.options = riembez::Options(d["options"].cast<std::map<std::string, std::string>>());
+  p.ends.kind = riembez::parse_end_kind(d["ends"].cast<std::string>(), "ends");
+  if (!d["start_velocity"].is_none()) p.ends.start_velocity = point_from_numpy(d["start_velocity"], *p.manifold, "v0");
+  if (!d["end_velocity"].is_none()) p.ends.end_velocity = point_from_numpy(d["end_velocity"], *p.manifold, "vN");
+  PyCurve c = construct(method, std::move(p), d["construct_s"].cast<double>());
+  const std::vector<double> expected = d["fingerprint"].cast<std::vector<double>>();
+  const std::vector<double> got = fingerprint(c);
+  // Bit for bit: memcmp, since == would take -0.0 for 0.0 and fail on NaN.
+  if (got.size() != expected.size() || std::memcmp(got.data(), expected.data(), got.size() * sizeof(double)) != 0) {
+    double worst = got.size() == expected.size() ? 0.0 : INFINITY;
+    for (std::size_t k = 0; k < std::min(got.size(), expected.size()); ++k)
+      worst = std::max(worst, std::abs(got[k] - expected[k]));
+    unpickling_error("the rebuilt " + c.method + " curve differs from the pickled one (by up to " +
+                     riembez::io::format_double(worst) +
+                     "): the construction did not repeat itself here (another build or machine)");
+  }
   return c;
 }
 
@@ -770,13 +882,38 @@ PYBIND11_MODULE(_riembez, m) {
                 [&] { return point_to_numpy(s.M->random_unit_tangent(point_from_numpy(p, *s.M, "p"), rng)); });
           },
           py::arg("p"), py::arg("seed"), "a random unit tangent vector at p")
+      .def(
+          "__reduce__",
+          [](const py::object& self) {
+            return py::make_tuple(py::type::handle_of(self),
+                                  py::make_tuple(self.cast<const PyManifold&>().M->name()));
+          },
+          "pickled as its spec")
       .def("__eq__", [](const PyManifold& a, const PyManifold& b) { return a.M->name() == b.M->name(); })
       .def("__hash__", [](const PyManifold& s) { return py::hash(py::str(s.M->name())); })
       .def("__repr__", [](const PyManifold& s) { return "riembez.Manifold('" + s.M->name() + "')"; });
 
   py::class_<PyCurve>(m, "Curve",
                       "An interpolating curve (riembez.interpolate). Call it: curve(t, order=0, side='right', "
-                      "extrapolate='error').")
+                      "extrapolate='error').\n\n"
+                      "Pickling stores the problem (points, times, ends, options) and the method, not the curve's "
+                      "pieces: unpickling runs the construction again (deterministic for one riembez build on one "
+                      "machine, so the curve evaluates to the same doubles) and checks the rebuilt curve bit for "
+                      "bit against a fingerprint stored with it, its values and velocities at every breakpoint "
+                      "and segment midpoint; a mismatch (another riembez, or Ceres with num_threads > 1) raises "
+                      "pickle.UnpicklingError. construct_s is the original construction's.")
+      // __reduce__ rather than py::pickle's __getstate__/__setstate__: those
+      // make pickle's protocols 0 and 1 construct the pybind11 base type,
+      // which aborts the interpreter.
+      .def(
+          "__reduce__",
+          [](const PyCurve& c) {
+            // A function of the package, pickled by name (a pybind11
+            // function itself cannot be: its self is a capsule).
+            return py::make_tuple(py::module_::import("riembez").attr("_curve_from_state"),
+                                  py::make_tuple(curve_state(c)));
+          },
+          "(riembez._curve_from_state, (state,)): the state is the problem, the method and a fingerprint")
       .def("__call__", &evaluate, py::arg("t"), py::arg("order") = 0, py::arg("side") = "right",
            py::arg("extrapolate") = "error", py::arg("out") = py::none(),
            "Values at t (scalar or array); order 1 adds the velocities, order 2 the covariant accelerations, "
@@ -889,6 +1026,9 @@ PYBIND11_MODULE(_riembez, m) {
                riembez::io::format_double(c.solution->curve->t_begin()) + ", " +
                riembez::io::format_double(c.solution->curve->t_end()) + "], status " + c.solution->status + ">";
       });
+
+  m.def("_curve_from_state", &curve_from_state, py::arg("state"),
+        "A riembez.Curve rebuilt from the state of its __reduce__ (what unpickling calls)");
 
   m.def("_interpolate", &interpolate, py::arg("points"), py::arg("manifold"), py::arg("times"), py::arg("t0"),
         py::arg("dt"), py::arg("method"), py::arg("options"), py::arg("ends"), py::arg("end_velocities"),

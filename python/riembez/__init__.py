@@ -35,6 +35,10 @@ solve of rotation-spline's fixed point; a direct method, such as sa-c1 or
 squad, when it returns), and in run_config between cells and methods; the
 interrupted sweep's folder then says "interrupted" in meta.json and
 run_config(..., resume=True) finishes it.
+
+A Curve pickles as its problem and method (rebuilt when unpickled, and
+checked bit for bit against a fingerprint of the original), so curves can
+go to a process pool; a Manifold pickles as its spec.
 """
 
 import numbers
@@ -138,6 +142,12 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
                                  0.0 if t0 is None else float(t0), 1.0 if dt is None else float(dt),
                                  method, text, "default" if ends is None else ends, velocities,
                                  _riembez._DEFAULT_MAX_STEP_RATIO if max_step_ratio is None else float(max_step_ratio))
+
+
+def _curve_from_state(state):
+    """A Curve rebuilt from its pickled state (Curve.__reduce__): the construction run again, held bit for bit
+    to the fingerprint stored with it (pickle.UnpicklingError otherwise)."""
+    return _riembez._curve_from_state(state)
 
 
 def methods():
