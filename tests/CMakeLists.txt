@@ -42,6 +42,14 @@ add_test(NAME ends.NaturalClampedPeriodicEqualScipyCubicSpline
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ends_scipy.py $<TARGET_FILE:riembez_cli>)
 set_tests_properties(ends.NaturalClampedPeriodicEqualScipyCubicSpline PROPERTIES SKIP_RETURN_CODE 77)
 
+# docs/guide.md's commands, run as written from a scratch folder laid out as
+# a checkout (its Python block needs the module).
+if(RIEMBEZ_PYTHON)
+  add_test(NAME docs.GuideCommandsRunAsWritten
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_guide.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(docs.GuideCommandsRunAsWritten PROPERTIES LABELS docs TIMEOUT 300)
+endif()
+
 add_test(NAME scripts.CompareResultsIgnoresOnlyTimings
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_results.py ${CMAKE_SOURCE_DIR})
 
