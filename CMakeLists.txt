@@ -80,8 +80,23 @@ endif()
 # Static unless BUILD_SHARED_LIBS is ON; the installed package handles both
 # (cmake/riembezConfig.cmake.in).
 file(GLOB_RECURSE RIEMBEZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/src/*.cpp)
+# For the shared-library package test only (tests/package_shared_test.cmake):
+# the library and the CLI made from another build's position-independent
+# objects instead of compiling lib/src and experiments/ again, so that the
+# shared configuration is configured, linked, installed and used by a
+# consumer at the cost of a link. Empty: compile the sources (always, but in
+# that test).
+set(RIEMBEZ_PREBUILT_OBJECTS "" CACHE STRING "Object files to make the library from instead of lib/src (a test's)")
+set(RIEMBEZ_PREBUILT_CLI_OBJECTS "" CACHE STRING "Object files to make the CLI from instead of experiments/ (a test's)")
+mark_as_advanced(RIEMBEZ_PREBUILT_OBJECTS RIEMBEZ_PREBUILT_CLI_OBJECTS)
+if(RIEMBEZ_PREBUILT_OBJECTS)
+  set(RIEMBEZ_SOURCES ${RIEMBEZ_PREBUILT_OBJECTS})
+endif()
 add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
+if(RIEMBEZ_PREBUILT_OBJECTS)
+  set_target_properties(riembez PROPERTIES LINKER_LANGUAGE CXX)  # no source to tell it
+endif()
 target_include_directories(riembez PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -126,7 +141,13 @@ endif()
 # The command-line program, at build/bin/riembez. CLI11 is only included in
 # experiments/main.cpp (its headers are slow to compile).
 file(GLOB RIEMBEZ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/*.cpp)
+if(RIEMBEZ_PREBUILT_CLI_OBJECTS)
+  set(RIEMBEZ_CLI_SOURCES ${RIEMBEZ_PREBUILT_CLI_OBJECTS})
+endif()
 add_executable(riembez_cli ${RIEMBEZ_CLI_SOURCES})
+if(RIEMBEZ_PREBUILT_CLI_OBJECTS)
+  set_target_properties(riembez_cli PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 set_target_properties(riembez_cli PROPERTIES OUTPUT_NAME riembez)
 target_link_libraries(riembez_cli PRIVATE riembez::riembez CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(riembez_cli PRIVATE ${RIEMBEZ_WARNINGS})

@@ -67,8 +67,41 @@ add_test(NAME package.InstallFindPackageLinkAndRun
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     "-DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DEXPECTED_LIBRARY=$<IF:$<STREQUAL:$<TARGET_PROPERTY:riembez,TYPE>,SHARED_LIBRARY>,shared,static>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
 set_tests_properties(package.InstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 300)
+
+# The same for a shared libriembez, from a scratch configuration of this
+# source tree with BUILD_SHARED_LIBS=ON (tests/package_shared_test.cmake).
+# Its library and CLI are linked from this build's objects, which are
+# position-independent when the static library serves the Python module,
+# rather than compiled a second time (about 15 CPU-minutes); see that file
+# for what this leaves out. Other builds (a shared one, whose own
+# package test covers it, or a static one without PIC) do not register it.
+get_target_property(RIEMBEZ_PIC riembez POSITION_INDEPENDENT_CODE)
+get_target_property(RIEMBEZ_TYPE riembez TYPE)
+if(RIEMBEZ_TYPE STREQUAL "STATIC_LIBRARY" AND RIEMBEZ_PIC)
+  set(RIEMBEZ_OBJECTS_FILE ${CMAKE_CURRENT_BINARY_DIR}/package_shared_objects.cmake)
+  file(GENERATE OUTPUT ${RIEMBEZ_OBJECTS_FILE} CONTENT
+"set(RIEMBEZ_PREBUILT_OBJECTS \"$<TARGET_OBJECTS:riembez>\" CACHE STRING \"\")
+set(RIEMBEZ_PREBUILT_CLI_OBJECTS \"$<TARGET_OBJECTS:riembez_cli>\" CACHE STRING \"\")
+")
+  add_test(NAME package.SharedLibraryInstallFindPackageLinkAndRun
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+      -DOBJECTS_FILE=${RIEMBEZ_OBJECTS_FILE}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_shared_test
+      -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_consumer
+      -DEXPECTED_VERSION=${PROJECT_VERSION}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      "-DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/package_shared_test.cmake)
+  set_tests_properties(package.SharedLibraryInstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 600)
+else()
+  message(STATUS "riembez: package.SharedLibraryInstallFindPackageLinkAndRun needs a static position-independent "
+                 "library (RIEMBEZ_PYTHON ON); not registered")
+endif()
 
 # Sharded sweeps on a real one-node Slurm (scripts/test-slurm.sh): an 8-task
 # array of configs/sweep-N.yaml, one task cancelled and requeued, merged and

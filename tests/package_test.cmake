@@ -7,22 +7,33 @@
 #   4. check that find_package refuses the versions this one does not
 #      satisfy: 0.0 (older minor: in 0.x a minor step may break, see
 #      cmake/install.cmake), 0.2 and 1.0 (newer).
+# EXPECTED_LIBRARY (static or shared) is the kind of library the build
+# made: the installed files, and what the installed CLI and the consumer
+# need at run time (readelf's NEEDED entries), are checked against it.
 #
-# cmake -DBUILD_DIR=... -DWORK_DIR=... -DCONSUMER_DIR=... -DEXPECTED_VERSION=...
+# cmake -DBUILD_DIR=... -DWORK_DIR=... -DCONSUMER_DIR=... -DEXPECTED_VERSION=... -DEXPECTED_LIBRARY=static|shared
 #       [-DCXX_COMPILER=...] [-DCOMPILER_LAUNCHER=...] [-DBUILD_TYPE=...] -P package_test.cmake
+# (tests/package_shared_test.cmake includes this file after making a shared build.)
 #
 # WORK_DIR is wiped first. It is a fixed folder (in the build tree), so that
 # the consumer's compile line is the same on every run and a compiler
 # launcher such as ccache can reuse its object.
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var BUILD_DIR WORK_DIR CONSUMER_DIR EXPECTED_VERSION)
+foreach(var BUILD_DIR WORK_DIR CONSUMER_DIR EXPECTED_VERSION EXPECTED_LIBRARY)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "package_test: -D${var}=... is required")
   endif()
 endforeach()
 if(NOT DEFINED BUILD_TYPE OR BUILD_TYPE STREQUAL "")
   set(BUILD_TYPE Release)
+endif()
+if(NOT EXPECTED_LIBRARY MATCHES "^(static|shared)$")
+  message(FATAL_ERROR "package_test: EXPECTED_LIBRARY must be static or shared, got '${EXPECTED_LIBRARY}'")
+endif()
+find_program(READELF readelf)
+if(NOT READELF)
+  message(FATAL_ERROR "package_test: readelf (binutils) not found; it reads what the installed programs need")
 endif()
 
 set(prefix ${WORK_DIR}/prefix)
@@ -53,6 +64,52 @@ endforeach()
 if(NOT EXISTS ${prefix}/bin/riembez)
   fail("the CLI is not installed at ${prefix}/bin/riembez")
 endif()
+
+# The library of the kind expected, and nothing of the other kind. A shared
+# one is libriembez.so.X.Y.Z with the soname link libriembez.so.X.Y (a 0.x
+# minor step may break the ABI, CMakeLists.txt) and the link libriembez.so.
+string(REGEX MATCH "^[0-9]+\\.[0-9]+" soversion "${EXPECTED_VERSION}")
+set(soname libriembez.so.${soversion})
+file(GLOB static_libraries ${prefix}/lib*/libriembez.a)
+file(GLOB shared_libraries ${prefix}/lib*/libriembez.so*)
+if(EXPECTED_LIBRARY STREQUAL "static")
+  if(NOT static_libraries OR shared_libraries)
+    fail("expected libriembez.a alone, found: ${static_libraries} ${shared_libraries}")
+  endif()
+else()
+  if(static_libraries)
+    fail("a shared build installed a static library too: ${static_libraries}")
+  endif()
+  foreach(name libriembez.so.${EXPECTED_VERSION} ${soname} libriembez.so)
+    file(GLOB found ${prefix}/lib*/${name})
+    if(NOT found)
+      fail("${name} is not installed (found: ${shared_libraries})")
+    endif()
+  endforeach()
+  file(GLOB real ${prefix}/lib*/libriembez.so.${EXPECTED_VERSION})
+  execute_process(COMMAND ${READELF} -d ${real} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT dynamic MATCHES "\\(SONAME\\)[^\n]*\\[${soname}\\]")
+    fail("${real} does not have the soname ${soname}:\n${dynamic}")
+  endif()
+endif()
+
+# What a program needs at run time: with a shared library, libriembez's
+# soname (found through the program's RPATH or RUNPATH); with a static one,
+# no libriembez at all.
+function(check_needed program)
+  execute_process(COMMAND ${READELF} -d ${program} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    fail("readelf -d ${program} failed")
+  endif()
+  string(FIND "${dynamic}" "[${soname}]" at)
+  if(EXPECTED_LIBRARY STREQUAL "shared" AND at EQUAL -1)
+    fail("${program} does not need ${soname}, with a shared riembez:\n${dynamic}")
+  endif()
+  if(EXPECTED_LIBRARY STREQUAL "static" AND dynamic MATCHES "libriembez")
+    fail("${program} needs a shared libriembez, with a static riembez:\n${dynamic}")
+  endif()
+endfunction()
+check_needed(${prefix}/bin/riembez)
 execute_process(COMMAND ${prefix}/bin/riembez --version
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT rc EQUAL 0 OR NOT out STREQUAL "riembez ${EXPECTED_VERSION}")
@@ -130,6 +187,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${consumer}
 if(NOT rc EQUAL 0)
   fail("building the consumer failed (${rc}):\n${out}${err}")
 endif()
+check_needed(${consumer}/consumer)
 execute_process(COMMAND ${consumer}/consumer
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "consumer output:\n${out}${err}")
@@ -177,4 +235,5 @@ foreach(requested 0.0 0.2 1.0)
   endif()
 endforeach()
 
-message(STATUS "package_test: riembez ${EXPECTED_VERSION} installs, is found, links and runs; 0.0, 0.2 and 1.0 are refused")
+message(STATUS "package_test: riembez ${EXPECTED_VERSION} (${EXPECTED_LIBRARY} library) installs, is found, links "
+               "and runs; 0.0, 0.2 and 1.0 are refused")
