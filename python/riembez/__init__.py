@@ -27,6 +27,18 @@ raises riembez.OutOfRangeError (a ValueError).
 
 Construction, batch evaluation, metrics and run_config release the GIL, so
 other Python threads run meanwhile.
+
+Ctrl-C (from the main thread) raises KeyboardInterrupt in a construction at
+the method's next interruption point (before it builds, every Ceres
+iteration, every Newton step or fixed-point sweep of sa-c2-exact, every
+solve of rotation-spline's fixed point; a direct method, such as sa-c1 or
+squad, when it returns), and in run_config between cells and methods; the
+interrupted sweep's folder then says "interrupted" in meta.json and
+run_config(..., resume=True) finishes it.
+
+A Curve pickles as its problem and method (rebuilt when unpickled, and
+checked bit for bit against a fingerprint of the original), so curves can
+go to a process pool; a Manifold pickles as its spec.
 """
 
 import numbers
@@ -73,7 +85,7 @@ def _option_text(key, value):
 
 
 def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=None, *, end_velocities=None,
-                t0=None, dt=None, **options):
+                t0=None, dt=None, max_step_ratio=None, **options):
     """Interpolate the points with a method; returns a riembez.Curve.
 
     points: (N+1, n, n) or (N+1, n, k) matrices, (N+1, D) vectors, or
@@ -83,16 +95,25 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
         knots (as the CLI reads a time column); other times need a method
         whose entry in methods() has nonuniform_times (every method but
         sa-c2-printed, which raises ValueError unless given the option
-        parametrisation="unit").
+        parametrisation="unit"). Non-uniform times are refused (ValueError
+        naming the indices of both steps) when the largest step is more than
+        max_step_ratio times the smallest.
     method: a name from riembez.methods() (default "sa-c2-exact").
     manifold: a spec ("S^2", "SPD(3)", "Gr(4,2)", ...) or a riembez.Manifold;
         None: SO(n), inferred from square matrices as the CLI does.
+
+    The data are checked as the CLI's reader checks a data file, by the same
+    code: consecutive points on each other's cut locus (no unique geodesic
+    between them) raise ValueError naming their indices, as do the step
+    ratio above, points off the manifold and times that do not increase.
     ends: None (each method's own end conditions), "paper", "natural",
         "clamped" or "periodic", as the CLI's --ends (a method that cannot
         honour them raises ValueError; periodic data repeat the first point
         last).
     end_velocities: with ends="clamped", (v0, vN): the velocities at t_0 and
         t_N in the points' shape (or their 2D numbers flat, row-major).
+    max_step_ratio: that cap, a number in [1, 1e300]; None: the CLI's default
+        (1e6), as its --max-step-ratio.
     **options: the method's options (methods()[name]["options"]); values
         may be strings, numbers or bools. An unknown key raises ValueError.
     """
@@ -119,7 +140,14 @@ def interpolate(points, times=None, method="sa-c2-exact", manifold=None, ends=No
     return _riembez._interpolate(np.asarray(points, dtype=float), manifold,
                                  None if times is None else np.asarray(times, dtype=float),
                                  0.0 if t0 is None else float(t0), 1.0 if dt is None else float(dt),
-                                 method, text, "default" if ends is None else ends, velocities)
+                                 method, text, "default" if ends is None else ends, velocities,
+                                 _riembez._DEFAULT_MAX_STEP_RATIO if max_step_ratio is None else float(max_step_ratio))
+
+
+def _curve_from_state(state):
+    """A Curve rebuilt from its pickled state (Curve.__reduce__): the construction run again, held bit for bit
+    to the fingerprint stored with it (pickle.UnpicklingError otherwise)."""
+    return _riembez._curve_from_state(state)
 
 
 def methods():
