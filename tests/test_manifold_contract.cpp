@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
 #include "riembez/core/error.hpp"
@@ -340,6 +341,42 @@ TEST(HyperbolicMetric, RadialVectorFarFromTheOriginHasItsNorm) {
     w << 0.0, -0.8, 0.6;
     EXPECT_NEAR(H->inner(p, w, w), 1.0, 1e-14) << "s = " << s;
     EXPECT_NEAR(H->inner(p, u, w), 0.0, 1e-14) << "s = " << s;
+  }
+}
+
+// Gr(n,k)'s exp of doubles far from the data: the Pade expm of
+// [[0, -D^T D], [I, 0]] needs about 2 log2 |D| squarings, which gave a
+// non-orthonormal basis from |D| ~ 1e9 and NaN from 1e12 (project_point then
+// made a finite non-point of it: sa-c2-printed's moved end point on Gr(4,2)
+// at N = 32 and 64, an interpolation error of exactly pi/sqrt 2 or ~1e-15,
+// or a CutLocusError, depending on the rounding of the build). Beyond
+// Grassmann::kExpPadeMaxNorm the SVD form takes over: a point for every
+// finite tangent, the plane rotated by the principal angles mod pi (each
+// known to about eps |D|), and continuous across the switch.
+TEST(GrassmannExp, FarTangentsGiveAPointAndWrapByPi) {
+  constexpr double kPi = 3.141592653589793;
+  for (const char* spec : {"Gr(3,1)", "Gr(4,2)", "Gr(5,2)", "Gr(6,3)"}) {
+    SCOPED_TRACE(spec);
+    const ManifoldPtr G = make_manifold(spec);
+    Rng rng(23);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Mat Y = G->random_point(rng);
+      const Mat u = G->random_unit_tangent(Y, rng);
+      for (double r : {1e4, 1e6, 1e9, 1e12, 1e36, 1e300})
+        EXPECT_EQ(G->check_point(G->exp(Y, u * r), 1e-10), "") << "|D| = " << r;
+      // Either side of the switch (the tangents 2e-10 apart): the same plane
+      // to the Pade path's accuracy there (3e-10 measured).
+      const double at = 1e4 / u.norm();
+      EXPECT_LE(G->distance(G->exp(Y, u * (at * (1 - 1e-14))), G->exp(Y, u * (at * (1 + 1e-14)))), 1e-9);
+      // A single principal angle of m pi (u's rank-one part): back to Y's plane.
+      Eigen::JacobiSVD<Mat> svd(u, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      const Mat one = svd.matrixU().col(0) * svd.matrixV().col(0).transpose();
+      for (double m : {1e4, 1e6, 1e9}) {
+        const Mat q = G->exp(Y, one * (m * kPi));
+        EXPECT_EQ(G->check_point(q, 1e-10), "") << "m = " << m;
+        EXPECT_LE(G->distance(Y, q), 4e-15 * m * kPi) << "m = " << m;  // ~20 eps |D|
+      }
+    }
   }
 }
 

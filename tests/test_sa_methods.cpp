@@ -171,6 +171,28 @@ TEST(SaC2Printed, SO2ShowsTheFlatSpaceFailureOfErrata11) {
   EXPECT_MAT_NEAR(s.moved_points.at(0).moved, rot2(ref.moved_pN(0)), 1e-10 * std::max(1.0, std::abs(ref.moved_pN(0))));
 }
 
+// Eq. (18) grows like (2 + sqrt 3)^N, so on Gr(4,2) at N = 32 the moved
+// end point is Exp_{R_1} of a tangent past 1e18, where Gr's Pade exp gave
+// NaN and project_point a finite non-point: the row was "ok" with an
+// interpolation error of exactly pi/sqrt 2 (or 1e-15, or a CutLocusError
+// under another build's rounding). The end point must be a point of the
+// space, however meaningless its place (as on S^2 and SO(3)).
+TEST(SaC2Printed, MovedEndPointOnGrassmannIsAPointAtLargeN) {
+  const ManifoldPtr M = make_manifold("Gr(4,2)");
+  for (int N : {32, 64}) {
+    InterpolationProblem p;
+    p.manifold = M;
+    p.points = testing::random_walk(*M, N, 1.0, 5);
+    const Solution s = run("sa-c2-printed", p);
+    ASSERT_EQ(s.moved_points.size(), 1u);
+    EXPECT_EQ(M->check_point(s.moved_points[0].moved, 1e-10), "") << "N = " << N;
+    for (double e : interpolation_errors(*s.curve, p)) {
+      EXPECT_TRUE(std::isfinite(e)) << "N = " << N;
+      EXPECT_LE(e, 0.5 * std::sqrt(2.0) * 3.141592653589793 + 1e-12) << "N = " << N;  // the diameter
+    }
+  }
+}
+
 TEST(MethodOptions, EveryMethodRefusesAnUnknownKeyNamingItAndTheKnownOnes) {
   InterpolationProblem p;
   p.manifold = make_euclidean(3);

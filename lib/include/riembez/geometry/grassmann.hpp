@@ -12,7 +12,9 @@
 //         D sin(t sqrt M)/sqrt M; both factors are read off the first block
 //         column of expm([[0, -M], [I, 0]]) (2k x 2k, Pade), which needs no
 //         SVD and is smooth in D, so it runs on Taylor2 and Jets. One
-//         Newton-Schulz step keeps the columns orthonormal.
+//         Newton-Schulz step keeps the columns orthonormal. Doubles with
+//         |D|_F > kExpPadeMaxNorm take the SVD form instead (the squarings
+//         lose the point there; see the constant).
 //  log    double: Procrustes-align X to Y (SVD of X^T Y = Q S R^T,
 //         X* = X Q R^T), thin SVD of the horizontal part
 //         (I - Y Y^T) X* = U sin(T) V^T, and each angle by
@@ -59,6 +61,17 @@ class Grassmann {
   static constexpr bool kAmbientMetric = true;  // inner is the Frobenius product
   /// cos(largest principal angle) below this: on the cut locus.
   static constexpr double kCutCosTol = 1e-10;
+  /// |D|_F above this: exp of doubles by the SVD of D instead of the Pade
+  /// expm of [[0, -M], [I, 0]], M = D^T D. |K|_1 grows like |D|^2, and each
+  /// of the ~2 log2 |D| squarings of that non-normal K doubles its rounding.
+  /// Measured against the SVD form on Gr(3,1) to Gr(6,3) (100 random
+  /// directions each): the planes differ by at most 5e-15 at |D| = 1, 3e-10
+  /// at 1e4 and 2e-7 at 1e6; the Pade result is no point at all from about
+  /// 1e9 and NaN from about 1e12, which project_point turned into a finite
+  /// non-point (the moved end point of sa-c2-printed on Gr(4,2) at N = 32,
+  /// where (2 + sqrt 3)^N has grown past 1e18). Below the threshold nothing
+  /// changes, so curves near the data keep their exact digits.
+  static constexpr double kExpPadeMaxNorm = 1e4;
   static std::string size_problem(const std::vector<int>& s) {
     if (s[1] < 1 || s[0] <= s[1])
       return "Gr(n,k) needs 1 <= k < n, got n = " + std::to_string(s[0]) + ", k = " + std::to_string(s[1]);
@@ -76,6 +89,9 @@ class Grassmann {
 
   Point exp(const Point& Y, const Tangent& Din) const {
     const Tangent D = project_tangent(Y, Din);
+    if constexpr (std::is_same_v<S, double>) {
+      if (D.norm() > kExpPadeMaxNorm) return exp_svd(Y, D);
+    }
     const MatX<S> M = D.transpose() * D;
     MatX<S> K = MatX<S>::Zero(2 * k_, 2 * k_);
     K.block(0, k_, k_, k_) = -M;
@@ -169,6 +185,22 @@ class Grassmann {
       throw CutLocusError("log is not unique: the planes of " + name() + " have a principal angle within " +
                               std::to_string(kCutCosTol) + " of pi/2 (cos = " + std::to_string(smin) + ")",
                           value_of(Y), value_of(X));
+  }
+
+  /// Edelman, Arias & Smith (1998), Thm 2.3: with the thin SVD
+  /// D = U Sigma V^T, Exp_Y(D) = Y V cos(Sigma) V^T + U sin(Sigma) V^T.
+  /// Orthonormal columns for any finite D (cos^2 + sin^2 = 1 per angle),
+  /// up to the rounding of D's horizontal projection: its residue along Y,
+  /// about eps |D|, becomes singular directions of that size whose U columns
+  /// may point along Y, hence the same Newton-Schulz step as the Pade path.
+  /// The angles are known only to about eps |D|, as on every compact space.
+  Mat exp_svd(const Mat& Y, const Mat& D) const {
+    Eigen::JacobiSVD<Mat> svd(D, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::ArrayXd sig = svd.singularValues().array();
+    const Mat& V = svd.matrixV();
+    const Mat X = Y * V * sig.cos().matrix().asDiagonal() * V.transpose() +
+                  svd.matrixU() * sig.sin().matrix().asDiagonal() * V.transpose();
+    return X * (Mat::Identity(k_, k_) * 3.0 - X.transpose() * X) * 0.5;
   }
 
   Mat log_svd(const Mat& Y, const Mat& X) const {
