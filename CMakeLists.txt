@@ -17,12 +17,14 @@ find_package(Python3 COMPONENTS Interpreter Development.Module)
 if(Python3_Development.Module_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
-if(pybind11_FOUND AND (RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ))
-  # An instrumented module cannot be imported by a plain python3 (the ASan
-  # runtime must be loaded first), so the sanitizer builds leave it out.
+if(pybind11_FOUND AND RIEMBEZ_FUZZ)
+  # The fuzz build (clang, libFuzzer) has no use for the module.
   set(RIEMBEZ_PYTHON_DEFAULT OFF)
-  message(STATUS "riembez: RIEMBEZ_PYTHON defaults to OFF in a sanitizer or fuzz build")
+  message(STATUS "riembez: RIEMBEZ_PYTHON defaults to OFF in a fuzz build")
 elseif(pybind11_FOUND)
+  # Also in the sanitizer build: its Python tests preload the ASan runtime
+  # into the plain python3 (python/CMakeLists.txt), so the bindings are
+  # checked too.
   set(RIEMBEZ_PYTHON_DEFAULT ON)
 else()
   set(RIEMBEZ_PYTHON_DEFAULT OFF)
@@ -56,14 +58,34 @@ find_package(Ceres REQUIRED)
 find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 
 set(RIEMBEZ_WARNINGS -Wall -Wextra -Wpedantic)
-if(RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ)
-  # ASan + UBSan. Every UBSan finding aborts (-fno-sanitize-recover), so a
-  # test with undefined behaviour fails instead of printing and passing.
-  # -O1 -g after the build type's -O3 (later flags win): readable stacks,
-  # and the Ceres autodiff translation units compile several times faster
-  # than at -O3 under instrumentation.
+if(RIEMBEZ_FUZZ)
+  # ASan + UBSan for the fuzzers: -O1 -g after the build type's -O3 (later
+  # flags win), so that the harnesses run fast and stacks are readable.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+elseif(RIEMBEZ_SANITIZE)
+  # ASan + UBSan for the test suite (scripts/test.sh's second pass). Every
+  # UBSan finding aborts (-fno-sanitize-recover), so a test with undefined
+  # behaviour fails instead of printing and passing. The other flags make
+  # the build cheap enough to run on every CI job without dropping any
+  # check; measured per translation unit (user+sys CPU, g++ 12: the largest,
+  # msa_ceres.cpp, 595 s with the former -O1 -g, 358 s -O1 -g1, 258 s
+  # -Og -g1, 224 s with all three below; Release -O3 170 s):
+  #  -Og   (after the build type's -O3: later flags win) optimises less
+  #        than -O1; the tests' run time is in the README;
+  #  -g1   line tables only: file:line in every stack, without the variable
+  #        and type information that made the objects about 4x larger (800 MB
+  #        per test binary) and took 25-40% of the compile time;
+  #  ASan checks as calls to the runtime instead of inline code (the same
+  #        checks; the huge autodiff functions compile faster).
+  set(RIEMBEZ_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -Og -g1)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND RIEMBEZ_SANITIZE_FLAGS --param=asan-instrumentation-with-call-threshold=0)
+  elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    list(APPEND RIEMBEZ_SANITIZE_FLAGS -mllvm -asan-instrumentation-with-call-threshold=0)
+  endif()
+  add_compile_options(${RIEMBEZ_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 if(RIEMBEZ_FUZZ)
@@ -98,6 +120,12 @@ set_target_properties(riembez PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
+if(RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ)
+  # An instrumented library calls the sanitizer runtimes, so whatever links
+  # it must link them too: an installed package's consumers included
+  # (tests/package_test.cmake builds one without the project's flags).
+  target_link_options(riembez INTERFACE -fsanitize=address,undefined)
+endif()
 if(RIEMBEZ_PYTHON AND NOT BUILD_SHARED_LIBS)
   # The Python module is a shared object that links this static library, so
   # its objects must be position-independent. One build of the library

@@ -68,6 +68,33 @@ if(RIEMBEZ_BUILD_TESTS)
     "RIEMBEZ_CLI=$<TARGET_FILE:riembez_cli>"
     "RIEMBEZ_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
     "PYTHONDONTWRITEBYTECODE=1")
+  # In the sanitizer build the module is instrumented but /usr/bin/python3
+  # is not: the ASan runtime must be the first library loaded, so it and
+  # UBSan's are preloaded (they reach the CLI and cmake the tests start,
+  # which is harmless: the CLI links the same runtimes). Python's own
+  # allocator is switched off so that ASan sees the objects and buffers the
+  # bindings read. Leak detection is off for these tests only: the
+  # interpreter does not free its own objects at exit (thousands of reports,
+  # none of them riembez's); the library's leaks are checked by the C++
+  # tests. Appended to the caller's ASAN_OPTIONS (later options win), so
+  # scripts/test.sh's other options hold.
+  set(RIEMBEZ_PYTHON_SANITIZER_ENV "")
+  set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "")
+  if(RIEMBEZ_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_rt
+      OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_rt
+      OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(asan_rt "${asan_rt}" REALPATH)
+    get_filename_component(ubsan_rt "${ubsan_rt}" REALPATH)
+    if(NOT EXISTS "${asan_rt}" OR NOT EXISTS "${ubsan_rt}")
+      message(FATAL_ERROR "RIEMBEZ_SANITIZE with RIEMBEZ_PYTHON: cannot find the ASan/UBSan runtimes "
+                          "(${CMAKE_CXX_COMPILER} -print-file-name=libasan.so gave '${asan_rt}')")
+    endif()
+    set(RIEMBEZ_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_rt}:${ubsan_rt}" "PYTHONMALLOC=malloc")
+    set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "ASAN_OPTIONS=string_append::detect_leaks=0")
+  endif()
+  list(APPEND RIEMBEZ_PYTHON_TEST_ENV ${RIEMBEZ_PYTHON_SANITIZER_ENV})
   file(GLOB RIEMBEZ_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${RIEMBEZ_PYTHON_TESTS})
     get_filename_component(name ${t} NAME_WE)
@@ -75,6 +102,9 @@ if(RIEMBEZ_BUILD_TESTS)
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${RIEMBEZ_PYTHON_TEST_ENV}" LABELS python
       TIMEOUT 300)
+    if(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD)
+      set_tests_properties(python.${name} PROPERTIES ENVIRONMENT_MODIFICATION "${RIEMBEZ_PYTHON_SANITIZER_ENV_MOD}")
+    endif()
   endforeach()
   # `cmake --install` of the package into a scratch prefix, imported from there.
   add_test(NAME python.InstallIntoAPrefixAndImport
@@ -82,10 +112,18 @@ if(RIEMBEZ_BUILD_TESTS)
       -DINSTALL_DIR=${RIEMBEZ_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.cmake)
   set_tests_properties(python.InstallIntoAPrefixAndImport PROPERTIES LABELS "python;package" TIMEOUT 120)
+  if(RIEMBEZ_PYTHON_SANITIZER_ENV)
+    set_tests_properties(python.InstallIntoAPrefixAndImport PROPERTIES ENVIRONMENT "${RIEMBEZ_PYTHON_SANITIZER_ENV}"
+      ENVIRONMENT_MODIFICATION "${RIEMBEZ_PYTHON_SANITIZER_ENV_MOD}")
+  endif()
   # The example, as a user runs it: its plot goes to a scratch folder.
   add_test(NAME python.ExampleQuickstartRuns
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/quickstart.py
       ${CMAKE_CURRENT_BINARY_DIR}/example/quickstart.png)
   set_tests_properties(python.ExampleQuickstartRuns PROPERTIES ENVIRONMENT "${RIEMBEZ_PYTHON_TEST_ENV}"
     LABELS python TIMEOUT 300)
+  if(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD)
+    set_tests_properties(python.ExampleQuickstartRuns PROPERTIES
+      ENVIRONMENT_MODIFICATION "${RIEMBEZ_PYTHON_SANITIZER_ENV_MOD}")
+  endif()
 endif()
