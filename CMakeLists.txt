@@ -200,6 +200,7 @@ if(RIEMBEZ_PYTHON)
   add_subdirectory(python)
 endif()
 
-if(RIEMBEZ_FUZZ)
+# The harnesses (RIEMBEZ_FUZZ) and, with tests, their replay binaries.
+if(RIEMBEZ_FUZZ OR RIEMBEZ_BUILD_TESTS)
   add_subdirectory(fuzz)
 endif()

@@ -26,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/logging.hpp"
 #include "riembez/curves/extrapolation.hpp"
 #include "riembez/experiments/io.hpp"
 #include "riembez/experiments/sweep.hpp"
@@ -345,7 +346,8 @@ Command add_merge(CLI::App& app) {
 }
 
 int main(int argc, char** argv) {
-  CLI::App app{"riembez: Bezier interpolation on SO(n) (Samir & Adouani, GSI 2019, and the alternatives)",
+  riembez::quiet_solver_logging();  // failures are in the statuses, not in glog lines
+  CLI::App app{"riembez: Bezier and C2 interpolation on Riemannian symmetric spaces: SO(n), S^d, SPD(n), Gr(n,k), H^d, R^m (Samir & Adouani, GSI 2019, and the alternatives)",
                "riembez"};
   app.set_version_flag("--version", std::string("riembez ") + RIEMBEZ_VERSION);
   app.require_subcommand(1);

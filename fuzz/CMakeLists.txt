@@ -1,8 +1,43 @@
-# libFuzzer harnesses (RIEMBEZ_FUZZ=ON, clang): one executable each, run by
-# scripts/fuzz.sh from the seed corpora in fuzz/corpus/<harness>/.
-foreach(harness fuzz_data_csv fuzz_config fuzz_interpolate)
-  add_executable(${harness} ${harness}.cpp)
-  target_link_libraries(${harness} PRIVATE riembez::riembez)
-  target_compile_options(${harness} PRIVATE ${RIEMBEZ_WARNINGS} -fsanitize=fuzzer)
-  target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
+# The fuzz harnesses. In the fuzz build (RIEMBEZ_FUZZ=ON, clang) each is a
+# libFuzzer executable, run by scripts/fuzz.sh from its seed corpus
+# fuzz/corpus/<harness>/. In any build with tests each is also linked with
+# replay_main.cpp as replay_<harness>, which runs given inputs through the
+# same contract checks and times them: ctest replays the committed seeds and
+# findings, and scripts/fuzz.sh replays the fuzzer's corpus with a Release
+# build's replay binaries.
+set(RIEMBEZ_FUZZ_HARNESSES fuzz_data_csv fuzz_config fuzz_interpolate)
+foreach(harness ${RIEMBEZ_FUZZ_HARNESSES})
+  if(RIEMBEZ_FUZZ)
+    add_executable(${harness} ${harness}.cpp)
+    target_link_libraries(${harness} PRIVATE riembez::riembez)
+    target_compile_options(${harness} PRIVATE ${RIEMBEZ_WARNINGS} -fsanitize=fuzzer)
+    target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
+  endif()
+  if(RIEMBEZ_BUILD_TESTS)
+    add_executable(replay_${harness} ${harness}.cpp replay_main.cpp)
+    target_link_libraries(replay_${harness} PRIVATE riembez::riembez)
+    target_compile_options(replay_${harness} PRIVATE ${RIEMBEZ_WARNINGS})
+  endif()
 endforeach()
+
+if(RIEMBEZ_BUILD_TESTS)
+  # 1 s per input, the fuzzers' limit, in Release; the sanitizer build runs
+  # the same inputs for memory errors and undefined behaviour, at its own
+  # speed (20-50x slower on the numerics), so with a limit that only a hang
+  # reaches.
+  if(RIEMBEZ_SANITIZE)
+    set(RIEMBEZ_REPLAY_LIMIT 60)
+  else()
+    set(RIEMBEZ_REPLAY_LIMIT 1)
+  endif()
+  file(GLOB RIEMBEZ_INTERPOLATE_FINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/findings/interpolate-*)
+  foreach(harness ${RIEMBEZ_FUZZ_HARNESSES})
+    set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${harness})
+    if(harness STREQUAL "fuzz_interpolate")
+      list(APPEND inputs ${RIEMBEZ_INTERPOLATE_FINDINGS})
+    endif()
+    add_test(NAME fuzz.${harness}.SeedsAndFindingsHoldTheContractWithinTheTimeLimit
+      COMMAND replay_${harness} --max-seconds ${RIEMBEZ_REPLAY_LIMIT} ${inputs})
+    set_tests_properties(fuzz.${harness}.SeedsAndFindingsHoldTheContractWithinTheTimeLimit PROPERTIES LABELS fuzz)
+  endforeach()
+endif()

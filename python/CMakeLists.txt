@@ -8,7 +8,14 @@
 
 set(RIEMBEZ_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
 
-pybind11_add_module(_riembez MODULE riembez_module.cpp)
+# In the sanitizer build, without pybind11's extras (link-time optimisation
+# and stripping): LTO there only lengthens the link, and a stripped module
+# has no names in the sanitizers' stacks.
+if(RIEMBEZ_SANITIZE)
+  pybind11_add_module(_riembez MODULE NO_EXTRAS riembez_module.cpp)
+else()
+  pybind11_add_module(_riembez MODULE riembez_module.cpp)
+endif()
 target_link_libraries(_riembez PRIVATE riembez::riembez)
 target_compile_options(_riembez PRIVATE ${RIEMBEZ_WARNINGS})
 target_compile_definitions(_riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")

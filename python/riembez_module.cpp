@@ -50,6 +50,7 @@
 #include <utility>
 #include <vector>
 
+#include "riembez/core/logging.hpp"
 #include "riembez/core/error.hpp"
 #include "riembez/core/interrupt.hpp"
 #include "riembez/core/random.hpp"
@@ -724,6 +725,7 @@ void translate_errors(std::exception_ptr p) {
 PYBIND11_MODULE(_riembez, m) {
   m.doc() = "riembez's compiled core; use the package riembez (its __init__ wraps this module).";
   m.attr("__version__") = RIEMBEZ_VERSION;
+  riembez::quiet_solver_logging();  // failures are in the statuses and exceptions, not in glog lines
   m.attr("_DEFAULT_MAX_STEP_RATIO") = riembez::io::kDefaultMaxStepRatio;
   g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
 

@@ -2,8 +2,15 @@
 # Builds the libFuzzer harnesses of fuzz/ (clang-14, -fsanitize=fuzzer,
 # address,undefined; into build-fuzz/ or $RIEMBEZ_FUZZ_BUILD_DIR) and runs
 # each for SECONDS (default 60) from its committed seed corpus
-# fuzz/corpus/<harness>/, with libFuzzer's -timeout=1 (an input that takes
-# over 1 s is a finding).
+# fuzz/corpus/<harness>/. An input over 1 s is a finding. The reader and
+# config harnesses run with libFuzzer's -timeout=1. fuzz_interpolate runs
+# the numerics, which the instrumented build (ASan, UBSan, coverage) makes
+# 20-50x slower than Release, so there libFuzzer's -timeout is 10 (a hang),
+# and the 1 s limit is checked where users run the code: afterwards every
+# input of the fuzzer's corpus and every slow unit it reported is replayed
+# by the Release build's replay_<harness> (fuzz/replay_main.cpp) with
+# --max-seconds 1, through the same contract checks. That build is
+# $RIEMBEZ_BUILD_DIR or build/; its replay binaries are built if missing.
 #
 #   scripts/fuzz.sh [SECONDS] [extra cmake args...]
 #   RIEMBEZ_FUZZ_RUNS=1000000 scripts/fuzz.sh 3600   # stop each at 10^6 executions
@@ -50,8 +57,10 @@ for h in $harnesses; do
   log="$build/$h.log"
   echo "fuzz: $h for ${seconds} s (runs: $runs)" >&2
   set +e
-  "$build/bin/$h" -timeout=1 -max_total_time="$seconds" -runs="$runs" -max_len=4096 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$build/artifacts/$h-" "${dict[@]}" \
+  timeout=1
+  if [ "$h" = fuzz_interpolate ]; then timeout=10; fi
+  "$build/bin/$h" -timeout="$timeout" -report_slow_units=1 -max_total_time="$seconds" -runs="$runs" -max_len=4096 \
+    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/artifacts/$h-" "${dict[@]}" \
     "$build/corpus/$h" "$here/fuzz/corpus/$h" >"$log" 2>&1
   rc=$?
   set -e
@@ -63,6 +72,26 @@ for h in $harnesses; do
     grep -m1 -A30 'ERROR:\|contract broken\|runtime error' "$log" >&2 || tail -30 "$log" >&2
   else
     summary+=("$h: clean, $execs executions ($secs per second)")
+  fi
+done
+# The Release replay: every corpus input and slow unit within 1 s.
+release="${RIEMBEZ_BUILD_DIR:-$here/build}"
+replays=""
+for h in $harnesses; do replays="$replays replay_$h"; done
+RIEMBEZ_BUILD_DIR="$release" RIEMBEZ_TARGETS="$replays" "$here/scripts/build.sh" -DRIEMBEZ_BUILD_TESTS=ON >/dev/null
+for h in $harnesses; do
+  slow=()
+  while IFS= read -r -d '' f; do slow+=("$f"); done \
+    < <(find "$build/artifacts" -maxdepth 1 -name "$h-slow-unit-*" -print0 2>/dev/null)
+  set +e
+  line=$("$release/bin/replay_$h" --max-seconds 1 "$build/corpus/$h" "$here/fuzz/corpus/$h" "${slow[@]}" 2>&1 | tail -1)
+  rc=$?
+  set -e
+  if [ "$rc" -ne 0 ]; then
+    status=1
+    summary+=("$h: Release replay FAILED: $line")
+  else
+    summary+=("$h: Release $line")
   fi
 done
 printf 'fuzz: %s\n' "${summary[@]}" >&2

@@ -12,6 +12,7 @@
 //    C2 to rounding;
 //  - traces non-empty and non-increasing; construct-time scaling in N printed.
 #include <ceres/manifold_test_utils.h>
+#include <glog/logging.h>
 
 #include <chrono>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <limits>
 
 #include "riembez/core/error.hpp"
+#include "riembez/core/logging.hpp"
 #include "riembez/core/taylor2.hpp"
 #include "riembez/curves/curve.hpp"
 #include "riembez/geometry/so_n.hpp"
@@ -432,7 +434,9 @@ TEST(MsaCeres, CoarseDiscretisationFallsBackToTheStartWhenWorse) {
     InterpolationProblem start = p;
     start.options = Options();  // sa-c1 has no options
     const double m0 = msa_of(MethodRegistry::builtin().get("sa-c1").solve(start));
-    EXPECT_LE(msa_of(s), m0);
+    // Never worse than its start beyond the msa's own accuracy (1e-9): the
+    // method keeps its optimum when the two agree within it.
+    EXPECT_LE(msa_of(s), m0 * (1.0 + 1e-9));
     if (s.extra.at("returned_start") == 1.0) {
       ++fallbacks;
       EXPECT_DOUBLE_EQ(s.extra.at("msa_ratio_to_start"), 1.0);
@@ -489,6 +493,35 @@ TEST(MsaCeres, ACutLocusThatStopsCeresIsACutLocusError) {
   // riemannian-cubic's grid energy: neighbouring grid points a half turn apart.
   const std::vector<Mat> grid = {Mat::Identity(3, 3), half_turn, Mat::Identity(3, 3)};
   EXPECT_THROW((void)ceres_detail::grid_discrete_energy(*M, grid, 0.5), CutLocusError);
+}
+
+// Ceres prints "Terminating: Residual and Jacobian evaluation failed." through
+// glog whatever its logging_type; the CLI and the Python module silence it
+// with quiet_solver_logging(), since the failure is in the status.
+TEST(MsaCeres, QuietSolverLoggingSilencesCeresFailureLines) {
+  auto M = make_special_orthogonal(3);
+  const std::vector<Mat> R = generate_random_walk(*M, 4, 0.3, 3).points;
+  std::vector<Mat> Z;
+  for (int i = 1; i <= 3; ++i) Z.push_back(paper::algorithm1_control_local(*M, R, i, 8));
+  Z[0] = R[0] * (Mat(3, 3) << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished();
+  const auto failing_solve = [&] {
+    try {
+      (void)ceres_detail::optimise_composite(*M, R, Z, 8, 1.0, ceres_detail::MsaDiscretisation::Gauss, {});
+    } catch (const CutLocusError&) {
+    }
+  };
+  const int saved = FLAGS_minloglevel;
+  FLAGS_minloglevel = 0;
+  ::testing::internal::CaptureStderr();
+  failing_solve();
+  const std::string loud = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(loud, ::testing::HasSubstr("Terminating")) << "the line this test silences is no longer printed: update it";
+  quiet_solver_logging();
+  ::testing::internal::CaptureStderr();
+  failing_solve();
+  const std::string quiet = ::testing::internal::GetCapturedStderr();
+  FLAGS_minloglevel = saved;
+  EXPECT_EQ(quiet, "");
 }
 
 TEST(MsaCeres, WorksOnSO4AndRejectsBadOptions) {

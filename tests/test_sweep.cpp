@@ -530,59 +530,84 @@ TEST(Sweep, MergeRefusesAnUnfinishedShard) {
 
 /// Every configs/*.yaml parses, declares a smoke grid, and its smoke grid
 /// runs to completion: a config that no longer parses or runs fails CI.
-TEST(ShippedConfigs, EverySmokeGridRuns) {
+std::vector<std::string> shipped_configs() {
   std::vector<std::string> configs;
   for (const auto& e : fs::directory_iterator(std::string(RIEMBEZ_SOURCE_DIR) + "/configs"))
-    if (e.path().extension() == ".yaml") configs.push_back(e.path().string());
+    if (e.path().extension() == ".yaml") configs.push_back(e.path().stem().string());
   std::sort(configs.begin(), configs.end());
+  return configs;
+}
+
+TEST(ShippedConfigs, TheRequiredConfigsExistAndEachHasItsSmokeTest) {
+  const std::vector<std::string> configs = shipped_configs();
   ASSERT_GE(configs.size(), 5u);
-  for (const char* required : {"paper.yaml", "sweep-N.yaml", "sweep-spread.yaml", "sweep-n.yaml",
-                               "convergence-order.yaml"})
-    EXPECT_TRUE(fs::exists(std::string(RIEMBEZ_SOURCE_DIR) + "/configs/" + required)) << required;
-  for (const std::string& path : configs) {
-    SCOPED_TRACE(path);
-    const SweepConfig full = load_config(path);
-    EXPECT_EQ(full.name, fs::path(path).stem().string()) << "results/<name>/ should match the file name";
-    const std::string text = slurp(path);
-    EXPECT_THAT(text, HasSubstr("smoke")) << "every shipped config declares its smoke grid";
-    const SweepConfig smoke = smoke_variant(full);
-    const std::size_t cells = expand_grid(smoke).size();
-    EXPECT_GE(cells, 1u);
-    EXPECT_LE(cells, 12u) << "a smoke grid should be tiny";
-    EXPECT_LT(cells, expand_grid(full).size() + 1);
-    TempDir dir;
-    const SweepReport r = run_sweep(smoke, quiet(dir.path(), 2));
-    EXPECT_TRUE(r.complete);
-    EXPECT_EQ(r.rows, static_cast<int>(cells * smoke.methods.size()));
-    const Rows table = read_csv(dir / "table.csv");
-    EXPECT_EQ(table.size(), 1 + cells * smoke.methods.size());
-    // A completed run is not a passed smoke test: every row must be a
-    // result or an expected failure. The only failures of the smoke grids
-    // are the forward recursions reaching the cut locus or, on non-uniform
-    // times, blowing up until a step cannot meet its C2 condition (the
-    // documented finding); any other error (an internal one, a bad option)
-    // fails here.
-    for (std::size_t i = 1; i < table.size(); ++i) {
-      const auto& row = table[i];
-      const std::string& status = row[col("status")];
-      const std::string& method = row[col("method")];
-      SCOPED_TRACE(method + " in cell " + row[col("cell")]);
-      EXPECT_TRUE(status == "ok" || status == "unsupported" || status == "not_converged" || status == "error") << status;
-      if (status == "error") {
-        EXPECT_TRUE(method == "sa-c2-shoot" || method == "popiel-noakes") << row[col("error")];
-        EXPECT_THAT(row[col("error")],
-                    ::testing::AnyOf(::testing::StartsWith("CutLocusError: "),
-                                     ::testing::StartsWith("MethodError: popiel-noakes: the forward recursion failed")));
-      }
-      if (status == "ok")
-        for (const std::string& m : metric_columns())
-          if (!row[col(m)].empty()) {
-            const std::optional<double> v = io::parse_number(row[col(m)]);
-            EXPECT_TRUE(v && std::isfinite(*v)) << m << " = " << row[col(m)];
-          }
+  for (const char* required : {"paper", "sweep-N", "sweep-spread", "sweep-n", "convergence-order"})
+    EXPECT_NE(std::find(configs.begin(), configs.end(), required), configs.end()) << required;
+}
+
+// One test per shipped config, so that ctest runs them in parallel and
+// reports each one's time. The list is read from configs/ when ctest
+// discovers the tests, which it does after each build of this binary: a new
+// config joins at the next build (and TheRequiredConfigsExist... guards
+// against an empty folder).
+class SmokeGrid : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SmokeGrid, RunsWithEveryRowAResultOrAnExpectedFailure) {
+  const std::string path = std::string(RIEMBEZ_SOURCE_DIR) + "/configs/" + GetParam() + ".yaml";
+  const SweepConfig full = load_config(path);
+  EXPECT_EQ(full.name, GetParam()) << "results/<name>/ should match the file name";
+  const std::string text = slurp(path);
+  EXPECT_THAT(text, HasSubstr("smoke")) << "every shipped config declares its smoke grid";
+  const SweepConfig smoke = smoke_variant(full);
+  const std::size_t cells = expand_grid(smoke).size();
+  EXPECT_GE(cells, 1u);
+  EXPECT_LE(cells, 12u) << "a smoke grid should be tiny";
+  EXPECT_LT(cells, expand_grid(full).size() + 1);
+  TempDir dir;
+  const SweepReport r = run_sweep(smoke, quiet(dir.path(), 2));
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.rows, static_cast<int>(cells * smoke.methods.size()));
+  const Rows table = read_csv(dir / "table.csv");
+  EXPECT_EQ(table.size(), 1 + cells * smoke.methods.size());
+  // A completed run is not a passed smoke test: every row must be a
+  // result or an expected failure. The only failures of the smoke grids
+  // are the forward recursions reaching the cut locus or, on non-uniform
+  // times, blowing up until a step cannot meet its C2 condition (the
+  // documented finding); any other error (an internal one, a bad option)
+  // fails here.
+  int ok = 0;
+  for (std::size_t i = 1; i < table.size(); ++i) {
+    const auto& row = table[i];
+    const std::string& status = row[col("status")];
+    const std::string& method = row[col("method")];
+    SCOPED_TRACE(method + " in cell " + row[col("cell")]);
+    EXPECT_TRUE(status == "ok" || status == "unsupported" || status == "not_converged" || status == "error") << status;
+    if (status == "error") {
+      EXPECT_TRUE(method == "sa-c2-shoot" || method == "popiel-noakes") << row[col("error")];
+      EXPECT_THAT(row[col("error")],
+                  ::testing::AnyOf(::testing::StartsWith("CutLocusError: "),
+                                   ::testing::StartsWith("MethodError: popiel-noakes: the forward recursion failed")));
+    }
+    if (status == "ok") {
+      ++ok;
+      for (const std::string& m : metric_columns())
+        if (!row[col(m)].empty()) {
+          const std::optional<double> v = io::parse_number(row[col(m)]);
+          EXPECT_TRUE(v && std::isfinite(*v)) << m << " = " << row[col(m)];
+        }
     }
   }
+  // A grid whose every row failed as "expected" would pass the loop above.
+  EXPECT_GE(ok, 1) << "no row of the smoke grid is ok";
 }
+
+INSTANTIATE_TEST_SUITE_P(ShippedConfigs, SmokeGrid, ::testing::ValuesIn(shipped_configs()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace riembez::experiments

@@ -881,13 +881,14 @@ class MsaCeres : public Method {
     // msa is higher: returned_start = 1, with a note); "not_converged" when
     // Ceres failed, hit its iteration cap, or gave controls whose curve
     // cannot be measured. A failure is never reported as "ok".
-    const double msa_start = mean_square_acceleration(*start.curve).value;
+    constexpr double kMsaOrderTol = 1e-9;
+    const double msa_start = mean_square_acceleration(*start.curve, kMsaOrderTol).value;
     double msa_final = msa_start;
     bool use_result = rep.usable;
     if (use_result) {
       try {
         paper::fill_solution(sol, p, p.points, Z, paper::c1_plus_from_minus(M, p.points, Z, h));
-        msa_final = mean_square_acceleration(*sol.curve).value;
+        msa_final = mean_square_acceleration(*sol.curve, kMsaOrderTol).value;
         sol.extra["msa_optimised"] = msa_final;
       } catch (const CutLocusError& e) {
         use_result = false;
@@ -913,7 +914,11 @@ class MsaCeres : public Method {
                             " (the C1 tie wraps: the curve would not be C1): returned the start");
       }
     }
-    if (use_result && !(msa_final <= msa_start)) {
+    // The start is returned only when the optimum's msa is higher by more
+    // than the msa quadrature's own accuracy (its rel_tol, 1e-9): two values
+    // that agree within it cannot be ordered, and deciding on their rounding
+    // made the choice differ between builds of the same code.
+    if (use_result && !(msa_final <= msa_start * (1.0 + kMsaOrderTol))) {
       use_result = false;
       std::ostringstream os;
       os.precision(17);
