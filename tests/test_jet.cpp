@@ -115,6 +115,41 @@ TEST(JetSo3ExpJacobians, InverseRightJacobianDerivativeIsTheAnalyticD) {
   }
 }
 
+TEST(JetProducts, CoefficientProductEqualsEigensProductBitForBit) {
+  // matfun::mul on Jets and Taylor2 is the coefficient-based product at
+  // every size; Eigen's own switches to blocked GEMM from n = 7. Both sum
+  // each entry in the same order: the values are the same doubles (and so
+  // are the derivative parts), on both sides of the switch.
+  Rng rng(7);
+  using J6 = ceres::Jet<double, 6>;
+  using T2J = Taylor2T<J6>;
+  for (int n = 2; n <= 9; ++n) {
+    MatX<J6> A(n, n), B(n, n);
+    MatX<T2J> P(n, n), Q(n, n);
+    for (Eigen::Index i = 0; i < A.size(); ++i) {
+      A(i) = J6(rng.normal());
+      B(i) = J6(rng.normal());
+      for (int l = 0; l < 6; ++l) {
+        A(i).v(l) = rng.normal();
+        B(i).v(l) = rng.normal();
+      }
+      P(i) = T2J(A(i), B(i), A(i) * B(i));
+      Q(i) = T2J(B(i), A(i), B(i) - A(i));
+    }
+    const MatX<J6> eigen = A * B, ours = matfun::mul(A, B);
+    const MatX<T2J> eigen2 = P * Q.transpose(), ours2 = matfun::mul(P, Q.transpose());
+    for (Eigen::Index i = 0; i < A.size(); ++i) {
+      EXPECT_EQ(ours(i).a, eigen(i).a) << "n " << n;
+      for (int l = 0; l < 6; ++l) EXPECT_EQ(ours(i).v(l), eigen(i).v(l)) << "n " << n;
+      for (const auto& [x, y] : {std::pair{ours2(i).v, eigen2(i).v}, {ours2(i).d, eigen2(i).d},
+                                 {ours2(i).dd, eigen2(i).dd}}) {
+        EXPECT_EQ(x.a, y.a) << "n " << n;
+        for (int l = 0; l < 6; ++l) EXPECT_EQ(x.v(l), y.v(l)) << "n " << n;
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SO2to6, JetDerivatives, ::testing::Values(2, 3, 4, 5, 6));
 
 }  // namespace

@@ -168,7 +168,7 @@ MatX<typename Geo::Scalar> first_increment(const Geo& G, const typename Geo::Poi
 template <class Tag, class Geo>
 typename Geo::Point along_increment(const Geo& G, const typename Geo::Point& a, const MatX<typename Geo::Scalar>& w) {
   if constexpr (kSO<Tag>) {
-    return a * so::exp_skew(w);
+    return matfun::mul(a, so::exp_skew(w));
   } else {
     return G.exp(a, w);
   }
@@ -207,7 +207,7 @@ void acceleration_residual(const Geo& G, const MatX<typename Geo::Scalar>& g, co
   using T = typename Geo::Scalar;
   VecX<T> c;
   if constexpr (kSO<Tag>) {
-    c = Geo::vee(MatX<T>(g1.transpose() * g1 + g.transpose() * g2), scale);
+    c = Geo::vee(MatX<T>(matfun::mul(g1.transpose(), g1) + matfun::mul(g.transpose(), g2)), scale);
   } else {
     c = G.to_coordinates(g, G.covariant_acceleration(g, g1, g2)) * T(scale);
   }

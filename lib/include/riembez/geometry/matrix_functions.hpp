@@ -60,6 +60,26 @@ inline Mat gaussian_matrix(Rng& rng, int rows, int cols) {
 
 namespace matfun {
 
+/// The matrix product A B, evaluated. For double, Eigen's own product. For
+/// the differentiation scalars (Taylor2, ceres::Jet) always coefficient by
+/// coefficient (Eigen's lazy product): Eigen switches n x n products to its
+/// blocked GEMM from rows + cols + depth >= 20 (n >= 7), and on these scalars
+/// GEMM packs the operands and runs its kernel through the generic
+/// multiply-add, about 3x slower per multiply-add than the lazy product it
+/// uses itself below that size. Both sum each entry's products in the same
+/// order, so the values do not change.
+template <typename DA, typename DB>
+MatX<typename DA::Scalar> mul(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B) {
+  using S = typename DA::Scalar;
+  if constexpr (std::is_same_v<S, double>) {
+    return A * B;
+  } else {
+    MatX<S> out(A.rows(), B.cols());
+    out.noalias() = A.lazyProduct(B);
+    return out;
+  }
+}
+
 template <typename S>
 MatX<S> sym(const MatX<S>& X) {
   return (X + X.transpose()) * S(0.5);
@@ -86,11 +106,11 @@ MatX<S> expm_pade(const MatX<S>& W) {
                               1.0 / 7207200.0,
                               1.0 / 518918400.0};
   const MatX<S> I = MatX<S>::Identity(n, n);
-  const MatX<S> A2 = A * A, A4 = A2 * A2, A6 = A4 * A2, A8 = A4 * A4;
-  const MatX<S> U = A * (I * S(c[1]) + A2 * S(c[3]) + A4 * S(c[5]) + A6 * S(c[7]));
+  const MatX<S> A2 = mul(A, A), A4 = mul(A2, A2), A6 = mul(A4, A2), A8 = mul(A4, A4);
+  const MatX<S> U = mul(A, I * S(c[1]) + A2 * S(c[3]) + A4 * S(c[5]) + A6 * S(c[7]));
   const MatX<S> V = I * S(c[0]) + A2 * S(c[2]) + A4 * S(c[4]) + A6 * S(c[6]) + A8 * S(c[8]);
   MatX<S> E = (V - U).partialPivLu().solve(V + U);
-  for (int k = 0; k < s; ++k) E = E * E;
+  for (int k = 0; k < s; ++k) E = mul(E, E);
   return E;
 }
 
@@ -100,10 +120,10 @@ template <typename S>
 MatX<S> gregory_series(const MatX<S>& C, int terms) {
   const Eigen::Index n = C.rows();
   const MatX<S> I = MatX<S>::Identity(n, n);
-  const MatX<S> C2 = C * C;
+  const MatX<S> C2 = mul(C, C);
   MatX<S> acc = I * S(1.0 / (2 * terms - 1));
-  for (int k = terms - 2; k >= 0; --k) acc = C2 * acc + I * S(1.0 / (2 * k + 1));
-  return C * acc * S(2.0);
+  for (int k = terms - 2; k >= 0; --k) acc = mul(C2, acc) + I * S(1.0 / (2 * k + 1));
+  return mul(C, acc) * S(2.0);
 }
 
 /// Principal square root of an SPD matrix: Denman-Beavers,

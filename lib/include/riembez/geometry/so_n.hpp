@@ -114,7 +114,7 @@ MatX<S> exp_skew_rodrigues(const MatX<S>& W) {
 template <typename S>
 MatX<S> reorthogonalise_step(const MatX<S>& X) {
   const Eigen::Index n = X.rows();
-  return X * (MatX<S>::Identity(n, n) * S(3.0) - X.transpose() * X) * S(0.5);
+  return matfun::mul(X, MatX<S>::Identity(n, n) * S(3.0) - matfun::mul(X.transpose(), X)) * S(0.5);
 }
 
 /// The [8/8] Pade scaling-and-squaring exponential, then one Newton-Schulz

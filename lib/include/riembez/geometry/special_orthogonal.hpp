@@ -43,11 +43,13 @@ class SpecialOrthogonal {
   Point identity() const { return Point::Identity(n_, n_); }
 
   /// Exp_R(H) = R exp(R^T H); R^T H is skew-symmetrised first (projection).
-  Point exp(const Point& R, const Tangent& H) const { return R * so::exp_skew(Point(R.transpose() * H)); }
+  Point exp(const Point& R, const Tangent& H) const {
+    return matfun::mul(R, so::exp_skew(matfun::mul(R.transpose(), H)));
+  }
   /// Log_R(Q) = R log(R^T Q); throws CutLocusError naming R and Q.
   Tangent log(const Point& R, const Point& Q) const {
     try {
-      return R * so::log_rotation(Point(R.transpose() * Q));
+      return matfun::mul(R, so::log_rotation(matfun::mul(R.transpose(), Q)));
     } catch (const CutLocusError& e) {
       throw CutLocusError(e.what(), value_of(R), value_of(Q));
     }
@@ -55,14 +57,14 @@ class SpecialOrthogonal {
   /// Left-trivialised log: log(R^T Q) in so(n).
   MatX<S> log_algebra(const Point& R, const Point& Q) const {
     try {
-      return so::log_rotation(Point(R.transpose() * Q));
+      return so::log_rotation(matfun::mul(R.transpose(), Q));
     } catch (const CutLocusError& e) {
       throw CutLocusError(e.what(), value_of(R), value_of(Q));
     }
   }
   /// alpha(t, A, B) = A exp(t log(A^T B)), eq. (16).
   Point geodesic(const Point& A, const Point& B, const S& t) const {
-    return A * so::exp_skew(MatX<S>(log_algebra(A, B) * t));
+    return matfun::mul(A, so::exp_skew(MatX<S>(log_algebra(A, B) * t)));
   }
   S inner(const Point&, const Tangent& U, const Tangent& V) const { return (U.transpose() * V).trace(); }
   S distance(const Point& A, const Point& B) const {
@@ -70,7 +72,7 @@ class SpecialOrthogonal {
     return sqrt(log_algebra(A, B).squaredNorm());
   }
   /// Geodesic symmetry phi_P(Q) = P Q^T P (section 3).
-  Point symmetry(const Point& P, const Point& Q) const { return P * Q.transpose() * P; }
+  Point symmetry(const Point& P, const Point& Q) const { return matfun::mul(matfun::mul(P, Q.transpose()), P); }
   /// (d phi_P)_Q [H] = P H^T P, a vector at phi_P(Q) (ERRATA 13).
   Tangent dsymmetry(const Point& P, const Point&, const Tangent& H) const { return P * H.transpose() * P; }
   /// Orthogonal projection of an ambient matrix onto T_R: R skew(R^T X).
