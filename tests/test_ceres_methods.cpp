@@ -296,6 +296,69 @@ TEST(CeresAutodiff, GridEnergyGradientMatchesFiniteDifferences) {
   }
 }
 
+/// A rotation exp(P Theta P^T) with plane angles in [0, angle] (the first
+/// exactly `angle`), P Haar-random; kind 1: two planes share the angle, 2: a
+/// single rotated plane (repeated zero angles), else all independent.
+Mat structured_rotation(const Manifold& M, Rng& rng, double angle, int kind) {
+  const int n = M.rows();
+  Mat W = Mat::Zero(n, n);
+  for (int k = 0; 2 * k + 1 < n; ++k) {
+    double a = k == 0 ? angle : angle * rng.uniform();
+    if (kind == 1 && k == 1) a = W(1, 0);
+    if (kind == 2 && k > 0) a = 0.0;
+    if (rng.uniform() < 0.5) a = -a;
+    W(2 * k + 1, 2 * k) = a;
+    W(2 * k, 2 * k + 1) = -a;
+  }
+  const Mat P = M.random_point(rng);
+  return so::exp_skew(Mat(P * W * P.transpose()));
+}
+
+TEST(CeresAutodiff, GridAccelerationAnalyticJacobiansEqualTheJetsToOneInATrillion) {
+  // riemannian-cubic's residual on SO(4..8): the analytic Jacobians of the
+  // edge increments (so::log_increment_jacobians) against the same cost on
+  // ceres::Jet, residuals and all three ambient Jacobian blocks, from grid
+  // steps to edges near the cut locus, uniform and non-uniform steps.
+  for (int n = 4; n <= 8; ++n) {
+    const ManifoldPtr M = make_special_orthogonal(n);
+    SCOPED_TRACE(M->name());
+    Rng rng(100 + n);
+    const int amb = n * n, d = n * (n - 1) / 2;
+    for (double angle : {1e-9, 1e-3, 0.05, 0.5, 1.5, 2.5, 3.0}) {
+      for (int kind = 0; kind < 3; ++kind) {
+        for (const auto& [ha, hb] : {std::pair<double, double>{0.1, 0.1}, {0.1, 0.25}}) {
+          SCOPED_TRACE("angle " + std::to_string(angle) + " kind " + std::to_string(kind));
+          std::vector<Mat> X{M->random_point(rng)};
+          for (int j = 0; j < 2; ++j) X.push_back(X.back() * structured_rotation(*M, rng, angle, kind));
+          Mat DA, DB;  // the analytic path is the one compared (no fallback to the Jets)
+          ASSERT_TRUE(so::log_increment_jacobians(Mat(X[0].transpose() * M->log(X[0], X[1])), &DA, &DB));
+          const std::unique_ptr<ceres::CostFunction> fast(
+              ceres_detail::make_grid_acceleration_cost(*M, ha, hb, 1.0, true));
+          const std::unique_ptr<ceres::CostFunction> ref(
+              ceres_detail::make_grid_acceleration_cost(*M, ha, hb, 1.0, false));
+          const double* params[3] = {X[0].data(), X[1].data(), X[2].data()};
+          std::vector<double> rf(d), rr(d);
+          std::vector<std::vector<double>> jf(3, std::vector<double>(d * amb)), jr = jf;
+          double* pf[3] = {jf[0].data(), jf[1].data(), jf[2].data()};
+          double* pr[3] = {jr[0].data(), jr[1].data(), jr[2].data()};
+          ASSERT_TRUE(fast->Evaluate(params, rf.data(), pf));
+          ASSERT_TRUE(ref->Evaluate(params, rr.data(), pr));
+          auto close = [](const std::vector<double>& a, const std::vector<double>& b) {
+            const Eigen::Map<const Eigen::VectorXd> va(a.data(), a.size()), vb(b.data(), b.size());
+            return (va - vb).norm() <= 1e-12 * std::max(1.0, vb.norm());
+          };
+          EXPECT_TRUE(close(rf, rr)) << "residuals";
+          for (int b = 0; b < 3; ++b) EXPECT_TRUE(close(jf[b], jr[b])) << "Jacobian block " << b;
+          // Without Jacobians: the residuals alone, the same doubles as with them.
+          std::vector<double> r0(d);
+          ASSERT_TRUE(fast->Evaluate(params, r0.data(), nullptr));
+          EXPECT_EQ(r0, rf);
+        }
+      }
+    }
+  }
+}
+
 // ------------------------------------------------------------ msa-ceres ----
 
 TEST(MsaCeres, FlatRmReproducesThePapersC1MsaOptimum) {

@@ -552,13 +552,41 @@ struct EdgeFunctor {
   }
 };
 
+/// The edge increment e = vee(log(A^T B)) of an SO(n) grid and, for each
+/// block b with want[b], its Jacobian in the local coordinates of that block
+/// (dim x dim): analytic (so::log_increment_jacobians) for n >= 4, where
+/// the Jets through the matrix log cost ~ten times more; on Jets otherwise
+/// (and if the Schur form fails), the reference the analytic form is tested
+/// against.
+bool edge_increment(const BlockShape& g, const Mat& A, const Mat& B, const TangentFrame& FA,
+                    const TangentFrame& FB, bool want_a, bool want_b, double* e, std::vector<Mat>* J,
+                    bool analytic) {
+  if (analytic && g.rows >= 4) {
+    const SpecialOrthogonal<double> G(g.sizes);
+    const Mat L = G.log_algebra(A, B);
+    const Eigen::VectorXd c = SpecialOrthogonal<double>::vee(L);
+    for (int i = 0; i < g.dim; ++i) e[i] = c(i);
+    if (!c.allFinite()) return false;
+    if (!want_a && !want_b) return true;
+    J->assign(2, Mat());
+    Mat DA, DB;
+    if (so::log_increment_jacobians(L, &DA, &DB)) {
+      if (want_a) (*J)[0] = std::move(DA);
+      if (want_b) (*J)[1] = std::move(DB);
+      return (!want_a || (*J)[0].allFinite()) && (!want_b || (*J)[1].allFinite());
+    }
+  }
+  const EdgeFunctor f{g};
+  return evaluate_local(f, g, {A, B}, {FA, FB}, {want_a, want_b}, g.dim, e, J);
+}
+
 /// riemannian-cubic's residual on SO(n) at g_j from g_{j-1}, g_j, g_{j+1}:
 /// sqrt(w h) vee(e_j - e_{j-1}) / h^2 with the two edge increments each
 /// differentiated once (2 blocks each) instead of the whole stencil (3).
 class GridAccelerationCost final : public LoggedCost {
  public:
-  GridAccelerationCost(const Manifold& M, const BlockShape& g, double scale_a, double scale_b)
-      : M_(M), g_(g), scale_a_(scale_a), scale_b_(scale_b) {
+  GridAccelerationCost(const Manifold& M, const BlockShape& g, double scale_a, double scale_b, bool analytic)
+      : M_(M), g_(g), scale_a_(scale_a), scale_b_(scale_b), analytic_(analytic) {
     for (int b = 0; b < 3; ++b) mutable_parameter_block_sizes()->push_back(g.ambient());
     set_num_residuals(g.dim);
   }
@@ -569,13 +597,10 @@ class GridAccelerationCost final : public LoggedCost {
       std::vector<TangentFrame> F(3);
       for (int b = 0; b < 3; ++b)
         if (want(b)) F[b] = ceres_tangent_frame(M_, X[b]);
-      const EdgeFunctor f{g_};
       std::vector<double> ea(g_.dim), eb(g_.dim);
       std::vector<Mat> Ja, Jb;
-      if (!evaluate_local(f, g_, {X[0], X[1]}, {F[0], F[1]}, {want(0), want(1)}, g_.dim, ea.data(), &Ja))
-        return false;
-      if (!evaluate_local(f, g_, {X[1], X[2]}, {F[1], F[2]}, {want(1), want(2)}, g_.dim, eb.data(), &Jb))
-        return false;
+      if (!edge_increment(g_, X[0], X[1], F[0], F[1], want(0), want(1), ea.data(), &Ja, analytic_)) return false;
+      if (!edge_increment(g_, X[1], X[2], F[1], F[2], want(1), want(2), eb.data(), &Jb, analytic_)) return false;
       const double sa = scale_a_, sb = scale_b_;
       if (sa == sb)
         for (int i = 0; i < g_.dim; ++i) residuals[i] = sa * (eb[i] - ea[i]);
@@ -592,6 +617,7 @@ class GridAccelerationCost final : public LoggedCost {
   const Manifold& M_;
   BlockShape g_;
   double scale_a_, scale_b_;
+  bool analytic_;
 };
 
 SegmentSpec segment_spec(const std::vector<Mat>& R, int s, int K, const ceres_detail::SegmentSteps& steps,
@@ -658,7 +684,8 @@ ceres::CostFunction* make_segment_cost(const Manifold& M, const std::vector<Mat>
   });
 }
 
-ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight) {
+ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight,
+                                                 bool analytic) {
   const BlockShape g = block_shape(M);
   // a_j = 2/(h_a + h_b) (Log g_{j+1} / h_b + Log g_{j-1} / h_a), weighted by
   // the dual cell (h_a + h_b)/2: uniform, sqrt(w h)/h^2 on both edges.
@@ -670,7 +697,7 @@ ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, 
     sa = c / h_a;
     sb = c / h_b;
   }
-  if (M.is<SpecialOrthogonal>()) return new GridAccelerationCost(M, g, sa, sb);
+  if (M.is<SpecialOrthogonal>()) return new GridAccelerationCost(M, g, sa, sb, analytic);
   return visit_geometry(M, [&](auto tag) -> ceres::CostFunction* {
     using F = StencilFunctor<decltype(tag)>;
     return new LocalJetCost<F>(F{g, sa, sb}, M, g, 3, g.dim);

@@ -35,6 +35,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -434,6 +435,98 @@ class ExpJacobians {
   Eigen::MatrixXcd U_;
   Eigen::VectorXcd lambda_;
 };
+
+/// The derivatives of the increment e(A, B) = vee(log(A^T B)) of SO(n) under
+/// right perturbations A exp(hat a), B exp(hat b), in the orthonormal basis
+/// E_k of SpecialOrthogonal::vee/hat (pairs (i, j), i < j, lexicographic;
+/// E_k(j, i) = +1/sqrt 2): with L = log(A^T B),
+///     e(A exp(hat a), B exp(hat b)) = e + D_A a + D_B b + O(|a|^2 + |b|^2),
+///     D_B = [J_r^{-1}(L)] = G + ad_L / 2,   D_A = -[J_l^{-1}(L)] = -(G - ad_L / 2),
+/// G = [g(ad_L)], g(x) = (x/2) coth(x/2) (the even part of x / (1 - e^{-x})).
+/// G comes from the real Schur form L = Q Theta Q^T, Theta block diagonal
+/// with blocks theta_a J (J = [[0, -1], [1, 0]]) and zeros: on the block
+/// (a, b) of Y' = Q^T Y Q, ad_Theta = theta_a P - theta_b R with P Y = J Y,
+/// R Y = Y J (P^2 = R^2 = -1, commuting), so g(ad) is
+///     Y'_ab -> gr(theta_a + theta_b) (Y'_ab + J Y'_ab J)/2 + gr(theta_a - theta_b) (Y'_ab - J Y'_ab J)/2,
+/// gr(y) = g(i y) = (y/2) cot(y/2), and gr(theta) (or 1) where a block is
+/// 1 x 1. Hence G_mk = <W_m, g(ad)(W_k)>_F with W_k = Q^T E_k Q: no matrix
+/// function of a d x d matrix, and exact to rounding at any angle short of
+/// the cut locus (where gr blows up with the log). Double only (a Schur
+/// form); false if the Schur iteration fails. The same matrices as the
+/// derivatives of the scalar-generic log on ceres::Jet (tested to 1e-12).
+inline bool log_increment_jacobians(const Mat& L, Mat* DA, Mat* DB) {
+  const int n = static_cast<int>(L.rows());
+  const int d = n * (n - 1) / 2;
+  constexpr double kInvSqrt2 = 0.70710678118654752440084436210484903928;
+  Eigen::RealSchur<Mat> schur(L);
+  if (schur.info() != Eigen::Success) return false;
+  const Mat& Q = schur.matrixU();
+  const Mat& T = schur.matrixT();
+  // Blocks of Theta: start index, size, angle.
+  std::vector<int> block_of(n), start, size;
+  std::vector<double> angle;
+  for (int i = 0; i < n;) {
+    const bool pair = i + 1 < n && T(i + 1, i) != 0.0;
+    start.push_back(i);
+    size.push_back(pair ? 2 : 1);
+    angle.push_back(pair ? 0.5 * (T(i + 1, i) - T(i, i + 1)) : 0.0);
+    block_of[i] = static_cast<int>(start.size()) - 1;
+    if (pair) block_of[i + 1] = block_of[i];
+    i += pair ? 2 : 1;
+  }
+  auto gr = [](double y) { return 1.0 - y * y * numerics::one_minus_half_cot_half_over_sq(y * y); };
+  const int nb = static_cast<int>(start.size());
+  // Per block pair: the weights of Y and of J Y J.
+  Mat wy(nb, nb), wj(nb, nb);
+  for (int a = 0; a < nb; ++a)
+    for (int b = 0; b < nb; ++b) {
+      if (size[a] == 2 && size[b] == 2) {
+        const double gs = gr(angle[a] + angle[b]), gd = gr(angle[a] - angle[b]);
+        wy(a, b) = 0.5 * (gs + gd);
+        wj(a, b) = 0.5 * (gs - gd);
+      } else {
+        wy(a, b) = gr(angle[a] + angle[b]);  // one angle is zero
+        wj(a, b) = 0.0;
+      }
+    }
+  // W_k = Q^T E_k Q, k = (i, j): (q_j q_i^T - q_i q_j^T) / sqrt 2 with q_i the
+  // i-th row of Q; V holds them flattened, GV their images under g(ad).
+  Mat V(n * n, d), GV(n * n, d);
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j, ++k) {
+      Eigen::Map<Mat> W(V.col(k).data(), n, n), GW(GV.col(k).data(), n, n);
+      W = (Q.row(j).transpose() * Q.row(i) - Q.row(i).transpose() * Q.row(j)) * kInvSqrt2;
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) {
+          const int a = block_of[r], b = block_of[c];
+          double jyj = 0.0;
+          if (wj(a, b) != 0.0) {
+            // (J Y J)_rc on the 2 x 2 block: J Y J = [[-y11, y10], [y01, -y00]].
+            const int r0 = start[a], c0 = start[b], ro = r - r0, co = c - c0;
+            jyj = (ro == co ? -1.0 : 1.0) * W(r0 + 1 - ro, c0 + 1 - co);
+          }
+          GW(r, c) = wy(a, b) * W(r, c) + wj(a, b) * jyj;
+        }
+    }
+  const Mat G = V.transpose() * GV;
+  // ad_L in the same basis: column k = vee([L, E_k]).
+  Mat A(d, d);
+  k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j, ++k) {
+      Mat E = Mat::Zero(n, n);
+      E(j, i) = kInvSqrt2;
+      E(i, j) = -kInvSqrt2;
+      const Mat C = L * E - E * L;
+      int m = 0;
+      for (int p = 0; p < n; ++p)
+        for (int q = p + 1; q < n; ++q) A(m++, k) = (C(q, p) - C(p, q)) * kInvSqrt2;
+    }
+  *DB = G + 0.5 * A;
+  *DA = 0.5 * A - G;
+  return true;
+}
 
 }  // namespace so
 }  // namespace riembez

@@ -260,8 +260,11 @@ std::vector<int> segment_blocks(int s, int N);
 /// sqrt(weight (h_a + h_b)/2) vee(a_j) with the non-uniform second difference
 /// a_j = 2/(h_a + h_b) (Log_{g_j} g_{j+1} / h_b + Log_{g_j} g_{j-1} / h_a)
 /// (uniform: sqrt(weight h) (Log g_{j+1} + Log g_{j-1}) / h^2), tangent_dim
-/// entries. Exact Jacobians by ceres::Jet.
-ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight);
+/// entries. Exact Jacobians: on SO(n), n >= 4, analytic
+/// (so::log_increment_jacobians) unless `analytic` is false; by ceres::Jet
+/// otherwise (the reference the analytic ones are tested against).
+ceres::CostFunction* make_grid_acceleration_cost(const Manifold& M, double h_a, double h_b, double weight,
+                                                 bool analytic = true);
 
 /// The msa-ceres discrete energy sum_s |r_s|^2 (double evaluation of the
 /// same functors as make_segment_cost).
