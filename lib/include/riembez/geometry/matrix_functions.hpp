@@ -66,8 +66,8 @@ namespace matfun {
 /// blocked GEMM from rows + cols + depth >= 20 (n >= 7), and on these scalars
 /// GEMM packs the operands and runs its kernel through the generic
 /// multiply-add, about 3x slower per multiply-add than the lazy product it
-/// uses itself below that size. Both sum each entry's products in the same
-/// order, so the values do not change.
+/// uses itself below that size. Up to n = 8 both sum each entry in the same
+/// order (the same doubles); from n = 9 GEMM's blocking reorders (rounding).
 template <typename DA, typename DB>
 MatX<typename DA::Scalar> mul(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B) {
   using S = typename DA::Scalar;
