@@ -138,7 +138,14 @@ target_compile_options(riembez PRIVATE ${RIEMBEZ_WARNINGS})
 if(RIEMBEZ_SANITIZE OR RIEMBEZ_FUZZ)
   # An instrumented library calls the sanitizer runtimes, so whatever links
   # it must link them too: an installed package's consumers included
-  # (tests/package_test.cmake builds one without the project's flags).
+  # (tests/package_test.cmake builds one without the project's flags). And
+  # whatever includes its headers must be compiled with ASan too: Eigen
+  # allocates through its own aligned allocator (a pointer 16 bytes into a
+  # malloc block) when __SANITIZE_ADDRESS__ is defined and through plain
+  # malloc otherwise, so a matrix made by the library and freed by an
+  # uninstrumented consumer is a bad free (the sanitizer pass's package
+  # test found it).
+  target_compile_options(riembez INTERFACE -fsanitize=address,undefined)
   target_link_options(riembez INTERFACE -fsanitize=address,undefined)
 endif()
 if(RIEMBEZ_PYTHON AND NOT BUILD_SHARED_LIBS)
@@ -190,6 +197,36 @@ if(RIEMBEZ_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# In the sanitizer build the module is instrumented but /usr/bin/python3
+# is not: the ASan runtime must be the first library loaded, so it and
+# UBSan's are preloaded (they reach the CLI and cmake the tests start,
+# which is harmless: the CLI links the same runtimes). Python's own
+# allocator is switched off so that ASan sees the objects and buffers the
+# bindings read. Leak detection is off for these tests only: the
+# interpreter does not free its own objects at exit (thousands of reports,
+# none of them riembez's); the library's leaks are checked by the C++
+# tests. Appended to the caller's ASAN_OPTIONS (later options win), so
+# scripts/test.sh's other options hold.
+# (python/ and the guide's test in tests/ use it.)
+set(RIEMBEZ_PYTHON_SANITIZER_ENV "")
+set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "")
+if(RIEMBEZ_SANITIZE AND RIEMBEZ_PYTHON)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_rt
+    OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_rt
+    OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(asan_rt "${asan_rt}" REALPATH)
+  get_filename_component(ubsan_rt "${ubsan_rt}" REALPATH)
+  if(NOT EXISTS "${asan_rt}" OR NOT EXISTS "${ubsan_rt}")
+    message(FATAL_ERROR "RIEMBEZ_SANITIZE with RIEMBEZ_PYTHON: cannot find the ASan/UBSan runtimes "
+                        "(${CMAKE_CXX_COMPILER} -print-file-name=libasan.so gave '${asan_rt}')")
+  endif()
+  # RIEMBEZ_SANITIZED tells the timing-sensitive Python tests
+  # (test_interrupt.py) to shrink their problems: the instrumented numerics
+  # are 20-50x slower.
+  set(RIEMBEZ_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_rt}:${ubsan_rt}" "PYTHONMALLOC=malloc" "RIEMBEZ_SANITIZED=1")
+  set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "ASAN_OPTIONS=string_append::detect_leaks=0")
+endif()
 if(RIEMBEZ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -54,7 +54,9 @@ studies:
       N: [32, 64]
       sigma: [3.0]
       seeds: 1
-    smoke: {N: [64], sigma: [3.0]}
+    # N = 32: at 64 this study's four cells were 95% of the smoke grid's
+    # time (msa-ceres on SO(4), Gr(4,2) and S^2 at sigma 3).
+    smoke: {N: [32], sigma: [3.0]}
   - name: spd-h2
     description: short walks on the spaces without a cut locus
     manifold: [SPD(3), H^2]

@@ -75,32 +75,8 @@ if(RIEMBEZ_BUILD_TESTS)
     "RIEMBEZ_CLI=$<TARGET_FILE:riembez_cli>"
     "RIEMBEZ_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
     "PYTHONDONTWRITEBYTECODE=1")
-  # In the sanitizer build the module is instrumented but /usr/bin/python3
-  # is not: the ASan runtime must be the first library loaded, so it and
-  # UBSan's are preloaded (they reach the CLI and cmake the tests start,
-  # which is harmless: the CLI links the same runtimes). Python's own
-  # allocator is switched off so that ASan sees the objects and buffers the
-  # bindings read. Leak detection is off for these tests only: the
-  # interpreter does not free its own objects at exit (thousands of reports,
-  # none of them riembez's); the library's leaks are checked by the C++
-  # tests. Appended to the caller's ASAN_OPTIONS (later options win), so
-  # scripts/test.sh's other options hold.
-  set(RIEMBEZ_PYTHON_SANITIZER_ENV "")
-  set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "")
-  if(RIEMBEZ_SANITIZE)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_rt
-      OUTPUT_STRIP_TRAILING_WHITESPACE)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_rt
-      OUTPUT_STRIP_TRAILING_WHITESPACE)
-    get_filename_component(asan_rt "${asan_rt}" REALPATH)
-    get_filename_component(ubsan_rt "${ubsan_rt}" REALPATH)
-    if(NOT EXISTS "${asan_rt}" OR NOT EXISTS "${ubsan_rt}")
-      message(FATAL_ERROR "RIEMBEZ_SANITIZE with RIEMBEZ_PYTHON: cannot find the ASan/UBSan runtimes "
-                          "(${CMAKE_CXX_COMPILER} -print-file-name=libasan.so gave '${asan_rt}')")
-    endif()
-    set(RIEMBEZ_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_rt}:${ubsan_rt}" "PYTHONMALLOC=malloc")
-    set(RIEMBEZ_PYTHON_SANITIZER_ENV_MOD "ASAN_OPTIONS=string_append::detect_leaks=0")
-  endif()
+  # The sanitizer build's preload (RIEMBEZ_PYTHON_SANITIZER_ENV): top-level
+  # CMakeLists.txt says why.
   list(APPEND RIEMBEZ_PYTHON_TEST_ENV ${RIEMBEZ_PYTHON_SANITIZER_ENV})
   file(GLOB RIEMBEZ_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${RIEMBEZ_PYTHON_TESTS})

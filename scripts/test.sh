@@ -43,4 +43,22 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # shards), which the Release pass runs; the instrumented code it would
 # drive (run --shard, --resume after a kill, merge) runs in this pass
 # through the SweepCli tests.
-(cd "$asan" && ctest --output-on-failure -j "$jobs" -LE slurm)
+#
+# Also left out, by name: three tests whose instrumented run was a third of
+# the pass's time (about 1300 of 3300 test-seconds, measured) and whose code
+# the pass runs through other tests. Each holds a numerical claim at a size
+# that only the Release pass can afford:
+#  - the stress config's smoke grid (every method at sigma 3 and N = 32 on
+#    four spaces; the other configs' smoke grids, sweep-manifolds' among
+#    them, and MethodContract run every method on every space here);
+#  - SoNJets.EqualTheGenericTaylor2JetsToOneInATrillion (the SO(4..8) jets
+#    against the generic path at every size and side; the other SoNJets
+#    tests run the same kernels);
+#  - RiemannianCubic.YardstickBiasIsBelowOneEMinus4AtThirtyTwoPointsPerSegment
+#    (a convergence claim at 32 points per segment; the other RiemannianCubic
+#    tests run the same solve).
+# (ctest's names of parameterised tests end in "  # GetParam() = ...".)
+heavy='SmokeGrid\.RunsWithEveryRowAResultOrAnExpectedFailure/stress( |$)'
+heavy+='|^SoNJets\.EqualTheGenericTaylor2JetsToOneInATrillion$'
+heavy+='|^RiemannianCubic\.YardstickBiasIsBelowOneEMinus4AtThirtyTwoPointsPerSegment$'
+(cd "$asan" && ctest --output-on-failure -j "$jobs" -LE slurm -E "$heavy")

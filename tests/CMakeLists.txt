@@ -48,6 +48,10 @@ if(RIEMBEZ_PYTHON)
   add_test(NAME docs.GuideCommandsRunAsWritten
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_guide.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(docs.GuideCommandsRunAsWritten PROPERTIES LABELS docs TIMEOUT 300)
+  if(RIEMBEZ_PYTHON_SANITIZER_ENV)
+    set_tests_properties(docs.GuideCommandsRunAsWritten PROPERTIES ENVIRONMENT "${RIEMBEZ_PYTHON_SANITIZER_ENV}"
+      ENVIRONMENT_MODIFICATION "${RIEMBEZ_PYTHON_SANITIZER_ENV_MOD}")
+  endif()
 endif()
 
 add_test(NAME scripts.CompareResultsIgnoresOnlyTimings
@@ -96,6 +100,7 @@ set(RIEMBEZ_PREBUILT_CLI_OBJECTS \"$<TARGET_OBJECTS:riembez_cli>\" CACHE STRING 
       -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       "-DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
       -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DSANITIZE=${RIEMBEZ_SANITIZE}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/package_shared_test.cmake)
   set_tests_properties(package.SharedLibraryInstallFindPackageLinkAndRun PROPERTIES LABELS package TIMEOUT 600)
 else()

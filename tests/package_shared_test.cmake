@@ -58,6 +58,11 @@ set(scratch_args
 if(CXX_COMPILER)
   list(APPEND scratch_args -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
 endif()
+# Instrumented objects (the sanitizer build's) link only with the sanitizer
+# runtimes, which RIEMBEZ_SANITIZE adds to every link.
+if(SANITIZE)
+  list(APPEND scratch_args -DRIEMBEZ_SANITIZE=ON)
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${scratch} ${scratch_args}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

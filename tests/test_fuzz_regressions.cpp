@@ -145,6 +145,36 @@ TEST(FuzzRegressions, ConfigWithInvalidUtf8IsAnInputError) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "out"));
 }
 
+// Found by fuzz_config: yaml-cpp decodes the double-quoted escapes \_ and
+// \N to the single bytes 0xA0 and 0x85 (Latin-1, not the UTF-8 of U+00A0
+// and U+0085), so a UTF-8 config made a value that is not UTF-8, and
+// writing the resolved JSON threw nlohmann::json's type_error 316: not an
+// InputError (exit 1 instead of 2). Values are checked after decoding.
+TEST(FuzzRegressions, YamlEscapesThatDecodeToNonUtf8AreAnInputError) {
+  for (const char* esc : {"\\_", "\\N"}) {
+    SCOPED_TRACE(esc);
+    const std::string text = std::string("name: x\nmethods: [sa-c1]\ndescription: \"a") + esc +
+                             "b\"\ngenerator: random-walk\ngrid: {N: [4], sigma: [0.5]}\n";
+    try {
+      const experiments::SweepConfig config = experiments::parse_config(text, "escape.yaml");
+      (void)experiments::resolved_config_json(config);
+      (void)experiments::config_hash(config);
+      FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), "escape.yaml:3");
+      EXPECT_THAT(e.problem(), HasSubstr("not valid UTF-8 once YAML's escapes are decoded"));
+    }
+  }
+  // The fuzzer's input itself (a key's value decoded the same way).
+  const std::string found = testing::slurp(std::string(RIEMBEZ_SOURCE_DIR) +
+                                           "/fuzz/findings/config-yaml-escape-not-utf8-untyped");
+  EXPECT_THROW((void)experiments::resolved_config_json(experiments::parse_config(found, "found.yaml")), InputError);
+  // Escapes that yaml-cpp decodes to UTF-8 stay accepted.
+  const std::string ok = "name: x\nmethods: [sa-c1]\ndescription: \"caf\\u00e9 \\x41\"\ngenerator: random-walk\n"
+                         "grid: {N: [4], sigma: [0.5]}\n";
+  EXPECT_NO_THROW((void)experiments::resolved_config_json(experiments::parse_config(ok, "ok.yaml")));
+}
+
 // Found while writing fuzz_config's seeds: a `base:` file (and the data file
 // of a `generator: {kind: file}`) was read with no size cap and no check of
 // its kind, so `base: /dev/zero` read until memory ran out (std::bad_alloc,

@@ -19,6 +19,12 @@ import riembez
 from helpers import CLI, SOURCE_DIR
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# In the sanitizer build (ASan and UBSan make the numerics 20-50x slower and
+# the interpreter's exit slower) the problems are a tenth of the size, so that
+# one step between interruption points is as short as here, and the bound on
+# the delay from SIGINT to exit covers the instrumented teardown.
+SANITIZED = os.environ.get("RIEMBEZ_SANITIZED") == "1"
+WALK_SO3, WALK_S2, MAX_DELAY = (2000, 1500, 5.0) if SANITIZED else (20000, 6000, 1.0)
 
 
 class Child:
@@ -48,7 +54,7 @@ class ConstructionIsInterrupted(unittest.TestCase):
         child = Child("""
             import sys, time, riembez
             from helpers import random_walk
-            R = random_walk("SO(3)", 20000, 0.5, 1)
+            R = random_walk("SO(3)", WALK_N, 0.5, 1)
             print("ready", flush=True)
             start = time.monotonic()
             curve = None
@@ -59,12 +65,12 @@ class ConstructionIsInterrupted(unittest.TestCase):
                 print(f"interrupted after {time.monotonic() - start:.3f} s, curve {curve}", flush=True)
                 sys.exit(3)
             print(f"finished after {time.monotonic() - start:.3f} s", flush=True)
-        """)
+        """.replace("WALK_N", str(WALK_SO3)))
         time.sleep(0.5)
         delay, out, err = child.interrupt()
         self.assertEqual(child.process.returncode, 3, out + err)
         self.assertRegex(out, r"^interrupted after [0-9.]+ s, curve None\n$")
-        self.assertLess(delay, 1.0, f"KeyboardInterrupt {delay:.2f} s after SIGINT")
+        self.assertLess(delay, MAX_DELAY, f"KeyboardInterrupt {delay:.2f} s after SIGINT")
 
     def test_a_direct_construction_raises_when_it_returns(self):
         # sa-c1 on 6000 points of S^2 (every point's log in every tangent space): about 3.5 s here, with no
@@ -72,7 +78,7 @@ class ConstructionIsInterrupted(unittest.TestCase):
         child = Child("""
             import sys, time, riembez
             from helpers import random_walk
-            R = random_walk("S^2", 6000, 0.5, 1)
+            R = random_walk("S^2", WALK_N, 0.5, 1)
             print("ready", flush=True)
             start = time.monotonic()
             curve = None
@@ -82,7 +88,7 @@ class ConstructionIsInterrupted(unittest.TestCase):
                 print(f"interrupted after {time.monotonic() - start:.3f} s, curve {curve}", flush=True)
                 sys.exit(3)
             print(f"finished after {time.monotonic() - start:.3f} s", flush=True)
-        """)
+        """.replace("WALK_N", str(WALK_S2)))
         time.sleep(0.3)
         delay, out, err = child.interrupt()
         self.assertEqual(child.process.returncode, 3, out + err)

@@ -180,6 +180,17 @@ class ExpansionCheck : public YAML::EventHandler {
   std::uint64_t alias_nodes_ = 0;
 };
 
+/// The text is UTF-8 (require_utf8), but a value is what yaml-cpp made of it
+/// after decoding its escapes, and that need not be: the fuzzer found a
+/// config whose resolved JSON could not be written (nlohmann::json's
+/// type_error 316, an exception that is not an InputError).
+void require_utf8_value(const std::string& value, const Loc& at) {
+  const std::size_t bad = first_invalid_utf8(value);
+  if (bad == std::string::npos) return;
+  throw InputError(at.str(), "a value that is not valid UTF-8 once YAML's escapes are decoded (byte " +
+                                 std::to_string(bad + 1) + " of it); write the characters themselves");
+}
+
 CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
   CNode n;
   n.loc = mark_loc(y.Mark(), file);
@@ -193,6 +204,7 @@ CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
       n.kind = CNode::Kind::Scalar;
       n.scalar = y.Scalar();
       n.quoted = y.Tag() == "!";  // yaml-cpp tags non-plain (quoted) scalars "!"
+      require_utf8_value(n.scalar, n.loc);
       break;
     case YAML::NodeType::Sequence:
       n.kind = CNode::Kind::Sequence;
@@ -205,6 +217,7 @@ CNode build(const YAML::Node& y, const std::string& file, const Loc& fallback) {
         const Loc kloc = mark_loc(kv.first.Mark(), file);
         if (!kv.first.IsScalar()) throw InputError(kloc.str(), "a key must be a plain name");
         const std::string key = kv.first.Scalar();
+        require_utf8_value(key, kloc);
         if (!keys.insert(key).second) throw InputError(kloc.str(), "duplicate key '" + key + "'");
         n.map.emplace_back(key, build(kv.second, file, kloc));
         n.key_locs.push_back(kloc);

@@ -88,6 +88,12 @@ template <template <typename> class Geo>
 struct GeoTag {
   template <typename S>
   using type = Geo<S>;
+  /// M's geometry object. Through Geo itself, not the alias `type`: an
+  /// alias template is a template-template argument of its own to clang
+  /// (to GCC it is Geo), so M.as<Tag::template type>() was a null pointer
+  /// in clang builds (UBSan: member call on null pointer, found by
+  /// fuzz_interpolate on msa-ceres).
+  static const Geo<double>* of(const Manifold& M) { return M.as<Geo>(); }
 };
 
 template <class F, template <typename> class... Geo>
@@ -125,7 +131,7 @@ BlockShape block_shape(const Manifold& M) {
   BlockShape g;
   g.sizes = visit_geometry(M, [&](auto tag) {
     using Tag = decltype(tag);
-    return M.as<Tag::template type>()->sizes();
+    return Tag::of(M)->sizes();
   });
   g.rows = M.rows();
   g.cols = M.cols();
