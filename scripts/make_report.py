@@ -22,6 +22,7 @@ from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotstyle as ps  # noqa: E402
+import check_stress  # noqa: E402
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GROWTH = 2 + math.sqrt(3)  # ERRATA 6: characteristic root of the recursion
@@ -782,6 +783,23 @@ def section_times(res):
     return L
 
 
+def section_stress(res):
+    """Robustness: configs/stress.yaml's rows by method and cause (check_stress.py's table and rules)."""
+    rows = res.tables.get("stress", [])
+    if not rows:
+        return []
+    problems = check_stress.check(rows, res.meta.get("stress"))
+    ok = sum(r["status"] == "ok" for r in rows)
+    spaces = ", ".join(dict.fromkeys(r["manifold"] for r in rows))
+    verdict = ("every rule of `scripts/check_stress.py` holds: no NaN or Inf in an `ok` row, every other row a "
+               "typed status with its message, every planned row present" if not problems else
+               f"{len(problems)} rows break the rules of `scripts/check_stress.py` (first: {problems[0]})")
+    return ["## Robustness (configs/stress.yaml)", "",
+            f"Random walks past the cut locus (sigma up to 3) on {spaces}, N up to 256: {len(rows)} rows, "
+            f"{ok} `ok`; {verdict}. Rows by method and cause (`error: X` is the typed error X):", "",
+            check_stress.failure_table(rows), ""]
+
+
 def section_rerun():
     return ["## How to rerun everything", "",
             "```", "./scripts/run.sh                   # the paper config, Fig. 1, plots and this report, into out/",
@@ -798,6 +816,7 @@ def make_report(results_dir, out_path, tests_dir):
     lines = section_header(res) + section_claims() + section_fig1(res, out_dir) + section_paper_table(res)
     lines += section_errata(res, tests) + section_comparison(res, out_dir) + section_orders(res)
     lines += section_beyond(res) + section_ends(res) + section_orders_by_ends(res) + section_times(res)
+    lines += section_stress(res)
     lines += section_limits(res, tests)
     methods = res.methods()
     lines += ["## Methods in these results", "", ", ".join(f"`{m}`" for m in methods), ""]
