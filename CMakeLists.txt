@@ -23,7 +23,7 @@ if(pybind11_FOUND AND RIEMBEZ_FUZZ)
   message(STATUS "riembez: RIEMBEZ_PYTHON defaults to OFF in a fuzz build")
 elseif(pybind11_FOUND)
   # Also in the sanitizer build: its Python tests preload the ASan runtime
-  # into the plain python3 (python/CMakeLists.txt), so the bindings are
+  # into the plain python3 (RIEMBEZ_PYTHON_SANITIZER_ENV below), so the bindings are
   # checked too.
   set(RIEMBEZ_PYTHON_DEFAULT ON)
 else()

@@ -35,7 +35,7 @@ export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_stri
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # The Python suites run too: they preload the ASan runtime into the plain
 # python3 and turn leak detection off for the interpreter
-# (python/CMakeLists.txt says why). Left out of this pass: the one-node Slurm
+# (the top-level CMakeLists.txt says why). Left out of this pass: the one-node Slurm
 # test (label slurm). It runs the whole configs/sweep-N.yaml twice, an
 # 8-task array and an unsharded run; instrumented that took more than its
 # 20-minute timeout, half of CI's whole budget. What it checks is Slurm's

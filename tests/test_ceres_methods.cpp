@@ -32,6 +32,7 @@
 #include "riembez/methods/method.hpp"
 #include "riembez/methods/paper_composite.hpp"
 #include "riembez/metrics/metrics.hpp"
+#include "rotation_support.hpp"
 #include "test_support.hpp"
 
 namespace riembez {
@@ -298,23 +299,7 @@ TEST(CeresAutodiff, GridEnergyGradientMatchesFiniteDifferences) {
   }
 }
 
-/// A rotation exp(P Theta P^T) with plane angles in [0, angle] (the first
-/// exactly `angle`), P Haar-random; kind 1: two planes share the angle, 2: a
-/// single rotated plane (repeated zero angles), else all independent.
-Mat structured_rotation(const Manifold& M, Rng& rng, double angle, int kind) {
-  const int n = M.rows();
-  Mat W = Mat::Zero(n, n);
-  for (int k = 0; 2 * k + 1 < n; ++k) {
-    double a = k == 0 ? angle : angle * rng.uniform();
-    if (kind == 1 && k == 1) a = W(1, 0);
-    if (kind == 2 && k > 0) a = 0.0;
-    if (rng.uniform() < 0.5) a = -a;
-    W(2 * k + 1, 2 * k) = a;
-    W(2 * k, 2 * k + 1) = -a;
-  }
-  const Mat P = M.random_point(rng);
-  return so::exp_skew(Mat(P * W * P.transpose()));
-}
+using testing::structured_rotation;
 
 TEST(CeresAutodiff, GridAccelerationAnalyticJacobiansEqualTheJetsToOneInATrillion) {
   // riemannian-cubic's residual on SO(4..8): the analytic Jacobians of the

@@ -23,6 +23,7 @@
 #include "riembez/curves/bezier.hpp"
 #include "riembez/geometry/manifold.hpp"
 #include "riembez/geometry/so_n.hpp"
+#include "rotation_support.hpp"
 #include "test_support.hpp"
 
 namespace riembez {
@@ -30,26 +31,8 @@ namespace {
 
 using detail::SoNBezierJets;
 
-/// A random rotation exp(P Theta P^T): P Haar-random, Theta with plane
-/// angles in [0, angle], the first exactly `angle` (so `angle` is the
-/// rotation angle of the leg), random signs; `kind` adds structure the
-/// decomposition has to survive: 1 = two planes with the same angle,
-/// 2 = a single rotated plane, 3 = the identity (a repeated control point).
-Mat random_leg(const Manifold& M, Rng& rng, double angle, int kind) {
-  const int n = M.rows();
-  Mat W = Mat::Zero(n, n);
-  if (kind == 3) return Mat::Identity(n, n);
-  for (int k = 0; 2 * k + 1 < n; ++k) {
-    double a = k == 0 ? angle : angle * rng.uniform();
-    if (kind == 1 && k == 1) a = W(1, 0);
-    if (kind == 2 && k > 0) a = 0.0;
-    if (rng.uniform() < 0.5) a = -a;
-    W(2 * k + 1, 2 * k) = a;
-    W(2 * k, 2 * k + 1) = -a;
-  }
-  const Mat P = M.random_point(rng);
-  return so::exp_skew(Mat(P * W * P.transpose()));
-}
+/// rotation_support.hpp's structured rotations: the legs of the test segments.
+const auto& random_leg = testing::structured_rotation;
 
 /// A Bezier segment of degree k whose legs b_j^T b_{j+1} are random_leg's.
 std::vector<Mat> random_segment(const Manifold& M, Rng& rng, int k, double angle, const Mat& start) {
