@@ -21,14 +21,15 @@ foreach(harness ${RIEMBEZ_FUZZ_HARNESSES})
 endforeach()
 
 if(RIEMBEZ_BUILD_TESTS)
-  # 1 s per input, the fuzzers' limit, in Release; the sanitizer build runs
-  # the same inputs for memory errors and undefined behaviour, at its own
-  # speed (20-50x slower on the numerics), so with a limit that only a hang
-  # reaches.
+  # The contract checks, with a limit per input that only a hang reaches
+  # (tests check correctness, not speed): 30 s in Release, 120 s in the
+  # sanitizer build, which is 20-50x slower on the numerics. The fuzzers'
+  # 1 s limit is checked by scripts/fuzz.sh's Release replay, on an idle
+  # machine rather than beside the rest of the suite.
   if(RIEMBEZ_SANITIZE)
-    set(RIEMBEZ_REPLAY_LIMIT 60)
+    set(RIEMBEZ_REPLAY_LIMIT 120)
   else()
-    set(RIEMBEZ_REPLAY_LIMIT 1)
+    set(RIEMBEZ_REPLAY_LIMIT 30)
   endif()
   # findings/<prefix>-*: the inputs each harness found (fuzz/findings/README.md).
   set(prefix_fuzz_data_csv data-csv)
@@ -37,8 +38,8 @@ if(RIEMBEZ_BUILD_TESTS)
   foreach(harness ${RIEMBEZ_FUZZ_HARNESSES})
     file(GLOB findings CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/findings/${prefix_${harness}}-*)
     set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${harness} ${findings})
-    add_test(NAME fuzz.${harness}.SeedsAndFindingsHoldTheContractWithinTheTimeLimit
+    add_test(NAME fuzz.${harness}.SeedsAndFindingsHoldTheContractAndDoNotHang
       COMMAND replay_${harness} --max-seconds ${RIEMBEZ_REPLAY_LIMIT} ${inputs})
-    set_tests_properties(fuzz.${harness}.SeedsAndFindingsHoldTheContractWithinTheTimeLimit PROPERTIES LABELS fuzz)
+    set_tests_properties(fuzz.${harness}.SeedsAndFindingsHoldTheContractAndDoNotHang PROPERTIES LABELS fuzz)
   endforeach()
 endif()

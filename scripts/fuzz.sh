@@ -5,7 +5,8 @@
 # fuzz/corpus/<harness>/. An input over 1 s is a finding. The reader and
 # config harnesses run with libFuzzer's -timeout=1. fuzz_interpolate runs
 # the numerics, which the instrumented build (ASan, UBSan, coverage) makes
-# 20-50x slower than Release, so there libFuzzer's -timeout is 10 (a hang),
+# 20-50x slower than Release, so there libFuzzer's -timeout is 60 (a hang;
+# an input at 1 s in Release takes 20-50 s there),
 # and the 1 s limit is checked where users run the code: afterwards every
 # input of the fuzzer's corpus and every slow unit it reported is replayed
 # by the Release build's replay_<harness> (fuzz/replay_main.cpp) with
@@ -58,7 +59,7 @@ for h in $harnesses; do
   echo "fuzz: $h for ${seconds} s (runs: $runs)" >&2
   set +e
   timeout=1
-  if [ "$h" = fuzz_interpolate ]; then timeout=10; fi
+  if [ "$h" = fuzz_interpolate ]; then timeout=60; fi
   "$build/bin/$h" -timeout="$timeout" -report_slow_units=1 -max_total_time="$seconds" -runs="$runs" -max_len=4096 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/artifacts/$h-" "${dict[@]}" \
     "$build/corpus/$h" "$here/fuzz/corpus/$h" >"$log" 2>&1
@@ -74,15 +75,19 @@ for h in $harnesses; do
     summary+=("$h: clean, $execs executions ($secs per second)")
   fi
 done
-# The Release replay: every corpus input and slow unit within 1 s.
+# The Release replay: every corpus input, slow unit and finding within 1 s.
 release="${RIEMBEZ_BUILD_DIR:-$here/build}"
 replays=""
 for h in $harnesses; do replays="$replays replay_$h"; done
 RIEMBEZ_BUILD_DIR="$release" RIEMBEZ_TARGETS="$replays" "$here/scripts/build.sh" -DRIEMBEZ_BUILD_TESTS=ON >/dev/null
 for h in $harnesses; do
+  # The slow units of this run and the committed findings of this harness
+  # (fuzz/findings/<prefix>-*).
+  case "$h" in fuzz_data_csv) prefix=data-csv ;; fuzz_config) prefix=config ;; *) prefix=interpolate ;; esac
   slow=()
   while IFS= read -r -d '' f; do slow+=("$f"); done \
-    < <(find "$build/artifacts" -maxdepth 1 -name "$h-slow-unit-*" -print0 2>/dev/null)
+    < <(find "$build/artifacts" -maxdepth 1 -name "$h-slow-unit-*" -print0 2>/dev/null;
+        find "$here/fuzz/findings" -maxdepth 1 -name "$prefix-*" -print0)
   set +e
   line=$("$release/bin/replay_$h" --max-seconds 1 "$build/corpus/$h" "$here/fuzz/corpus/$h" "${slow[@]}" 2>&1 | tail -1)
   rc=$?
