@@ -2,10 +2,11 @@
 // every file given (a folder: each regular file in it, by name), times each,
 // and fails when one takes longer than --max-seconds. Linked with the
 // harness's own source, so the contract checks are the fuzzer's (a broken
-// contract aborts). It runs the seeds and findings in the normal test
-// suite, and scripts/fuzz.sh replays the fuzzer's corpus with it in a
-// Release build: the instrumented fuzz build is 20-50x slower, so the 1 s
-// limit on an input is checked where a user runs the code.
+// contract aborts). The test suite runs the seeds and findings with it,
+// under a limit that only a hang reaches; scripts/fuzz.sh replays the
+// fuzzer's corpus with it in a Release build at the fuzzers' 1 s limit: the
+// instrumented fuzz build is 20-50x slower, so that limit is checked where a
+// user runs the code.
 //
 //   replay_<harness> [--max-seconds S] FILE_OR_DIR...
 #include <algorithm>
