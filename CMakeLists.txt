@@ -116,6 +116,18 @@ if(RIEMBEZ_PREBUILT_OBJECTS)
 endif()
 add_library(riembez ${RIEMBEZ_SOURCES})
 add_library(riembez::riembez ALIAS riembez)
+if(RIEMBEZ_FUZZ)
+  # The numerics without comparison tracing: their integer compares are
+  # loop bounds over matrix entries, a third of fuzz_interpolate's time
+  # (perf: __sanitizer_cov_trace_cmp8) and of no use to guide the mutations,
+  # which the readers' and the config's compares (traced) do. Edge coverage
+  # stays everywhere.
+  foreach(src ${RIEMBEZ_SOURCES})
+    if(src MATCHES "/lib/src/(curves|geometry|methods|metrics)/")
+      set_property(SOURCE ${src} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+    endif()
+  endforeach()
+endif()
 if(RIEMBEZ_PREBUILT_OBJECTS)
   set_target_properties(riembez PROPERTIES LINKER_LANGUAGE CXX)  # no source to tell it
 endif()
@@ -161,6 +173,16 @@ if(RIEMBEZ_PYTHON AND NOT BUILD_SHARED_LIBS)
   endif()
 endif()
 target_compile_definitions(riembez PRIVATE RIEMBEZ_VERSION="${PROJECT_VERSION}")
+# Eigen's small helpers (EIGEN_STRONG_INLINE: the coefficient loops of
+# fixed-size vectors) forced inline. GCC's default is a plain `inline`, and in
+# the big generic functions of the library it gives up on inlining them: the
+# Taylor2<ceres::Jet> arithmetic of the Ceres methods then calls an
+# out-of-line loop for every add and multiply of a Jet's 6 lanes (msa-ceres
+# on SO(8), N = 32: 16.1 s, 4.7 s forced, the same result bit for bit). Not in
+# the sanitizer build, whose -Og is chosen for compile time.
+if(NOT RIEMBEZ_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(riembez PRIVATE "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+endif()
 # The batch SO(3) kernels (lib/src/geometry/so3_kernels*.cpp): polynomial
 # arithmetic only (-fno-math-errno lets sqrt vectorise); on x86-64 a second
 # build with AVX2 + FMA, chosen at run time by the CPU (so3_kernels.cpp).

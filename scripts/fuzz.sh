@@ -16,6 +16,7 @@
 #   scripts/fuzz.sh [SECONDS] [extra cmake args...]
 #   RIEMBEZ_FUZZ_RUNS=1000000 scripts/fuzz.sh 3600   # stop each at 10^6 executions
 #   RIEMBEZ_FUZZ_HARNESSES="fuzz_config" scripts/fuzz.sh 60
+#   RIEMBEZ_FUZZ_WORKERS=2 RIEMBEZ_FUZZ_RUNS=1000000 scripts/fuzz.sh 7200   # 2 processes, 5*10^5 each
 #
 # New inputs go to build-fuzz/corpus/<harness>/ (the committed seeds are
 # only read); a crash, leak or timeout is written to
@@ -29,6 +30,7 @@ shift $(( $# > 0 ? 1 : 0 ))
 build="${RIEMBEZ_FUZZ_BUILD_DIR:-$here/build-fuzz}"
 runs="${RIEMBEZ_FUZZ_RUNS:--1}"
 harnesses="${RIEMBEZ_FUZZ_HARNESSES:-fuzz_data_csv fuzz_config fuzz_interpolate}"
+workers="${RIEMBEZ_FUZZ_WORKERS:-1}"
 
 # clang-14 and its runtime libraries (libFuzzer, the sanitizers), beside the
 # project's own packages.
@@ -55,24 +57,42 @@ for h in $harnesses; do
   mkdir -p "$build/corpus/$h" "$build/artifacts"
   dict=()
   if [ -f "$here/fuzz/dict/$h.dict" ]; then dict=(-dict="$here/fuzz/dict/$h.dict"); fi
+  # One process, or libFuzzer's -jobs: that many workers on the shared
+  # corpus (each reloads the others' new inputs), each with runs/workers
+  # executions; each worker logs to $build/$h.workers/fuzz-<k>.log.
+  workdir="$build/$h.workers"
+  rm -rf "$workdir"
+  mkdir -p "$workdir"
+  parallel=()
+  per_worker="$runs"
+  if [ "$workers" -gt 1 ]; then
+    parallel=(-jobs="$workers" -workers="$workers")
+    if [ "$runs" -gt 0 ]; then per_worker=$(( (runs + workers - 1) / workers )); fi
+  fi
   log="$build/$h.log"
-  echo "fuzz: $h for ${seconds} s (runs: $runs)" >&2
+  echo "fuzz: $h for ${seconds} s (runs: $runs, workers: $workers)" >&2
   set +e
   timeout=1
   if [ "$h" = fuzz_interpolate ]; then timeout=60; fi
-  "$build/bin/$h" -timeout="$timeout" -report_slow_units=1 -max_total_time="$seconds" -runs="$runs" -max_len=4096 \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/artifacts/$h-" "${dict[@]}" \
-    "$build/corpus/$h" "$here/fuzz/corpus/$h" >"$log" 2>&1
+  (cd "$workdir" && "$build/bin/$h" -timeout="$timeout" -report_slow_units=1 -max_total_time="$seconds" \
+    -runs="$per_worker" -max_len=4096 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$build/artifacts/$h-" "${parallel[@]}" "${dict[@]}" \
+    "$build/corpus/$h" "$here/fuzz/corpus/$h") >"$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  secs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  if [ "$rc" -ne 0 ]; then
+  logs=("$log")
+  if [ "$workers" -gt 1 ]; then logs=("$workdir"/fuzz-*.log); fi
+  # Executions summed over the workers; the rate is per worker.
+  execs=$(cat "${logs[@]}" | grep -o 'stat::number_of_executed_units: *[0-9]*' | grep -o '[0-9]*$' |
+    awk '{s += $1} END {print (NR ? s : "?")}')
+  secs=$(cat "${logs[@]}" | grep -o 'stat::average_exec_per_sec: *[0-9]*' | grep -o '[0-9]*$' | paste -sd/ -)
+  broken=$(cat "${logs[@]}" | grep -c 'ERROR: \|contract broken\|runtime error\|Test unit written to .*-\(crash\|leak\|timeout\|oom\)-' || true)
+  if [ "$rc" -ne 0 ] || [ "$broken" -ne 0 ]; then
     status=1
-    summary+=("$h: FAILED (exit $rc) after $execs executions; see $log and $build/artifacts/")
-    grep -m1 -A30 'ERROR:\|contract broken\|runtime error' "$log" >&2 || tail -30 "$log" >&2
+    summary+=("$h: FAILED (exit $rc) after $execs executions; see ${logs[*]} and $build/artifacts/")
+    cat "${logs[@]}" | grep -m1 -A30 'ERROR:\|contract broken\|runtime error' >&2 || tail -30 "${logs[@]}" >&2
   else
-    summary+=("$h: clean, $execs executions ($secs per second)")
+    summary+=("$h: clean, $execs executions in $workers process(es) ($secs per second)")
   fi
 done
 # The Release replay: every corpus input, slow unit and finding within 1 s.
