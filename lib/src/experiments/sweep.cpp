@@ -430,6 +430,38 @@ Json count_json(int total, int done, int failed, int rows, int rows_failed) {
   return {{"total", total}, {"done", done}, {"failed", failed}, {"rows", rows}, {"rows_failed", rows_failed}};
 }
 
+/// Orders cells by an estimate of their cost, the largest first: N points
+/// on a space of m ambient coordinates cost about N m^1.5 (matrix products),
+/// and the grid's expansion order puts the largest n and N last, so that with
+/// several jobs a run ended with one worker on the last large cell while the
+/// others idled (sweep-n: 63 s wall for 55 s of work per core). Only the
+/// order of the work changes: each cell is computed from its own seed into
+/// its own file, and the table is assembled in expansion order.
+void longest_first(std::vector<Cell>& cells) {
+  std::map<std::string, double> size;  // ambient coordinates per space
+  auto cost = [&](const Cell& c) {
+    auto it = size.find(c.manifold);
+    if (it == size.end()) {
+      double m = 1.0;
+      try {
+        const ManifoldPtr M = make_manifold(c.manifold);
+        m = static_cast<double>(M->rows() * M->cols());
+      } catch (const Error&) {
+        // the cell fails when it runs, with this message; its place in the order does not matter
+      }
+      it = size.emplace(c.manifold, m).first;
+    }
+    return static_cast<double>(c.N) * std::pow(it->second, 1.5);
+  };
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t k = 0; k < cells.size(); ++k) order.emplace_back(-cost(cells[k]), k);
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Cell> sorted;
+  sorted.reserve(cells.size());
+  for (const auto& [c, k] : order) sorted.push_back(std::move(cells[k]));
+  cells = std::move(sorted);
+}
+
 /// Reads every finished cell of `cells` in order and writes table.csv,
 /// convergence.csv, orders.csv. Returns the table rows.
 Rows assemble(const std::string& dir, const std::vector<Cell>& cells, const SweepConfig& config) {
@@ -561,6 +593,7 @@ SweepReport run_sweep(const SweepConfig& config, const RunOptions& o) {
     if (exists(cell_file(dir, c.id))) ++skipped;
     else pending.push_back(c);
   }
+  longest_first(pending);
 
   // meta.json before the cells: the provenance of what the folder holds.
   Json meta = meta_base(config);
