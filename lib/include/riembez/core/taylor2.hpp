@@ -184,6 +184,24 @@ double value_of(const S& x) {
   return ScalarValue<S>::get(x);
 }
 
+/// How many infinitesimal factors a product of a scalar type can hold
+/// before it vanishes: 0 for double, 1 for a first-order Jet (its lanes
+/// multiply to zero), 2 more for each Taylor2 level (s^3 = 0), so 3 for
+/// Taylor2 over a Jet. Matrix functions that expand in the derivative parts
+/// exactly (matfun::symmetric_function_jets) stop at this order. Declared
+/// only: each scalar type states it (ceres::Jet in geometry/jet_support.hpp),
+/// and using a type that does not is a compile error, not a wrong series.
+template <typename S>
+struct InfinitesimalOrder;
+template <>
+struct InfinitesimalOrder<double> {
+  static constexpr int value = 0;
+};
+template <typename S>
+struct InfinitesimalOrder<Taylor2T<S>> {
+  static constexpr int value = 2 + InfinitesimalOrder<S>::value;
+};
+
 }  // namespace riembez
 
 namespace Eigen {

@@ -12,6 +12,10 @@ template <typename T, int N>
 struct ScalarValue<ceres::Jet<T, N>> {
   static double get(const ceres::Jet<T, N>& x) { return ScalarValue<T>::get(x.a); }
 };
+template <typename T, int N>
+struct InfinitesimalOrder<ceres::Jet<T, N>> {
+  static constexpr int value = 1 + InfinitesimalOrder<T>::value;
+};
 }  // namespace riembez
 
 namespace ceres {

@@ -17,13 +17,17 @@
 //                   eigendecomposition (accurate to rounding at any
 //                   condition number); the generic routines are tested
 //                   against them.
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <type_traits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "riembez/core/error.hpp"
 #include "riembez/core/random.hpp"
 #include "riembez/core/taylor2.hpp"
 
@@ -185,5 +189,226 @@ inline Mat logm_spd_eig(const Mat& A) {
   return symmetric_function_eig(A, [](double x) { return std::log(x); });
 }
 
+
+// -------------------------------------- symmetric functions on jets -----
+//
+// exp, log and sqrt of a symmetric matrix X over a derivative-carrying
+// scalar (Taylor2, ceres::Jet, Taylor2 over a Jet) from the
+// eigendecomposition of its VALUE, exactly. Write X = A + Delta with A =
+// value(X) = Q diag(l) Q^T (double) and Delta the derivative parts (value 0,
+// so a product of more than InfinitesimalOrder<S> entries of it vanishes).
+// With D = Q^T Delta Q the Daleckii-Krein expansion
+//   f(A + Delta) = Q F Q^T,
+//   F_ij = sum_m sum_{k_1..k_{m-1}} f[l_i, l_k1, ..., l_j] D_i,k1 ... D_k(m-1),j
+// (f[..] the divided differences of the scalar function) is a finite sum:
+// m <= InfinitesimalOrder<S>. It needs no eigenvector derivatives, so it
+// holds at repeated eigenvalues (the identity) where those do not exist: the
+// divided differences there are the derivatives f^(m)(l)/m!. The value part
+// is the double eigendecomposition path's own result (the same rounding).
+// Cost O(n^(m+1)) after one double eigendecomposition, against the
+// iterations of Pade squaring, Denman-Beavers and inverse scaling and
+// squaring on the derivative scalar (dozens of products and inverses of
+// the scalar type; on far SPD points hundreds).
+
+enum class SymmetricFunction { Exp, Log, Sqrt };
+
+namespace detail {
+
+inline double symmetric_function_value(SymmetricFunction f, double x) {
+  switch (f) {
+    case SymmetricFunction::Exp: return std::exp(x);
+    case SymmetricFunction::Log: return std::log(x);
+    default: return std::sqrt(x);
+  }
+}
+
+/// a[j] = f^(j)(c) / j! for j = 0..count-1, the Taylor coefficients of f
+/// about c, by their recurrences.
+inline void symmetric_function_taylor(SymmetricFunction f, double c, int count, double* a) {
+  switch (f) {
+    case SymmetricFunction::Exp:
+      a[0] = std::exp(c);
+      for (int j = 1; j < count; ++j) a[j] = a[j - 1] / j;
+      return;
+    case SymmetricFunction::Log: {
+      a[0] = std::log(c);
+      double inv = 1.0;  // c^-j
+      for (int j = 1; j < count; ++j) {
+        inv /= c;
+        a[j] = ((j % 2 == 1) ? inv : -inv) / j;
+      }
+      return;
+    }
+    default:  // binom(1/2, j) c^(1/2 - j)
+      a[0] = std::sqrt(c);
+      for (int j = 1; j < count; ++j) a[j] = a[j - 1] * (1.5 - j) / (j * c);
+      return;
+  }
+}
+
+/// Whether the points y[lo..hi] (sorted) are close enough for the Taylor
+/// series of the divided difference about their midpoint: exp's series
+/// converges everywhere and is used for a spread up to 1; log's and sqrt's
+/// converge within c of the midpoint c and are used for a spread up to a
+/// tenth of the smallest point (every |y - c| <= 0.05 c).
+inline bool divided_difference_close(SymmetricFunction f, double lo, double hi) {
+  const double spread = hi - lo;
+  if (f == SymmetricFunction::Exp) return spread <= 1.0;
+  return spread <= 0.1 * lo;
+}
+
+/// f[y_lo, ..., y_hi] by its Taylor series about the midpoint c of the
+/// points: sum_p a_(k+p) h_p(y - c) (k = hi - lo; h_p the complete
+/// homogeneous symmetric polynomials; 18 terms, below 1e-18 relative where
+/// divided_difference_close holds).
+inline double divided_difference_series(SymmetricFunction f, const double* y, int lo, int hi) {
+  constexpr int kTerms = 18;
+  const double c = 0.5 * (y[lo] + y[hi]);
+  double h[kTerms + 1];  // h_p over the points so far
+  const double z0 = y[lo] - c;
+  h[0] = 1.0;
+  for (int p = 1; p <= kTerms; ++p) h[p] = h[p - 1] * z0;
+  for (int i = lo + 1; i <= hi; ++i) {
+    const double z = y[i] - c;
+    for (int p = 1; p <= kTerms; ++p) h[p] += z * h[p - 1];
+  }
+  const int k = hi - lo;
+  double coef[kTerms + 4];
+  symmetric_function_taylor(f, c, k + kTerms + 1, coef);
+  double sum = 0.0;
+  for (int p = kTerms; p >= 0; --p) sum += coef[k + p] * h[p];
+  return sum;
+}
+
+/// f[y_lo, ..., y_hi] for sorted points: the series for close points, else
+/// the recursion (f[y_lo+1..] - f[..y_hi-1]) / (y_hi - y_lo), whose
+/// subtraction loses at most a factor of about 10 at the thresholds above;
+/// first differences of far points in closed form.
+inline double divided_difference_sorted(SymmetricFunction f, const double* y, int lo, int hi) {
+  if (lo == hi) return symmetric_function_value(f, y[lo]);
+  const double a = y[lo], b = y[hi];
+  if (divided_difference_close(f, a, b)) return divided_difference_series(f, y, lo, hi);
+  if (hi - lo == 1) {
+    switch (f) {
+      case SymmetricFunction::Exp: return std::exp(a) * std::expm1(b - a) / (b - a);
+      case SymmetricFunction::Log: return std::log(b / a) / (b - a);
+      default: return 1.0 / (std::sqrt(a) + std::sqrt(b));
+    }
+  }
+  return (divided_difference_sorted(f, y, lo + 1, hi) - divided_difference_sorted(f, y, lo, hi - 1)) / (b - a);
+}
+
+/// x c with c a double: the scalar's own scaling (every part times c)
+/// rather than a product with the constant lifted to the scalar type.
+template <typename S>
+S scaled(const S& x, double c) {
+  return x * c;
+}
+inline double scaled(double x, double c) { return x * c; }
+template <typename U>
+Taylor2T<U> scaled(const Taylor2T<U>& x, double c) {
+  return {scaled(x.v, c), scaled(x.d, c), scaled(x.dd, c)};
+}
+
+/// A^T X B for double A, B and a scalar-type X.
+template <typename S>
+MatX<S> congruence_mixed(const Mat& A, const MatX<S>& X, const Mat& B) {
+  const Eigen::Index n = X.rows();
+  MatX<S> T(A.cols(), X.cols());
+  for (Eigen::Index j = 0; j < X.cols(); ++j)
+    for (Eigen::Index i = 0; i < A.cols(); ++i) {
+      S acc = scaled(X(0, j), A(0, i));
+      for (Eigen::Index k = 1; k < n; ++k) acc += scaled(X(k, j), A(k, i));
+      T(i, j) = acc;
+    }
+  MatX<S> out(A.cols(), B.cols());
+  for (Eigen::Index j = 0; j < B.cols(); ++j)
+    for (Eigen::Index i = 0; i < T.rows(); ++i) {
+      S acc = scaled(T(i, 0), B(0, j));
+      for (Eigen::Index k = 1; k < T.cols(); ++k) acc += scaled(T(i, k), B(k, j));
+      out(i, j) = acc;
+    }
+  return out;
+}
+
+}  // namespace detail
+
+/// f(X) for a symmetric X over a derivative-carrying scalar (see above).
+/// Log and Sqrt need a positive definite value (InvalidPointError
+/// otherwise, as the double paths).
+template <typename S>
+MatX<S> symmetric_function_jets(const MatX<S>& X, SymmetricFunction f) {
+  constexpr int order = InfinitesimalOrder<S>::value;
+  static_assert(order >= 1 && order <= 3, "symmetric_function_jets: a scalar with 1 to 3 infinitesimal factors");
+  const int n = static_cast<int>(X.rows());
+  const Mat A = sym(value_of(X));
+  const Eigen::SelfAdjointEigenSolver<Mat> es(A);
+  const Eigen::VectorXd& l = es.eigenvalues();  // ascending
+  if (f != SymmetricFunction::Exp && !(l(0) > 0.0))
+    throw InvalidPointError("SPD: the log or square root of a matrix that is not positive definite");
+  const Mat& Q = es.eigenvectors();
+  const Eigen::VectorXd fl = l.unaryExpr([f](double x) { return detail::symmetric_function_value(f, x); });
+  const Mat value = sym(Mat(Q * fl.asDiagonal() * Q.transpose()));  // = symmetric_function_eig
+  // The divided differences, on index tuples in ascending order (their
+  // eigenvalues are then sorted, and f[..] is symmetric in its points).
+  auto dd = [&](std::initializer_list<int> idx) {
+    double y[4];
+    int k = 0;
+    for (int i : idx) y[k++] = l(i);
+    return detail::divided_difference_sorted(f, y, 0, k - 1);
+  };
+  std::vector<double> f1(static_cast<std::size_t>(n) * n), f2, f3;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) f1[i * n + j] = f1[j * n + i] = dd({i, j});
+  if constexpr (order >= 2) {
+    f2.assign(static_cast<std::size_t>(n) * n * n, 0.0);
+    for (int a = 0; a < n; ++a)
+      for (int b = a; b < n; ++b)
+        for (int c = b; c < n; ++c) f2[(a * n + b) * n + c] = dd({a, b, c});
+  }
+  if constexpr (order >= 3) {
+    f3.assign(static_cast<std::size_t>(n) * n * n * n, 0.0);
+    for (int a = 0; a < n; ++a)
+      for (int b = a; b < n; ++b)
+        for (int c = b; c < n; ++c)
+          for (int d = c; d < n; ++d) f3[((a * n + b) * n + c) * n + d] = dd({a, b, c, d});
+  }
+  auto at2 = [&](int i, int k, int j) {
+    int t[3] = {i, k, j};
+    std::sort(t, t + 3);
+    return f2[(t[0] * n + t[1]) * n + t[2]];
+  };
+  auto at3 = [&](int i, int k, int m, int j) {
+    int t[4] = {i, k, m, j};
+    std::sort(t, t + 4);
+    return f3[((t[0] * n + t[1]) * n + t[2]) * n + t[3]];
+  };
+  MatX<S> Delta(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const S x = (X(i, j) + X(j, i)) * S(0.5);
+      Delta(i, j) = x - S(value_of(x));
+    }
+  const MatX<S> D = detail::congruence_mixed(Q, Delta, Q);  // Q^T Delta Q
+  MatX<S> F(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      S acc = detail::scaled(D(i, j), f1[i * n + j]);
+      if constexpr (order >= 2) {
+        for (int k = 0; k < n; ++k) {
+          acc += detail::scaled(S(D(i, k) * D(k, j)), at2(i, k, j));
+          if constexpr (order >= 3)
+            for (int m = 0; m < n; ++m) acc += detail::scaled(S(D(i, k) * D(k, m) * D(m, j)), at3(i, k, m, j));
+        }
+      }
+      F(i, j) = acc;
+    }
+  const Mat Qt = Q.transpose();
+  const MatX<S> dF = detail::congruence_mixed(Qt, F, Qt);  // Q F Q^T
+  MatX<S> out(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) out(i, j) = S(value(i, j)) + (dF(i, j) + dF(j, i)) * S(0.5);
+  return out;
+}
 }  // namespace matfun
 }  // namespace riembez

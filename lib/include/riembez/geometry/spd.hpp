@@ -12,13 +12,17 @@
 //  matrix functions f used here (L = P^{1/2} O with O orthogonal).
 //  exp    Exp_P(V) = L expm(L^-1 V L^-T) L^T;
 //  log    Log_P(Q) = L logm(L^-1 Q L^-T) L^T;
-//         for double both from the eigendecomposition of the symmetric
-//         middle matrix (accurate at any condition number); for Taylor2 and
-//         Jets, where eigenvectors have no usable derivatives at repeated
-//         eigenvalues (the identity!), expm by [8/8] Pade scaling and
-//         squaring and logm by inverse scaling and squaring with
-//         Denman-Beavers square roots (matrix_functions.hpp). The test suite
-//         holds the two paths to each other.
+//         both from the eigendecomposition of the symmetric middle matrix
+//         (accurate at any condition number). For Taylor2 and Jets from the
+//         eigendecomposition of its value and the exact Daleckii-Krein sum
+//         of divided differences over the derivative parts
+//         (matfun::symmetric_function_jets), which needs no eigenvector
+//         derivatives (those do not exist at repeated eigenvalues, the
+//         identity!). It replaced [8/8] Pade squaring and inverse scaling and
+//         squaring with Denman-Beavers square roots on the derivative
+//         scalar, which took seconds on far points (a square root per
+//         halving of a large log) and remain in matrix_functions.hpp as the
+//         tests' second implementation.
 //  symmetry     s_P(Q) = P Q^-1 P, differential V -> -P Q^-1 V Q^-1 P.
 //  transport    V -> E V E^T with E = L S^{1/2} L^-1, S = L^-1 Q L^-T
 //               (= (Q P^-1)^{1/2}).
@@ -175,7 +179,7 @@ class SymmetricPositiveDefinite {
     if constexpr (std::is_same_v<S, double>) {
       return matfun::expm_sym_eig(X);
     } else {
-      return matfun::sym(matfun::expm_pade(X));
+      return matfun::symmetric_function_jets(X, matfun::SymmetricFunction::Exp);
     }
   }
   static MatX<S> logm_spd(const MatX<S>& X) {
@@ -184,14 +188,14 @@ class SymmetricPositiveDefinite {
       if (!(es.eigenvalues()(0) > 0.0)) throw InvalidPointError("SPD: log of a matrix that is not positive definite");
       return matfun::logm_spd_eig(X);
     } else {
-      return matfun::log_spd_iss(X);
+      return matfun::symmetric_function_jets(X, matfun::SymmetricFunction::Log);
     }
   }
   static MatX<S> sqrt_spd(const MatX<S>& X) {
     if constexpr (std::is_same_v<S, double>) {
       return matfun::symmetric_function_eig(X, [](double l) { return std::sqrt(l); });
     } else {
-      return matfun::sqrt_spd(X);
+      return matfun::symmetric_function_jets(X, matfun::SymmetricFunction::Sqrt);
     }
   }
 
