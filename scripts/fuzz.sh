@@ -90,7 +90,7 @@ for h in $harnesses; do
   if [ "$rc" -ne 0 ] || [ "$broken" -ne 0 ]; then
     status=1
     summary+=("$h: FAILED (exit $rc) after $execs executions; see ${logs[*]} and $build/artifacts/")
-    cat "${logs[@]}" | grep -m1 -A30 'ERROR:\|contract broken\|runtime error' >&2 || tail -30 "${logs[@]}" >&2
+    cat "${logs[@]}" | grep -m1 -A30 'ERROR:\|contract broken\|runtime error' >&2 || tail -n 30 "${logs[@]}" >&2
   else
     summary+=("$h: clean, $execs executions in $workers process(es) ($secs per second)")
   fi

@@ -42,7 +42,7 @@ class Euclidean {
   Tangent log(const Point& p, const Point& q) const { return q - p; }
   MatX<S> log_algebra(const Point& p, const Point& q) const { return q - p; }
   Point geodesic(const Point& a, const Point& b, const S& t) const { return a + (b - a) * t; }
-  S inner(const Point&, const Tangent& u, const Tangent& v) const { return (u.transpose() * v)(0, 0); }
+  S inner(const Point&, const Tangent& u, const Tangent& v) const { return u.cwiseProduct(v).sum(); }
   S distance(const Point& a, const Point& b) const {
     using std::sqrt;
     return sqrt((b - a).squaredNorm());

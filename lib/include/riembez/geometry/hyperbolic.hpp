@@ -55,7 +55,7 @@ class Hyperbolic {
     return e;
   }
   /// The Minkowski product.
-  static S mink(const MatX<S>& a, const MatX<S>& b) { return (a.transpose() * b)(0, 0) - S(2.0) * a(0, 0) * b(0, 0); }
+  static S mink(const MatX<S>& a, const MatX<S>& b) { return a.cwiseProduct(b).sum() - S(2.0) * a(0, 0) * b(0, 0); }
   /// The metric of T_p, from the spatial parts of u, v in T_p only. Tangency
   /// gives u_0 = <p_bar, u_bar>/p_0, and p_0^2 = 1 + |p_bar|^2 on the sheet, so
   ///   <u, v>_M = (<u_bar, v_bar> (1 + |p_bar|^2) - <p_bar, u_bar><p_bar, v_bar>) / p_0^2
@@ -70,7 +70,7 @@ class Hyperbolic {
   ///    the origin (true value |u_bar|^2, error eps |u_bar|^2 |p_bar|^2).
   /// O(d^2) for the pairs, which is cheap for the d this library runs on.
   S tangent_inner(const Point& p, const Tangent& u, const Tangent& v) const {
-    S sum = (u.bottomRows(d_).transpose() * v.bottomRows(d_))(0, 0);
+    S sum = u.bottomRows(d_).cwiseProduct(v.bottomRows(d_)).sum();
     for (int i = 1; i <= d_; ++i)
       for (int j = i + 1; j <= d_; ++j)
         sum += (p(i, 0) * u(j, 0) - p(j, 0) * u(i, 0)) * (p(i, 0) * v(j, 0) - p(j, 0) * v(i, 0));

@@ -207,12 +207,32 @@ constexpr ArcsineCoefficients arcsine_coefficients(double sign) {
 inline constexpr ArcsineCoefficients kArcsineCoefficients = arcsine_coefficients(1.0);
 inline constexpr ArcsineCoefficients kArcsinhCoefficients = arcsine_coefficients(-1.0);
 
+/// Terms of arcsine_series that a derivative-carrying scalar needs at
+/// |s2| = x <= 1/4: the coefficients fall like k^-1.5 / 3.5, so the tail
+/// after K terms of the j-th derivative is about K^(j-1.5) x^(K-j); K is the
+/// smallest (at least 4, for the derivatives at 0) with K^1.5 x^(K-3) <=
+/// 1e-17, which covers the third derivatives that Taylor2 over a Jet
+/// carries. At most all 30 (x near 1/4, the double case's count). On
+/// Taylor2 and Jets each term is a product of derivative parts: the
+/// tangent-space logs of S^d sum 12-23 terms instead of 30 at typical
+/// distances.
+inline int arcsine_terms(double x) {
+  constexpr int all = ArcsineCoefficients::kTerms;
+  double power = x;  // x^(K-3) at K = 4
+  for (int K = 4; K < all; ++K, power *= x)
+    if (std::pow(static_cast<double>(K), 1.5) * power <= 1e-17) return K;
+  return all;
+}
+
 /// sum_k sign^k (2k)! / (4^k (k!)^2 (2k+1)) s2^k: asin(s)/s (sign +1) or
-/// asinh(s)/s (sign -1).
+/// asinh(s)/s (sign -1). Doubles sum all 30 terms (cheap, and the values of
+/// every earlier release); other scalars the arcsine_terms they need.
 template <typename S>
 S arcsine_series(const S& s2, double sign) {
+  using std::abs;
   const double* coef = (sign > 0 ? kArcsineCoefficients : kArcsinhCoefficients).c;
-  constexpr int terms = ArcsineCoefficients::kTerms;
+  int terms = ArcsineCoefficients::kTerms;
+  if constexpr (!std::is_same_v<S, double>) terms = arcsine_terms(abs(value_of(s2)));
   S acc = S(coef[terms - 1]);
   for (int k = terms - 2; k >= 0; --k) acc = acc * s2 + S(coef[k]);
   return acc;

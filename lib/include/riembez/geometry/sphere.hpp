@@ -57,7 +57,10 @@ class Sphere {
     e(0, 0) = S(1.0);
     return e;
   }
-  static S dot(const MatX<S>& a, const MatX<S>& b) { return (a.transpose() * b)(0, 0); }
+  /// <a, b> of two column vectors: the coefficient-wise sum that Eigen's
+  /// inner product a^T b evaluates (the same rounding), without the 1 x 1
+  /// dynamic matrix it allocates (on Taylor2 and Jets a malloc per call).
+  static S dot(const MatX<S>& a, const MatX<S>& b) { return a.cwiseProduct(b).sum(); }
 
   Point exp(const Point& p, const Tangent& vin) const {
     using std::sqrt;
