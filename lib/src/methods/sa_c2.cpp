@@ -107,6 +107,18 @@ class SaC2 : public Method {
       Rt[N] = z.moved_end;  // the lifted (15c), re-projected
     }
 
+    // The moved end point must be measurable. The forward recursion grows
+    // geometrically, and far out (SPD(3) entries near 1e18 with eigenvalues
+    // at the floor) its distance to R_N is not finite in double: that is a
+    // failure of the method, not an ok curve whose interpolation error is
+    // NaN (found by fuzz_interpolate). Both orders, as the metrics measure
+    // from the curve's point.
+    for (const double d : {M.distance(Rt[N], R[N]), M.distance(R[N], Rt[N])})
+      if (!std::isfinite(d))
+        throw InvalidPointError(name() + ": the moved end point is too far from R_" + std::to_string(N) +
+                                " to measure (its distance is " + std::to_string(d) +
+                                " in double): the forward recursion diverged");
+
     Solution s;
     paper::fill_solution(s, p, Rt, z.Zminus, z.Zplus);
     s.moved_points.push_back({N, R[N], Rt[N]});

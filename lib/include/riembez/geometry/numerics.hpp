@@ -13,6 +13,7 @@
 // threshold the closed forms divide by theta^2 >= 1, so there is no
 // cancellation to amplify. tests/test_numerics.cpp checks both sides of the
 // threshold against each other and against finite differences.
+#include <array>
 #include <cmath>
 
 #include "riembez/core/taylor2.hpp"
@@ -218,9 +219,14 @@ inline constexpr ArcsineCoefficients kArcsinhCoefficients = arcsine_coefficients
 /// distances.
 inline int arcsine_terms(double x) {
   constexpr int all = ArcsineCoefficients::kTerms;
-  double power = x;  // x^(K-3) at K = 4
-  for (int K = 4; K < all; ++K, power *= x)
-    if (std::pow(static_cast<double>(K), 1.5) * power <= 1e-17) return K;
+  // limit[K]: the largest x with K^1.5 x^(K-3) <= 1e-17, computed once.
+  static const std::array<double, all> limit = [] {
+    std::array<double, all> l{};
+    for (int K = 4; K < all; ++K) l[K] = std::pow(1e-17 / std::pow(K, 1.5), 1.0 / (K - 3));
+    return l;
+  }();
+  for (int K = 4; K < all; ++K)
+    if (x <= limit[K]) return K;
   return all;
 }
 
