@@ -5,10 +5,12 @@
 // generators: exact spacing, seeded reproducibility, Fig. 1 data.
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "riembez/curves/bezier.hpp"
 #include "riembez/experiments/generators.hpp"
+#include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/special_orthogonal.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/metrics/metrics.hpp"
@@ -255,6 +257,77 @@ TEST(Metrics, TruthErrorOfTheTruthIsZeroAndOfAShiftIsTheShift) {
   const Mat Q = so::exp_skew(so::hat3(0.0, 0.0, 0.1));
   const TruthCurve shifted = [&](double t) { return Mat(Q * c.evaluate(t)); };
   EXPECT_NEAR(truth_error_max(c, shifted), std::sqrt(2.0) * 0.1, 1e-14);
+}
+
+/// A curve equal to `inner` except that its one-sided jets at the breakpoint
+/// `bad` are NaN (a log or transport that breaks at one knot only): the
+/// interior, where the msa quadrature samples, stays finite.
+class NaNAtOneKnot : public Curve {
+ public:
+  NaNAtOneKnot(const Curve& inner, double bad) : c_(inner), bad_(bad) {}
+  const Manifold& manifold() const override { return c_.manifold(); }
+  double t_begin() const override { return c_.t_begin(); }
+  double t_end() const override { return c_.t_end(); }
+  Mat evaluate(double t) const override { return c_.evaluate(t); }
+  CurveJet jet(double t, Side side) const override {
+    CurveJet j = c_.jet(t, side);
+    if (t == bad_) {
+      j.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
+      j.acceleration.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return j;
+  }
+  std::vector<double> breakpoints() const override { return c_.breakpoints(); }
+  std::vector<int> piece_degrees() const override { return c_.piece_degrees(); }
+
+ private:
+  const Curve& c_;
+  double bad_;
+};
+
+TEST(Metrics, MaximaPropagateNaN) {
+  // std::max and std::max_element compare with <, which drops a NaN that is
+  // not the first element: a curve broken at one interior knot, or a data
+  // point that is NaN, must not report a finite maximum.
+  auto M = make_euclidean(2);
+  const auto P = [](double x, double y) { return Mat((Mat(2, 1) << x, y).finished()); };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  BezierSpline fine(M, 0.0, 1.0,
+                    {{P(0, 0), P(1, 0), P(2, 1), P(3, 1)},
+                     {P(3, 1), P(4, 1), P(5, 3), P(6, 2)},
+                     {P(6, 2), P(7, 1), P(8, 3), P(9, 3)},
+                     {P(9, 3), P(10, 3), P(11, 4), P(12, 4)}});
+  InterpolationProblem p;
+  p.manifold = M;
+  p.points = {P(0, 0), P(3, 1), P(6, 2), P(9, 3), P(12, 4)};
+  MetricOptions options;
+  options.eval_samples = 0;
+  const auto clean = compute_metrics(fine, p, options);
+  for (const auto& [k, v] : clean) EXPECT_TRUE(std::isfinite(v)) << k;
+  EXPECT_GT(clean.at("c2_defect_max"), 0.1);  // the knots are C1, not C2
+
+  // NaN jets at the middle knot t = 2: the first knot's defects are finite
+  // and come first, so a max that drops NaN would report them.
+  NaNAtOneKnot broken(fine, 2.0);
+  const auto d = knot_defects(broken);
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_TRUE(std::isfinite(d[0].velocity_jump) && std::isnan(d[1].velocity_jump) && std::isfinite(d[2].velocity_jump));
+  const auto m = compute_metrics(broken, p, options);
+  for (const char* k : {"c1_defect_max", "c2_defect_max", "c2_defect_rel", "c2_defect_cubic_max", "c2_defect_cubic_rel"})
+    EXPECT_TRUE(std::isnan(m.at(k))) << k << " = " << m.at(k);
+  EXPECT_EQ(m.at("msa"), clean.at("msa"));
+  EXPECT_EQ(m.at("interp_err_max"), 0.0);
+
+  // A NaN data point between finite ones: the interpolation error's maximum.
+  InterpolationProblem q = p;
+  q.points[2] = P(nan, 2);
+  const auto mq = compute_metrics(fine, q, options);
+  EXPECT_TRUE(std::isnan(mq.at("interp_err_max"))) << mq.at("interp_err_max");
+  EXPECT_EQ(mq.at("interp_err_last"), 0.0);
+
+  EXPECT_TRUE(std::isnan(numerics::max_or_nan(1.0, nan)) && std::isnan(numerics::max_or_nan(nan, 1.0)));
+  EXPECT_EQ(numerics::max_or_nan(1.0, 2.0), 2.0);
+  EXPECT_EQ(numerics::max_or_nan(2.0, 1.0), 2.0);
 }
 
 TEST(Generators, RandomWalkStepsAreExactlySigmaAndSeeded) {

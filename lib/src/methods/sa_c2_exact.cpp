@@ -98,6 +98,7 @@
 #include <Eigen/SparseLU>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/numerics.hpp"
 #include "riembez/core/interrupt.hpp"
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
@@ -446,7 +447,7 @@ class PaperC2System {
       const double fR = f_right(i), fL = f_left(i);
       out.r[i - 1] = fR * GR - fL * GL;
       const double rn = lie_.frob(out.r[i - 1]);
-      out.rmax = std::max(out.rmax, rn);
+      out.rmax = numerics::max_or_nan(out.rmax, rn);
       out.sumsq += out.r[i - 1].squaredNorm();
       out.acc_scale += 0.5 * (fR * lie_.frob(GR) + fL * lie_.frob(GL));
       if (!jacobian) continue;

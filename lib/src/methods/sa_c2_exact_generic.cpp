@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/geometries.hpp"
 #include "riembez/geometry/jet_support.hpp"
 #include "riembez/geometry/manifold_model.hpp"
@@ -196,7 +197,7 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
       double nr = 0.0, nl = 0.0;
       const Eigen::VectorXd r = knot_residual<double>(gd, gdt, M, R, F, i, xs, sc, &nr, &nl);
       out.r[static_cast<std::size_t>(i - 1)] = r;
-      out.rmax = std::max(out.rmax, r.norm());
+      out.rmax = numerics::max_or_nan(out.rmax, r.norm());
       out.sumsq += r.squaredNorm();
       out.acc_scale += 0.5 * (nr + nl);
     }
@@ -331,7 +332,7 @@ bool cubic_evaluate_on(const Manifold& M, const std::vector<Mat>& R, const Cubic
     if (rw.right >= 0) ar = C * Eigen::Map<const Eigen::VectorXd>(A0[static_cast<std::size_t>(rw.right)].data(), C.cols());
     if (rw.left >= 0) al = C * Eigen::Map<const Eigen::VectorXd>(A1[static_cast<std::size_t>(rw.left)].data(), C.cols());
     out.r[k] = ar - al;
-    out.rmax = std::max(out.rmax, out.r[k].norm());
+    out.rmax = numerics::max_or_nan(out.rmax, out.r[k].norm());
     out.sumsq += out.r[k].squaredNorm();
     out.acc_scale += 0.5 * (ar.norm() + al.norm());
   }

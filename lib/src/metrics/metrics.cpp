@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "riembez/core/error.hpp"
+#include "riembez/geometry/numerics.hpp"
 
 namespace riembez {
+using numerics::max_or_nan;
 
 std::vector<KnotDefect> knot_defects(const Curve& curve) {
   const std::vector<double> b = curve.breakpoints();
@@ -148,7 +150,7 @@ std::vector<Quad> gauss(const Curve& c, const std::vector<std::pair<double, doub
         q.abs += kGLw[k] * a;
         double g = 0.0;
         for (std::size_t e = 0; e < P; ++e) g += value[p * P + e] * value[p * P + e];
-        q.point = std::max(q.point, std::sqrt(g));
+        q.point = max_or_nan(q.point, std::sqrt(g));
       }
       const double half = 0.5 * (intervals[i0 + j].second - intervals[i0 + j].first);
       q.sq *= half;
@@ -288,7 +290,7 @@ double truth_error_max(const Curve& curve, const TruthCurve& truth, int per_piec
   double worst = 0.0;
   const auto sample = [&](double t) {
     if (t < lo || t > hi) return;
-    worst = std::max(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
+    worst = max_or_nan(worst, curve.manifold().distance(curve.evaluate(t), truth(t)));
   };
   for (std::size_t i = 0; i + 1 < b.size(); ++i) {
     for (int k = 0; k <= per_piece; ++k) {
@@ -304,7 +306,9 @@ std::map<std::string, double> compute_metrics(const Curve& curve, const Interpol
                                               const MetricOptions& options, const TruthCurve* truth) {
   std::map<std::string, double> m;
   const std::vector<double> e = interpolation_errors(curve, problem);
-  m["interp_err_max"] = *std::max_element(e.begin(), e.end());
+  double interp = 0.0;
+  for (const double x : e) interp = max_or_nan(interp, x);
+  m["interp_err_max"] = interp;
   m["interp_err_last"] = e.back();
   double c1 = 0.0, c2 = 0.0;
   // The same maximum split by kind of knot (Bezier splines only): -1 = no
@@ -312,23 +316,27 @@ std::map<std::string, double> compute_metrics(const Curve& curve, const Interpol
   double c2_cubic = -1.0, c2_end = -1.0;
   const bool has_degrees = !curve.piece_degrees().empty();
   for (const KnotDefect& k : knot_defects(curve)) {
-    c1 = std::max(c1, k.velocity_jump);
-    c2 = std::max(c2, k.acceleration_jump);
+    c1 = max_or_nan(c1, k.velocity_jump);
+    c2 = max_or_nan(c2, k.acceleration_jump);
     if (!has_degrees) continue;
     double& kind = k.cubic_cubic() ? c2_cubic : c2_end;
-    kind = std::max(kind, k.acceleration_jump);
+    kind = max_or_nan(kind, k.acceleration_jump);
   }
   m["c1_defect_max"] = c1;
   m["c2_defect_max"] = c2;
   const MsaResult msa = mean_square_acceleration(curve, options.msa_rel_tol);
   m["msa"] = msa.value;
-  const auto relative = [&](double jump) { return msa.mean_acceleration > 0.0 ? jump / msa.mean_acceleration : 0.0; };
+  const auto relative = [&](double jump) {
+    if (std::isnan(jump) || std::isnan(msa.mean_acceleration)) return std::numeric_limits<double>::quiet_NaN();
+    return msa.mean_acceleration > 0.0 ? jump / msa.mean_acceleration : 0.0;
+  };
   m["c2_defect_rel"] = relative(c2);
-  if (c2_cubic >= 0.0) {
+  // NaN counts as present: a NaN defect must reach its column.
+  if (!(c2_cubic < 0.0)) {
     m["c2_defect_cubic_max"] = c2_cubic;
     m["c2_defect_cubic_rel"] = relative(c2_cubic);
   }
-  if (c2_end >= 0.0) m["c2_defect_end_max"] = c2_end;
+  if (!(c2_end < 0.0)) m["c2_defect_end_max"] = c2_end;
   if (truth) {
     m["truth_err_max"] = truth_error_max(curve, *truth, options.truth_per_piece);
     m["truth_err_interior"] = truth_error_max(curve, *truth, options.truth_per_piece, 0.25);

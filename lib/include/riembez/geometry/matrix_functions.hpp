@@ -222,26 +222,39 @@ inline double symmetric_function_value(SymmetricFunction f, double x) {
   }
 }
 
-/// a[j] = f^(j)(c) / j! for j = 0..count-1, the Taylor coefficients of f
-/// about c, by their recurrences.
+/// 1/j for j = 0..31 (entry 0 unused): the coefficient recurrences below
+/// multiply by it, since a chain of dependent divisions was most of the
+/// time of an SPD jet.
+struct InverseIntegers {
+  double v[32];
+  constexpr InverseIntegers() : v{} {
+    for (int j = 1; j < 32; ++j) v[j] = 1.0 / j;
+  }
+};
+inline constexpr InverseIntegers kInverseIntegers{};
+
+/// a[j] = f^(j)(c) / j! for j = 0..count-1 (count <= 32), the Taylor
+/// coefficients of f about c, by their recurrences.
 inline void symmetric_function_taylor(SymmetricFunction f, double c, int count, double* a) {
+  const double* inv_j = kInverseIntegers.v;
+  const double inv_c = 1.0 / c;
   switch (f) {
     case SymmetricFunction::Exp:
       a[0] = std::exp(c);
-      for (int j = 1; j < count; ++j) a[j] = a[j - 1] / j;
+      for (int j = 1; j < count; ++j) a[j] = a[j - 1] * inv_j[j];
       return;
     case SymmetricFunction::Log: {
       a[0] = std::log(c);
       double inv = 1.0;  // c^-j
       for (int j = 1; j < count; ++j) {
-        inv /= c;
-        a[j] = ((j % 2 == 1) ? inv : -inv) / j;
+        inv *= inv_c;
+        a[j] = ((j % 2 == 1) ? inv : -inv) * inv_j[j];
       }
       return;
     }
     default:  // binom(1/2, j) c^(1/2 - j)
       a[0] = std::sqrt(c);
-      for (int j = 1; j < count; ++j) a[j] = a[j - 1] * (1.5 - j) / (j * c);
+      for (int j = 1; j < count; ++j) a[j] = a[j - 1] * (1.5 - j) * inv_j[j] * inv_c;
       return;
   }
 }

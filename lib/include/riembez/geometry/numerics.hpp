@@ -15,6 +15,7 @@
 // threshold against each other and against finite differences.
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "riembez/core/taylor2.hpp"
 
@@ -286,6 +287,15 @@ S asinh_over_arg_sq(const S& s2) {
   if (value_of(s2) <= 0.25) return detail::arcsine_series(s2, -1.0);
   const S s = sqrt(s2);
   return asinh(s) / s;
+}
+
+/// The larger of a and b, and NaN when either is NaN. std::max and
+/// std::max_element compare with <, which is false for NaN: a NaN residual,
+/// defect or error after the first element would be dropped, and a broken
+/// result would report a finite maximum (a converged solve, a clean metric).
+inline double max_or_nan(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::numeric_limits<double>::quiet_NaN();
+  return a < b ? b : a;
 }
 
 }  // namespace riembez::numerics
