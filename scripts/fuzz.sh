@@ -73,10 +73,18 @@ for h in $harnesses; do
   echo "fuzz: $h for ${seconds} s (runs: $runs, workers: $workers)" >&2
   set +e
   timeout=1
-  if [ "$h" = fuzz_interpolate ]; then timeout=60; fi
+  scale=()
+  if [ "$h" = fuzz_interpolate ]; then
+    timeout=60
+    # Its corpus gathers inputs of 1-10 s instrumented (SPD(3) and Gr(4,2)
+    # with msa-ceres, sa-c2-exact, popiel-noakes), and the entropic schedule
+    # picked them so often that a worker ran 50 inputs a second: scaled by
+    # execution time, the quick inputs are mutated up to 30x more often.
+    scale=(-entropic_scale_per_exec_time=1)
+  fi
   (cd "$workdir" && "$build/bin/$h" -timeout="$timeout" -report_slow_units=1 -max_total_time="$seconds" \
     -runs="$per_worker" -max_len=4096 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$build/artifacts/$h-" "${parallel[@]}" "${dict[@]}" \
+    -artifact_prefix="$build/artifacts/$h-" "${parallel[@]}" "${dict[@]}" "${scale[@]}" \
     "$build/corpus/$h" "$here/fuzz/corpus/$h") >"$log" 2>&1
   rc=$?
   set -e

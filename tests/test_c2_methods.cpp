@@ -119,6 +119,39 @@ TEST(EndAcceleration, ClosedFormEqualsTheTaylor2JetsOfBezierSpline) {
   }
 }
 
+TEST(EndAcceleration, EqualsTheCurvesOwnJetsOnEverySpace) {
+  // bezier_end_acceleration (the C2 systems' and popiel-noakes's end
+  // accelerations) against the jets of the BezierSpline with the same
+  // control points (the path the metrics measure), at both ends, for
+  // quadratics and cubics with legs up to 1.2. The tolerance grows with the
+  // ambient size of the end point: on H^d far from the origin the
+  // coordinates are e^r and an ambient acceleration carries a normal part
+  // |v|^2 |p| that the projection removes.
+  for (const char* spec : {"S^2", "S^3", "SPD(3)", "Gr(4,2)", "Gr(5,3)", "H^2", "H^3", "SO(3)", "SO(4)", "R^3"}) {
+    const ManifoldPtr M = make_manifold(spec);
+    Rng rng(23);
+    for (int trial = 0; trial < 6; ++trial) {
+      for (int degree : {2, 3}) {
+        std::vector<Mat> b{M->random_point(rng)};
+        const double leg = 0.3 + 0.9 * trial / 5.0;
+        for (int k = 1; k <= degree; ++k) b.push_back(random_point_near(*M, b.back(), leg, rng));
+        const BezierSpline curve(M, 0.0, 1.0, {b});
+        for (double u0 : {0.0, 1.0}) {
+          const Mat a = c2::bezier_end_acceleration(*M, b, u0);
+          // The curve's jet is at its own representative of the end point
+          // (another basis of the same plane on Gr): moved to b's.
+          const CurveJet j = curve.jet(u0, u0 == 0.0 ? Side::Right : Side::Left);
+          const Mat& end = u0 == 0.0 ? b.front() : b.back();
+          const Mat jet = M->transport(j.value, end, j.acceleration);
+          EXPECT_GT(jet.norm(), 1e-3) << "a geodesic polygon tests nothing";
+          EXPECT_MAT_NEAR(a, jet, 1e-11 * (1.0 + jet.norm()) * std::max(1.0, end.norm()))
+              << spec << " degree " << degree << " u0 " << u0 << " leg " << leg;
+        }
+      }
+    }
+  }
+}
+
 TEST(Dexpinv, IsTheDerivativeOfLogAndInvertsDexp) {
   for (const ManifoldPtr& M : {make_special_orthogonal(3), make_special_orthogonal(4), make_special_orthogonal(6)}) {
     Rng rng(23);

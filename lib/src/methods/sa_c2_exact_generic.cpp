@@ -63,90 +63,37 @@ MatX<S> lift(const Mat& m) {
   return out;
 }
 
-/// The end acceleration (per unit u, ambient at `at`) of the de Casteljau
-/// curve with control points `ctrl`, at u = u0 (0 or 1), over scalar T (the
-/// Taylor2 of S).
-template <typename Geo, typename S>
-MatX<S> end_acceleration(const Geo& g, const std::vector<MatX<S>>& ctrl, const MatX<S>& at, double u0) {
+template <typename S>
+MatX<Taylor2T<S>> lift_t2(const MatX<S>& m) {
+  MatX<Taylor2T<S>> out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.size(); ++i) out.data()[i] = Taylor2T<S>::lift(m.data()[i]);
+  return out;
+}
+
+/// The covariant acceleration (per unit u^2, ambient at the end point) of
+/// the de Casteljau curve with control points `ctrl` at u = u0 (0 or 1),
+/// over S: the second derivative of Log_{beta(u0)} beta(u) at u0 (normal
+/// coordinates at the end point, whose Christoffel symbols vanish there),
+/// every level on the Taylor2 of S through the geometry gt.
+template <typename GeoT, typename S>
+MatX<S> end_acceleration(const GeoT& gt, const std::vector<MatX<S>>& ctrl, double u0) {
   using T = Taylor2T<S>;
   std::vector<MatX<T>> level;
   level.reserve(ctrl.size());
-  for (const MatX<S>& c : ctrl) {
-    MatX<T> m(c.rows(), c.cols());
-    for (Eigen::Index i = 0; i < c.size(); ++i) m.data()[i] = T::lift(c.data()[i]);
-    level.push_back(std::move(m));
-  }
+  for (const MatX<S>& c : ctrl) level.push_back(lift_t2(c));
   const T u(S(u0), S(1.0), S(0.0));
   for (std::size_t k = level.size() - 1; k >= 1; --k)
-    for (std::size_t j = 0; j < k; ++j) level[j] = g.geodesic(level[j], level[j + 1], u);
-  MatX<T> c(at.rows(), at.cols());
-  for (Eigen::Index i = 0; i < at.size(); ++i) c.data()[i] = T::lift(at.data()[i]);
-  const MatX<T> xi = g.log(c, level[0]);
+    for (std::size_t j = 0; j < k; ++j) level[j] = gt.geodesic(level[j], level[j + 1], u);
+  const MatX<T> xi = gt.log(lift_t2(u0 == 0.0 ? ctrl.front() : ctrl.back()), level[0]);
   MatX<S> acc(xi.rows(), xi.cols());
   for (Eigen::Index i = 0; i < xi.size(); ++i) acc.data()[i] = xi.data()[i].dd;
   return acc;
 }
 
-/// The residual at knot i over scalar S, from the coordinate vectors
-/// x_{i-1}, x_i, x_{i+1} (as S), also returning the two one-sided
-/// acceleration norms (values).
-template <typename S, typename GeoS, typename GeoT>
-Eigen::Matrix<S, Eigen::Dynamic, 1> knot_residual(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
-                                                  const std::vector<Frame>& F, int i,
-                                                  const std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& xs,
-                                                  const KnotScales& sc, double* accR_norm, double* accL_norm) {
-  const int N = static_cast<int>(R.size()) - 1;
-  auto point = [&](int k) { return lift<S>(R[static_cast<std::size_t>(k)]); };
-  // x for knot j in {i-1, i, i+1}: xs[j - i + 1].
-  auto vec = [&](int j, double c) {
-    const Eigen::Matrix<S, Eigen::Dynamic, 1> amb = lift<S>(F[static_cast<std::size_t>(j)].B) * xs[j - i + 1];
-    MatX<S> v(M.rows(), M.cols());
-    for (Eigen::Index k = 0; k < v.size(); ++k) v.data()[k] = amb(k) * S(c);
-    return v;
-  };
-  auto zminus = [&](int j) { return g.exp(point(j), vec(j, 1.0)); };
-  auto zplus = [&](int j) { return g.exp(point(j), vec(j, tie_of(sc, j, N))); };
-  const MatX<S> Ri = point(i);
-  // Right: (R_i, Z_i^+, Z_{i+1}^-, R_{i+1}) or (R_{N-1}, Z_{N-1}^+, R_N).
-  std::vector<MatX<S>> right = {Ri, zplus(i)};
-  if (i + 1 <= N - 1) right.push_back(zminus(i + 1));
-  right.push_back(point(i + 1));
-  // Left: (R_{i-1}, Z_{i-1}^+, Z_i^-, R_i) or (R_0, Z_1^-, R_1).
-  std::vector<MatX<S>> left = {point(i - 1)};
-  if (i >= 2) left.push_back(zplus(i - 1));
-  left.push_back(zminus(i));
-  left.push_back(Ri);
-  // Per unit time: the right segment's u-acceleration over h_i^2, the left's over h_{i-1}^2.
-  const double wR = sc.uniform() ? 1.0 : sc.right[static_cast<std::size_t>(i - 1)];
-  const double wL = sc.uniform() ? 1.0 : sc.left[static_cast<std::size_t>(i - 1)];
-  MatX<S> aR = end_acceleration(gt, right, Ri, 0.0);
-  MatX<S> aL = end_acceleration(gt, left, Ri, 1.0);
-  if (!sc.uniform())
-    for (Eigen::Index q = 0; q < aR.size(); ++q) aR.data()[q] *= S(wR), aL.data()[q] *= S(wL);
-  const Mat& C = F[static_cast<std::size_t>(i)].C;
-  Eigen::Matrix<S, Eigen::Dynamic, 1> r(C.rows());
-  Eigen::VectorXd cR(C.rows()), cL(C.rows());
-  for (Eigen::Index k = 0; k < C.rows(); ++k) {
-    S acc = S(0.0);
-    double vr = 0.0, vl = 0.0;
-    for (Eigen::Index a = 0; a < C.cols(); ++a) {
-      acc += S(C(k, a)) * (aR.data()[a] - aL.data()[a]);
-      vr += C(k, a) * value_of(aR.data()[a]);
-      vl += C(k, a) * value_of(aL.data()[a]);
-    }
-    r(k) = acc;
-    cR(k) = vr;
-    cL(k) = vl;
-  }
-  if (accR_norm) *accR_norm = cR.norm();
-  if (accL_norm) *accL_norm = cL.norm();
-  return r;
-}
-
 /// The end accelerations of segment j (R_j to R_{j+1}) over S, from x_j and
 /// x_{j+1} (as S; ignored outside 1..N-1): a0 at u = 0 in T_{R_j} (knot j's
 /// right side, for j >= 1) and a1 at u = 1 in T_{R_{j+1}} (knot j+1's left
-/// side, for j + 1 <= N - 1). The same control points as knot_residual's.
+/// side, for j + 1 <= N - 1).
 template <typename S, typename GeoS, typename GeoT>
 void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, const std::vector<Mat>& R,
                            const std::vector<Frame>& F, int j, const Eigen::Matrix<S, Eigen::Dynamic, 1>& xj,
@@ -164,8 +111,8 @@ void segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& M, con
   if (j >= 1) ctrl.push_back(g.exp(ctrl.front(), vec(j, xj, tie_of(sc, j, N))));
   if (j + 1 <= N - 1) ctrl.push_back(g.exp(point(j + 1), vec(j + 1, xj1, 1.0)));
   ctrl.push_back(point(j + 1));
-  if (j >= 1) a0 = end_acceleration(gt, ctrl, ctrl.front(), 0.0);
-  if (j + 1 <= N - 1) a1 = end_acceleration(gt, ctrl, ctrl.back(), 1.0);
+  if (j >= 1) a0 = end_acceleration(gt, ctrl, 0.0);
+  if (j + 1 <= N - 1) a1 = end_acceleration(gt, ctrl, 1.0);
 }
 
 template <template <typename> class Geo>
@@ -187,19 +134,31 @@ bool evaluate_on(const Manifold& M, const std::vector<Mat>& R, const std::vector
     out.diag = out.lower;
     out.upper = out.lower;
   }
-  if (values) out.rmax = out.sumsq = out.acc_scale = 0.0;
-  for (int i = 1; i <= n; ++i) {
-    auto coords = [&](int j) -> Eigen::VectorXd {
+  if (values) {
+    // Segment by segment, as the Jacobian below: each segment's control
+    // points are built once for both of its end accelerations.
+    const auto coords = [&](int j) -> Eigen::VectorXd {
       return j >= 1 && j <= n ? x[static_cast<std::size_t>(j - 1)] : Eigen::VectorXd::Zero(d);
     };
-    if (values) {
-      std::vector<Eigen::VectorXd> xs = {coords(i - 1), coords(i), coords(i + 1)};
-      double nr = 0.0, nl = 0.0;
-      const Eigen::VectorXd r = knot_residual<double>(gd, gdt, M, R, F, i, xs, sc, &nr, &nl);
-      out.r[static_cast<std::size_t>(i - 1)] = r;
+    std::vector<Mat> A0(static_cast<std::size_t>(N)), A1(static_cast<std::size_t>(N));
+    for (int sg = 0; sg < N; ++sg)
+      segment_accelerations<double>(gd, gdt, M, R, F, sg, coords(sg), coords(sg + 1), sc, A0[static_cast<std::size_t>(sg)],
+                                    A1[static_cast<std::size_t>(sg)]);
+    out.rmax = out.sumsq = out.acc_scale = 0.0;
+    for (int i = 1; i <= n; ++i) {
+      // Per unit time: the right segment's u-acceleration over h_i^2, the
+      // left's over h_{i-1}^2.
+      const double wR = sc.uniform() ? 1.0 : sc.right[static_cast<std::size_t>(i - 1)];
+      const double wL = sc.uniform() ? 1.0 : sc.left[static_cast<std::size_t>(i - 1)];
+      const Mat& C = F[static_cast<std::size_t>(i)].C;
+      const auto amb = [&](const Mat& a) { return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size()); };
+      const Eigen::VectorXd cR = wR * (C * amb(A0[static_cast<std::size_t>(i)]));
+      const Eigen::VectorXd cL = wL * (C * amb(A1[static_cast<std::size_t>(i - 1)]));
+      Eigen::VectorXd& r = out.r[static_cast<std::size_t>(i - 1)];
+      r = cR - cL;
       out.rmax = numerics::max_or_nan(out.rmax, r.norm());
       out.sumsq += r.squaredNorm();
-      out.acc_scale += 0.5 * (nr + nl);
+      out.acc_scale += 0.5 * (cR.norm() + cL.norm());
     }
   }
   if (jacobian) {
@@ -281,8 +240,8 @@ void cubic_segment_accelerations(const GeoS& g, const GeoT& gt, const Manifold& 
   else minus = fixed(e.end_vector);
   const MatX<S> Rs = lift<S>(R[static_cast<std::size_t>(s)]), Rs1 = lift<S>(R[static_cast<std::size_t>(s) + 1]);
   const std::vector<MatX<S>> ctrl = {Rs, g.exp(Rs, plus), g.exp(Rs1, minus), Rs1};
-  a0 = end_acceleration(gt, ctrl, ctrl.front(), 0.0);
-  a1 = end_acceleration(gt, ctrl, ctrl.back(), 1.0);
+  a0 = end_acceleration(gt, ctrl, 0.0);
+  a1 = end_acceleration(gt, ctrl, 1.0);
 }
 
 template <template <typename> class Geo>
@@ -417,7 +376,7 @@ bool end_acceleration_on(const Manifold& M, const std::vector<Mat>& ctrl, double
   const auto* model = dynamic_cast<const ManifoldModel<Geo>*>(&M);
   if (!model) return false;
   const Geo<Taylor2> gt(model->geometry().sizes());
-  out = end_acceleration(gt, ctrl, u0 == 0.0 ? ctrl.front() : ctrl.back(), u0);
+  out = end_acceleration(gt, ctrl, u0);
   return true;
 }
 
@@ -446,7 +405,7 @@ bool cubic_third_on(const Manifold& M, const Mat& P, const Mat& Z, const Mat& ta
   auto residual = [&](const Eigen::VectorXd& y) {
     const Eigen::VectorXd amb = F.B * y;
     const Mat c = M.exp(P, Eigen::Map<const Mat>(amb.data(), M.rows(), M.cols()));
-    const Mat a = end_acceleration(gdt, std::vector<Mat>{P, Z, c, c}, P, 0.0);
+    const Mat a = end_acceleration(gdt, std::vector<Mat>{P, Z, c, c}, 0.0);
     const Eigen::Map<const Eigen::VectorXd> av(a.data(), a.size());
     return Eigen::VectorXd(F.C * av - ct);
   };
@@ -466,7 +425,7 @@ bool cubic_third_on(const Manifold& M, const Mat& P, const Mat& Z, const Mat& ta
       MatX<J> v(M.rows(), M.cols());
       for (Eigen::Index q = 0; q < v.size(); ++q) v.data()[q] = amb(q);
       const MatX<J> c = gj.exp(Pj, v);
-      const MatX<J> a = end_acceleration(gjt, std::vector<MatX<J>>{Pj, Zj, c, c}, Pj, 0.0);
+      const MatX<J> a = end_acceleration(gjt, std::vector<MatX<J>>{Pj, Zj, c, c}, 0.0);
       for (int k = c0; k < std::min(d, c0 + kChunk); ++k)
         for (Eigen::Index row = 0; row < F.C.rows(); ++row) {
           double acc = 0.0;
