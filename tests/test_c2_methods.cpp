@@ -520,7 +520,9 @@ TEST(SaC2Exact, ComparedWithTheFixedPointOfBogfjellmoModinVerdier) {
       EXPECT_EQ(res[0].status, "ok");
       EXPECT_EQ(res[1].status, "ok");
       EXPECT_LT(res[0].extra.at("iterations"), res[1].extra.at("iterations"));
-      if (a > 2.9) EXPECT_GT(res[1].extra.at("iterations"), 100.0) << "the fixed point's contraction nears 1";
+      if (a > 2.9) {
+        EXPECT_GT(res[1].extra.at("iterations"), 100.0) << "the fixed point's contraction nears 1";
+      }
     } else {
       // 3.11 rad: Newton from the window start stalls at a non-zero local
       // minimum; the fixed point stops at its cap of sweeps, not yet converged.

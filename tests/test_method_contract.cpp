@@ -67,8 +67,12 @@ void check_solution(const std::string& name, const InterpolationProblem& p, cons
   for (int i = 0; i <= p.N(); ++i) {
     if (moved.count(i)) continue;
     EXPECT_LE(M.distance(c.evaluate(p.time(i)), p.points[i]), 1e-12) << "knot " << i;
-    if (i > 0) EXPECT_LE(M.distance(c.jet(p.time(i), Side::Left).value, p.points[i]), 1e-12) << "knot " << i;
-    if (i < p.N()) EXPECT_LE(M.distance(c.jet(p.time(i), Side::Right).value, p.points[i]), 1e-12) << "knot " << i;
+    if (i > 0) {
+      EXPECT_LE(M.distance(c.jet(p.time(i), Side::Left).value, p.points[i]), 1e-12) << "knot " << i;
+    }
+    if (i < p.N()) {
+      EXPECT_LE(M.distance(c.jet(p.time(i), Side::Right).value, p.points[i]), 1e-12) << "knot " << i;
+    }
   }
   double vmax = 0.0, amax = 0.0;
   for (int i = 0; i <= p.N(); ++i) {
@@ -98,8 +102,12 @@ void check_solution(const std::string& name, const InterpolationProblem& p, cons
   bool wrapped = false;
   for (const std::string& n : s.notes) wrapped = wrapped || n.find("leaves the injectivity radius") != std::string::npos;
   for (const KnotDefect& k : knot_defects(c)) {
-    if (!wrapped) EXPECT_LE(k.velocity_jump, 1e-9 * (1.0 + vmax)) << "C1 at t = " << k.t;
-    if (kClaimsC2.count(name)) EXPECT_LE(k.acceleration_jump, 1e-8 * (1.0 + amax)) << "C2 at t = " << k.t;
+    if (!wrapped) {
+      EXPECT_LE(k.velocity_jump, 1e-9 * (1.0 + vmax)) << "C1 at t = " << k.t;
+    }
+    if (kClaimsC2.count(name)) {
+      EXPECT_LE(k.acceleration_jump, 1e-8 * (1.0 + amax)) << "C2 at t = " << k.t;
+    }
   }
 }
 

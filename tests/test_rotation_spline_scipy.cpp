@@ -76,7 +76,7 @@ struct ScipyResult {
 /// The first interpreter that can import scipy, or "" (checked once).
 const std::string& scipy_python() {
   static const std::string found = [] {
-    for (const std::string candidate : {std::string(RIEMBEZ_PYTHON), std::string("/usr/bin/python3")}) {
+    for (const std::string& candidate : {std::string(RIEMBEZ_PYTHON), std::string("/usr/bin/python3")}) {
       if (candidate.empty()) continue;
       const std::string cmd = "timeout -k 5 60 " + quote(candidate) + " -c 'import scipy' > /dev/null 2>&1";
       const int status = std::system(cmd.c_str());
