@@ -298,7 +298,9 @@ inline double divided_difference_series(SymmetricFunction f, const double* y, in
 /// subtraction loses at most a factor of about 10 at the thresholds above;
 /// first differences of far points in closed form.
 inline double divided_difference_sorted(SymmetricFunction f, const double* y, int lo, int hi) {
-  if (lo == hi) return symmetric_function_value(f, y[lo]);
+  // hi <= lo rather than ==: the callers pass lo <= hi, and the bound lets
+  // GCC see that the recursion below never indexes before lo.
+  if (hi <= lo) return symmetric_function_value(f, y[lo]);
   const double a = y[lo], b = y[hi];
   if (divided_difference_close(f, a, b)) return divided_difference_series(f, y, lo, hi);
   if (hi - lo == 1) {
