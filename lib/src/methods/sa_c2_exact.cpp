@@ -98,13 +98,13 @@
 #include <Eigen/SparseLU>
 
 #include "riembez/core/error.hpp"
-#include "riembez/geometry/numerics.hpp"
 #include "riembez/core/interrupt.hpp"
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/flat_paper.hpp"
 #include "riembez/methods/paper_composite.hpp"
 #include "riembez/geometry/euclidean.hpp"
 #include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/special_orthogonal.hpp"
 
 namespace riembez {

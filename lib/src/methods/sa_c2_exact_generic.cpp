@@ -26,10 +26,10 @@
 #include <vector>
 
 #include "riembez/core/error.hpp"
-#include "riembez/geometry/numerics.hpp"
 #include "riembez/geometry/geometries.hpp"
 #include "riembez/geometry/jet_support.hpp"
 #include "riembez/geometry/manifold_model.hpp"
+#include "riembez/geometry/numerics.hpp"
 #include "riembez/methods/c2_methods.hpp"
 #include "riembez/methods/paper_composite.hpp"
 
